@@ -1,0 +1,686 @@
+"""``RobotModel``: a closed-chain robot as a Pinocchio tree plus loop closures.
+
+Kinematics and dynamics use Pinocchio's algorithms on the open tree; the loop
+closures are position constraints between the two frames of every cut joint.
+Because the scope is planar mechanisms (all joint axes parallel to the plane
+normal ``n``), each revolute loop closure removes two in-plane translations;
+the constraint used throughout is
+
+.. math:: c(q) = E\\,(p_1(q) - p_2(q)) \\in \\mathbb{R}^{2 n_{loops}},
+
+with ``E = [e1; e2]`` the in-plane basis. Task coordinates are the in-plane
+position of the task frame and its rotation ``yaw`` about ``n``.
+
+Velocity maps (``A = [J_c; J_t]``, square when the mobility equals the number
+of task coordinates):
+
+.. math:: \\dot q = S\\,\\dot x,\\quad S = A^{-1}\\begin{bmatrix}0\\\\ I\\end{bmatrix},
+          \\qquad \\dot q_a = J\\,\\dot x,\\quad J = B S.
+
+Task-space dynamics of the rigid bodies (multiply the tree dynamics
+``M q̈ + h = Bᵀ τ_a + J_cᵀ λ − J_tᵀ F`` by ``Sᵀ``; ``J_c S = 0`` removes the
+constraint forces and ``J_t S = I``):
+
+.. math:: \\bar M \\ddot x + \\bar h = J^T \\tau_a - F,\\quad
+          \\bar M = S^T M S,\\quad \\bar h = S^T (M a_0 + h(q, S\\dot x)),
+
+where ``a_0`` is the tree acceleration for ``ẍ = 0`` (``J_c a_0 = -\\dot J_c
+\\dot q``, ``J_t a_0 = -\\dot J_t \\dot q``). ``F`` is the wrench the
+end-effector exerts on the environment (DESIGN.md).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import ArrayLike, NDArray
+
+from ccrobot.errors import (
+    ConfigError,
+    InconsistentActuation,
+    ModelProblem,
+    SingularConfiguration,
+    UnreachablePose,
+    UrdfError,
+)
+from ccrobot.model.urdf import RobotDescription, read_robot_description
+
+FloatArray = NDArray[np.float64]
+
+#: Newton tolerance of the loop-closure / task equations [m, rad].
+IK_TOLERANCE = 1e-12
+#: Actuator mismatch above which forward kinematics reports inconsistency [rad].
+FK_TOLERANCE = 1e-6
+#: Relative singular-value tolerance for numerical ranks.
+RANK_RTOL = 1e-9
+
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+def _wrap(a: FloatArray | float) -> FloatArray | float:
+    return (np.asarray(a) + np.pi) % (2.0 * np.pi) - np.pi
+
+
+@dataclass(frozen=True)
+class _Kin:
+    """Constraint and task values and Jacobians at one configuration."""
+
+    c: FloatArray  # (n_c,)
+    t: FloatArray  # (n_task,)
+    Jc: FloatArray  # (n_c, n_tree)
+    Jt: FloatArray  # (n_task, n_tree)
+
+
+class RobotModel:
+    """A closed-chain robot: Pinocchio tree, loop closures, actuation and task.
+
+    Build it with :func:`ccrobot.load_robot`. All methods are pure functions of
+    their arguments (the object only holds the model and scratch data).
+
+    Attributes:
+        name: Robot name.
+        description: Parsed URDF description.
+        model: The Pinocchio model of the open tree (with extra frames for the
+            loop-joint sides and the task frame).
+        constraint_models: One ``pin.RigidConstraintModel`` (CONTACT_3D) per loop.
+        joint_names: Tree joint names in ``q`` order.
+        actuated_joint_names: Actuated joints, in actuator order.
+        task_coordinates: e.g. ``("x", "y", "yaw")``.
+        n_tree, n_act, n_task, n_loops: Dimensions.
+        plane_normal: Common joint axis in the world frame.
+        effort_limit: Actuator torque limits, shape (n_act,) [N m].
+        joint_damping, joint_friction: Viscous [N m s/rad] and Coulomb [N m]
+            friction of the tree joints, shape (n_tree,).
+    """
+
+    def __init__(self, description: RobotDescription, *, mass_scale: float = 1.0):
+        self.description = description
+        self.name = description.name
+        self.mass_scale = float(mass_scale)
+        try:
+            model = pin.buildModelFromXML(description.xml)
+        except Exception as exc:  # Pinocchio raises plain RuntimeError/ValueError
+            raise UrdfError(f"{description.path}: Pinocchio cannot build the tree ({exc})") from None
+        if mass_scale != 1.0:
+            if not (math.isfinite(mass_scale) and mass_scale > 0):
+                raise ConfigError(f"mass_scale={mass_scale}: must be a finite number > 0")
+            for i in range(1, model.njoints):
+                I = model.inertias[i]
+                model.inertias[i] = pin.Inertia(mass_scale * I.mass, I.lever, mass_scale * I.inertia)
+        for j in range(1, model.njoints):
+            if model.joints[j].nq != 1 or model.joints[j].nv != 1:
+                raise UrdfError(f"{description.path}: joint {model.names[j]!r} is not a 1-DOF revolute joint")
+        self.joint_names: tuple[str, ...] = tuple(model.names[j] for j in range(1, model.njoints))
+        self.n_tree = model.nv
+        self.task_coordinates = description.task.coordinates
+        self.n_task = len(self.task_coordinates)
+        self.actuated_joint_names = description.actuated
+        self.n_act = len(self.actuated_joint_names)
+        self.n_loops = len(description.loops)
+        self.actuated_index = np.array([model.idx_vs[model.getJointId(n)] for n in self.actuated_joint_names], dtype=int)
+        self.B = np.zeros((self.n_act, self.n_tree))
+        self.B[np.arange(self.n_act), self.actuated_index] = 1.0
+        self.passive_index = np.array([i for i in range(self.n_tree) if i not in set(self.actuated_index)], dtype=int)
+
+        specs = description.joints
+        self.joint_damping = np.array([specs[n].damping for n in self.joint_names])
+        self.joint_friction = np.array([specs[n].friction for n in self.joint_names])
+        self.effort_limit = np.array([specs[n].effort for n in self.actuated_joint_names])
+        self.loop_damping = np.array([lp.damping for lp in description.loops])
+        self.loop_friction = np.array([lp.friction for lp in description.loops])
+
+        # Extra operational frames: the two sides of every loop joint and the task frame.
+        self._loop_frames: list[tuple[int, int]] = []
+        self.constraint_models: list[pin.RigidConstraintModel] = []
+        placements = []
+        for lp in description.loops:
+            ids = []
+            for side, (link, T) in enumerate(((lp.link1, lp.origin1), (lp.link2, lp.origin2)), start=1):
+                body = model.frames[model.getFrameId(link, pin.FrameType.BODY)]
+                placement = body.placement * pin.SE3(T[:3, :3].copy(), T[:3, 3].copy())
+                fid = model.addFrame(
+                    pin.Frame(f"{lp.name}__side{side}", body.parentJoint, placement, pin.FrameType.OP_FRAME)
+                )
+                ids.append(fid)
+                placements.append((body.parentJoint, placement))
+            self._loop_frames.append((ids[0], ids[1]))
+            (j1, M1), (j2, M2) = placements[-2], placements[-1]
+            self.constraint_models.append(
+                pin.RigidConstraintModel(pin.ContactType.CONTACT_3D, model, j1, M1, j2, M2, pin.ReferenceFrame.LOCAL)
+            )
+        tb = model.frames[model.getFrameId(description.task.link, pin.FrameType.BODY)]
+        To = description.task.origin
+        self.task_frame_id = model.addFrame(
+            pin.Frame(
+                "task__frame",
+                tb.parentJoint,
+                tb.placement * pin.SE3(To[:3, :3].copy(), To[:3, 3].copy()),
+                pin.FrameType.OP_FRAME,
+            )
+        )
+        self.model = model
+        self.data = model.createData()
+        self._loop_axes_local = [lp.axis for lp in description.loops]
+        self._setup_plane()
+        self.q_home = np.zeros(self.n_tree)
+        self._yaw_ref = 0.0
+        self._yaw_ref = self._raw_task(self.q_home)[2] if "yaw" in self.task_coordinates else 0.0
+        t0 = self._raw_task(self.q_home)
+        self._yaw_ref = float(t0[2]) if "yaw" in self.task_coordinates else 0.0
+        self.home_pose = (
+            np.array(description.task.home, dtype=float) if description.task.home is not None else self.task_pose(self.q_home)
+        )
+        self._home_det_sign = float(np.sign(np.linalg.det(self._newton_matrix(self.q_home)))) if self._square else 0.0
+        self.characteristic_length = self._characteristic_length()
+
+    # ------------------------------------------------------------------ setup
+    def _setup_plane(self) -> None:
+        """Find the common joint axis and the in-plane basis; flag non-planar models."""
+        model, data = self.model, self.data
+        pin.computeJointJacobians(model, data, np.zeros(model.nq))
+        pin.updateFramePlacements(model, data)
+        axes = []
+        for j in range(1, model.njoints):
+            Jj = pin.getJointJacobian(model, data, j, pin.ReferenceFrame.WORLD)
+            axes.append(Jj[3:, model.idx_vs[j]])
+        for (f1, _), ax in zip(self._loop_frames, self._loop_axes_local, strict=True):
+            axes.append(data.oMf[f1].rotation @ ax)
+        self.planar_problems: list[str] = []
+        n = axes[0] / np.linalg.norm(axes[0]) if axes else np.array([0.0, 0.0, 1.0])
+        for name, ax in zip(list(self.joint_names) + [lp.name for lp in self.description.loops], axes, strict=True):
+            if np.linalg.norm(np.cross(n, ax / np.linalg.norm(ax))) > 1e-9:
+                self.planar_problems.append(
+                    f"joint {name!r} axis {np.round(ax, 6).tolist()} is not parallel to {np.round(n, 6).tolist()}: "
+                    "non-planar mechanisms are out of scope"
+                )
+        if n[2] < 0 and abs(n[2]) > 1 - 1e-12:
+            n = -n  # keep the world x-y orientation when the axes point along -z
+        ref = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+        e1 = ref - n * (ref @ n)
+        e1 /= np.linalg.norm(e1)
+        e2 = np.cross(n, e1)
+        self.plane_normal, self._e1, self._e2 = n, e1, e2
+        self._E = np.vstack([e1, e2])
+        self.n_constraint_rows = 2 * self.n_loops
+        self._square = self.n_constraint_rows + self.n_task == self.n_tree
+        # Rows of the task Jacobian built from the 6D frame Jacobian (LOCAL_WORLD_ALIGNED).
+        rows = []
+        for c in self.task_coordinates:
+            r = np.zeros(6)
+            if c == "x":
+                r[:3] = e1
+            elif c == "y":
+                r[:3] = e2
+            else:
+                r[3:] = n
+            rows.append(r)
+        self._task_rows = np.array(rows)
+
+    def _characteristic_length(self) -> float:
+        """Mean distance from the task point to the loop-closure points at home [m]."""
+        if not self.n_loops:
+            return 1.0
+        pin.framesForwardKinematics(self.model, self.data, self.q_home)
+        pt = self.data.oMf[self.task_frame_id].translation
+        d = [np.linalg.norm(self._E @ (self.data.oMf[f2].translation - pt)) for _, f2 in self._loop_frames]
+        L = float(np.mean(d))
+        return L if L > 1e-9 else 1.0
+
+    # ------------------------------------------------------------ basic kinematics
+    def _check_q(self, q: ArrayLike, what: str = "q") -> FloatArray:
+        a = np.asarray(q, dtype=float)
+        if a.shape != (self.n_tree,):
+            raise ConfigError(f"{what} must have shape ({self.n_tree},) (the tree joints {list(self.joint_names)}), got {a.shape}")
+        if not np.all(np.isfinite(a)):
+            raise ConfigError(f"{what} must be finite, got {a.tolist()}")
+        return a
+
+    def _check_task(self, x: ArrayLike, what: str = "x") -> FloatArray:
+        a = np.asarray(x, dtype=float)
+        if a.shape != (self.n_task,):
+            raise ConfigError(f"{what} must have shape ({self.n_task},) for coordinates {self.task_coordinates}, got {a.shape}")
+        if not np.all(np.isfinite(a)):
+            raise ConfigError(f"{what} must be finite, got {a.tolist()}")
+        return a
+
+    def _raw_task(self, q: FloatArray) -> FloatArray:
+        pin.framesForwardKinematics(self.model, self.data, q)
+        return self._task_from_data()
+
+    def _task_from_data(self) -> FloatArray:
+        M = self.data.oMf[self.task_frame_id]
+        out = np.empty(self.n_task)
+        for k, c in enumerate(self.task_coordinates):
+            if c == "x":
+                out[k] = self._e1 @ M.translation
+            elif c == "y":
+                out[k] = self._e2 @ M.translation
+            else:
+                Re1 = M.rotation @ self._e1
+                yaw = math.atan2(self._e2 @ Re1, self._e1 @ Re1)
+                out[k] = self._yaw_ref + _wrap(yaw - self._yaw_ref)
+        return out
+
+    def _kin(self, q: FloatArray) -> _Kin:
+        """Constraint, task and their Jacobians at ``q`` (one kinematics pass)."""
+        model, data = self.model, self.data
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        nc = self.n_constraint_rows
+        c = np.empty(nc)
+        Jc = np.empty((nc, self.n_tree))
+        E = self._E
+        for k, (f1, f2) in enumerate(self._loop_frames):
+            c[2 * k : 2 * k + 2] = E @ (data.oMf[f1].translation - data.oMf[f2].translation)
+            J1 = pin.getFrameJacobian(model, data, f1, _LWA)[:3]
+            J2 = pin.getFrameJacobian(model, data, f2, _LWA)[:3]
+            Jc[2 * k : 2 * k + 2] = E @ (J1 - J2)
+        Jt = self._task_rows @ pin.getFrameJacobian(model, data, self.task_frame_id, _LWA)
+        return _Kin(c, self._task_from_data(), Jc, Jt)
+
+    def _newton_matrix(self, q: FloatArray) -> FloatArray:
+        k = self._kin(q)
+        return np.vstack([k.Jc, k.Jt])
+
+    def task_pose(self, q: ArrayLike) -> FloatArray:
+        """Task pose ``x`` of configuration ``q``, shape (n_task,) [m, rad]."""
+        return self._raw_task(self._check_q(q))
+
+    def actuated_positions(self, q: ArrayLike) -> FloatArray:
+        """Actuated joint positions ``q_a`` of ``q``, shape (n_act,) [rad]."""
+        return self._check_q(q)[self.actuated_index].copy()
+
+    def loop_closure_error(self, q: ArrayLike) -> FloatArray:
+        """3D position mismatch of every cut joint, shape (n_loops, 3) [m]."""
+        q = self._check_q(q)
+        pin.framesForwardKinematics(self.model, self.data, q)
+        return np.array(
+            [self.data.oMf[f1].translation - self.data.oMf[f2].translation for f1, f2 in self._loop_frames]
+        ).reshape(self.n_loops, 3)
+
+    def constraint_residual(self, q: ArrayLike) -> float:
+        """Largest loop-closure position mismatch at ``q`` [m] (0 without loops)."""
+        if not self.n_loops:
+            return 0.0
+        return float(np.max(np.linalg.norm(self.loop_closure_error(q), axis=1)))
+
+    def constraint(self, q: ArrayLike) -> FloatArray:
+        """In-plane loop-closure constraint ``c(q)``, shape (2 n_loops,) [m]."""
+        return self._kin(self._check_q(q)).c
+
+    def constraint_jacobian(self, q: ArrayLike) -> FloatArray:
+        """``J_c = ∂c/∂q``, shape (2 n_loops, n_tree)."""
+        return self._kin(self._check_q(q)).Jc
+
+    def task_jacobian(self, q: ArrayLike) -> FloatArray:
+        """``J_t = ∂x/∂q`` of the tree, shape (n_task, n_tree)."""
+        return self._kin(self._check_q(q)).Jt
+
+    # -------------------------------------------------------------- inverse kinematics
+    def _newton(self, x: FloatArray, q0: FloatArray, max_iter: int = 30) -> tuple[FloatArray, float]:
+        q = q0.copy()
+        nc = self.n_constraint_rows
+        res = math.inf
+        for _ in range(max_iter):
+            k = self._kin(q)
+            F = np.concatenate([k.c, k.t - x])
+            res = float(np.max(np.abs(F))) if F.size else 0.0
+            if res <= IK_TOLERANCE:
+                return q, res
+            A = np.vstack([k.Jc, k.Jt])
+            try:
+                dq = np.linalg.solve(A, -F) if self._square else np.linalg.lstsq(A, -F, rcond=None)[0]
+            except np.linalg.LinAlgError:
+                return q, res
+            step = float(np.max(np.abs(dq)))
+            if step > 0.3:  # keep Newton inside its basin (and in the working mode)
+                dq *= 0.3 / step
+            q = q + dq
+        del nc
+        return q, res
+
+    def _in_working_mode(self, q: FloatArray) -> bool:
+        if not self._square:
+            return True
+        return float(np.sign(np.linalg.det(self._newton_matrix(q)))) == self._home_det_sign
+
+    def inverse_kinematics(self, x: ArrayLike, q_guess: ArrayLike | None = None) -> FloatArray:
+        """Configuration with all loops closed that places the task frame at ``x``.
+
+        Newton's method on ``[c(q); x(q) − x] = 0`` from ``q_guess`` (default
+        the home configuration), with continuation from home along the
+        straight task-space path when the direct solve fails or lands in
+        another working mode (sign of ``det [J_c; J_t]`` differs from home's).
+
+        Args:
+            x: Task pose, shape (n_task,) [m, rad].
+            q_guess: Warm start, shape (n_tree,); the nearest solution is returned.
+
+        Returns:
+            q, shape (n_tree,), residual ≤ ``IK_TOLERANCE``.
+
+        Raises:
+            UnreachablePose: no solution in the working mode (pose and reason given).
+        """
+        x = self._check_task(x)
+        q0 = self.q_home if q_guess is None else self._check_q(q_guess, "q_guess")
+        q, res = self._newton(x, q0)
+        if res <= IK_TOLERANCE and self._in_working_mode(q):
+            return q
+        # Continuation from home through the task-space segment.
+        x_home = self._raw_task(self.q_home)
+        dist = float(np.max(np.abs(x - x_home))) if self.n_task else 0.0
+        n_steps = max(2, int(math.ceil(dist / 0.02)))
+        qc = self.q_home.copy()
+        for s in np.linspace(0.0, 1.0, n_steps + 1)[1:]:
+            qc, res = self._newton(x_home + s * (x - x_home), qc)
+            if res > 1e-8 or not self._in_working_mode(qc):
+                raise UnreachablePose(
+                    f"pose {np.round(x, 6).tolist()} is not reachable in the working mode: the path from home "
+                    f"meets a singularity or the workspace boundary at {round(100 * s)} % "
+                    f"(residual {res:.2e})"
+                )
+        qc, res = self._newton(x, qc)
+        if res > IK_TOLERANCE:
+            raise UnreachablePose(f"pose {np.round(x, 6).tolist()}: Newton did not converge (residual {res:.2e})")
+        return qc
+
+    def is_reachable(self, x: ArrayLike) -> bool:
+        """Whether :meth:`inverse_kinematics` finds a working-mode solution."""
+        try:
+            self.inverse_kinematics(x)
+        except UnreachablePose:
+            return False
+        return True
+
+    def forward_kinematics(self, q_a: ArrayLike, q_guess: ArrayLike | None = None) -> FloatArray:
+        """Closed configuration reproducing the actuator positions ``q_a``.
+
+        Gauss–Newton in task space on ``min_x ‖q_a(x) − q_a‖²`` (the actuators
+        over-determine the pose of a redundant robot), each iterate closed by
+        :meth:`inverse_kinematics`.
+
+        Raises:
+            InconsistentActuation: the remaining mismatch exceeds ``FK_TOLERANCE`` [rad].
+        """
+        qa = np.asarray(q_a, dtype=float)
+        if qa.shape != (self.n_act,) or not np.all(np.isfinite(qa)):
+            raise ConfigError(f"q_a must be {self.n_act} finite actuator angles {list(self.actuated_joint_names)}, got {qa.tolist()}")
+        q = self.q_home if q_guess is None else self._check_q(q_guess, "q_guess")
+        x = self._raw_task(q)
+        err = math.inf
+        for _ in range(40):
+            q = self.inverse_kinematics(x, q)
+            r = _wrap(qa - q[self.actuated_index])
+            err = float(np.max(np.abs(r)))
+            J = self.jacobian_actuated_from_task(q)
+            dx = np.linalg.lstsq(J, r, rcond=None)[0]
+            x = x + dx
+            if float(np.max(np.abs(dx))) < 1e-14:
+                break
+        q = self.inverse_kinematics(x, q)
+        err = float(np.max(np.abs(_wrap(qa - q[self.actuated_index]))))
+        if err > FK_TOLERANCE:
+            raise InconsistentActuation(
+                f"actuator positions {np.round(qa, 6).tolist()} are inconsistent with a closed configuration: "
+                f"best fit leaves {err:.2e} rad (tolerance {FK_TOLERANCE:g} rad)"
+            )
+        return q
+
+    # ---------------------------------------------------------------- velocity maps
+    def _S_from_kin(self, k: _Kin) -> FloatArray:
+        A = np.vstack([k.Jc, k.Jt])
+        rhs = np.zeros((self.n_tree if self._square else A.shape[0], self.n_task))
+        rhs[self.n_constraint_rows :] = np.eye(self.n_task)
+        if self._square:
+            return np.linalg.solve(A, rhs)
+        return np.linalg.lstsq(A, rhs, rcond=None)[0]
+
+    def velocity_map_tree_from_task(self, q: ArrayLike) -> FloatArray:
+        """``S`` with ``q̇ = S ẋ``, shape (n_tree, n_task)."""
+        return self._S_from_kin(self._kin(self._check_q(q)))
+
+    def jacobian_actuated_from_task(self, q: ArrayLike) -> FloatArray:
+        """The augmented Jacobian ``J`` with ``q̇_a = J ẋ``, shape (n_act, n_task)."""
+        return self.velocity_map_tree_from_task(q)[self.actuated_index]
+
+    # ------------------------------------------------------------------- dynamics
+    def mass_matrix(self, q: ArrayLike) -> FloatArray:
+        """Tree joint-space mass matrix ``M(q)``, shape (n_tree, n_tree), symmetric."""
+        M = pin.crba(self.model, self.data, self._check_q(q))
+        return np.triu(M) + np.triu(M, 1).T
+
+    def bias_forces(self, q: ArrayLike, v: ArrayLike) -> FloatArray:
+        """Tree Coriolis/centrifugal + gravity forces ``h(q, v)`` (no friction)."""
+        q = self._check_q(q)
+        v = self._check_q(v, "v")
+        return pin.rnea(self.model, self.data, q, v, np.zeros(self.n_tree)).copy()
+
+    def acceleration_drift(self, q: ArrayLike, v: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """``(J̇_c v, J̇_t v)``: constraint and task accelerations at zero ``q̈``."""
+        q = self._check_q(q)
+        v = self._check_q(v, "v")
+        return self._drift(q, v)
+
+    def _drift(self, q: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
+        model, data = self.model, self.data
+        pin.forwardKinematics(model, data, q, v, np.zeros(self.n_tree))
+        E = self._E
+        dc = np.empty(self.n_constraint_rows)
+        for k, (f1, f2) in enumerate(self._loop_frames):
+            a1 = pin.getFrameClassicalAcceleration(model, data, f1, _LWA).linear
+            a2 = pin.getFrameClassicalAcceleration(model, data, f2, _LWA).linear
+            dc[2 * k : 2 * k + 2] = E @ (a1 - a2)
+        a = pin.getFrameClassicalAcceleration(model, data, self.task_frame_id, _LWA)
+        dt = self._task_rows @ np.concatenate([a.linear, a.angular])
+        return dc, dt
+
+    def task_dynamics(self, q: ArrayLike, xdot: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """Rigid-body task-space dynamics ``Mbar ẍ + hbar = Jᵀ τ_a − F``.
+
+        Args:
+            q: Closed configuration, shape (n_tree,).
+            xdot: Task velocity, shape (n_task,).
+
+        Returns:
+            ``(Mbar, hbar)``, shapes (n_task, n_task) (symmetric positive
+            definite) and (n_task,). No friction, no environment.
+        """
+        q = self._check_q(q)
+        xdot = self._check_task(xdot, "xdot")
+        k = self._kin(q)
+        S = self._S_from_kin(k)
+        v = S @ xdot
+        dc, dt = self._drift(q, v)
+        A = np.vstack([k.Jc, k.Jt])
+        a0 = np.linalg.solve(A, -np.concatenate([dc, dt])) if self._square else np.linalg.lstsq(A, -np.concatenate([dc, dt]), rcond=None)[0]
+        M = pin.crba(self.model, self.data, q)
+        M = np.triu(M) + np.triu(M, 1).T
+        h = pin.rnea(self.model, self.data, q, v, np.zeros(self.n_tree))
+        Mbar = S.T @ M @ S
+        Mbar = 0.5 * (Mbar + Mbar.T)
+        hbar = S.T @ (M @ a0 + h)
+        return Mbar, hbar
+
+    # ------------------------------------------------------------------ redundancy
+    def null_space_direction(self, q: ArrayLike, active: ArrayLike | None = None) -> FloatArray:
+        """Unit vector ``n`` with ``Jᵀ n = 0`` (largest-magnitude entry positive).
+
+        Raises:
+            ConfigError: the (active) actuation has no one-dimensional null space.
+        """
+        J = self.jacobian_actuated_from_task(q)
+        mask = self._active_mask(active)
+        Ja = J[mask]
+        _, s, Vt = np.linalg.svd(Ja.T)
+        rank = int(np.sum(s > RANK_RTOL * max(s[0], 1e-300)))
+        dim = int(mask.sum()) - rank
+        if dim != 1:
+            raise ConfigError(
+                f"preload needs exactly one redundant actuator; the active actuation has a {dim}-dimensional null space"
+            )
+        nvec = np.zeros(self.n_act)
+        nvec[mask] = Vt[-1]
+        if nvec[np.argmax(np.abs(nvec))] < 0:
+            nvec = -nvec
+        return nvec
+
+    def _active_mask(self, active: ArrayLike | None) -> NDArray[np.bool_]:
+        if active is None:
+            return np.ones(self.n_act, dtype=bool)
+        m = np.asarray(active)
+        if m.shape != (self.n_act,) or m.dtype != bool:
+            raise ConfigError(f"active must be a boolean mask of shape ({self.n_act},), got {m!r}")
+        return m
+
+    def resolve_redundancy(
+        self,
+        q: ArrayLike,
+        F_task: ArrayLike,
+        weights: ArrayLike | None = None,
+        preload: float = 0.0,
+        active: ArrayLike | None = None,
+    ) -> FloatArray:
+        """Actuator torques producing the task wrench ``F_task``.
+
+        .. math:: \\min_\\tau \\tau^T W \\tau \\;\\text{s.t.}\\; J^T \\tau = F,
+                  \\quad \\tau = W^{-1} J (J^T W^{-1} J)^{-1} F + p\\, n
+
+        Args:
+            q: Closed configuration, shape (n_tree,).
+            F_task: Task wrench, shape (n_task,) [N, N m].
+            weights: Positive diagonal of ``W``, shape (n_act,) (default ones).
+            preload: Internal preload ``p`` along the unit null-space vector ``n``
+                of ``Jᵀ`` (largest-magnitude component positive) [N m].
+            active: Boolean mask of working actuators; failed ones get 0 torque.
+
+        Returns:
+            ``tau_actuated``, shape (n_act,) [N m].
+
+        Raises:
+            ConfigError: bad shapes/values, or preload without redundancy.
+            SingularConfiguration: the active actuators cannot produce every task wrench.
+        """
+        F = self._check_task(F_task, "F_task")
+        J = self.jacobian_actuated_from_task(q)
+        return self.resolve_redundancy_with(J, F, weights, preload, active)
+
+    def resolve_redundancy_with(
+        self,
+        J: FloatArray,
+        F: FloatArray,
+        weights: ArrayLike | None = None,
+        preload: float = 0.0,
+        active: ArrayLike | None = None,
+    ) -> FloatArray:
+        """:meth:`resolve_redundancy` with a precomputed ``J`` (hot loops)."""
+        mask = self._active_mask(active)
+        if weights is None:
+            w = np.ones(self.n_act)
+        else:
+            w = np.asarray(weights, dtype=float)
+            if w.shape != (self.n_act,) or not np.all(np.isfinite(w)) or np.any(w <= 0):
+                raise ConfigError(f"weights must be {self.n_act} finite numbers > 0, got {w.tolist()}")
+        if not math.isfinite(preload):
+            raise ConfigError(f"preload must be finite, got {preload}")
+        Ja = J[mask]
+        winv = 1.0 / w[mask]
+        G = Ja.T @ (winv[:, None] * Ja)
+        s = np.linalg.svd(G, compute_uv=False)
+        if s.size == 0 or s[-1] <= RANK_RTOL * max(s[0], 1e-300):
+            raise SingularConfiguration(
+                f"the active actuators {np.flatnonzero(mask).tolist()} cannot produce an arbitrary task wrench here "
+                f"(singular actuation, singular values {np.round(s, 12).tolist()})"
+            )
+        tau = np.zeros(self.n_act)
+        tau[mask] = winv * (Ja @ np.linalg.solve(G, F))
+        if preload != 0.0:
+            red = int(mask.sum()) - self.n_task
+            if red < 1:
+                raise ConfigError(f"preload={preload} needs actuation redundancy; the active actuators give none")
+            _, _, Vt = np.linalg.svd(Ja.T)
+            if red != 1:
+                raise ConfigError(f"preload needs exactly one redundant actuator, the active actuation has {red}")
+            nvec = np.zeros(self.n_act)
+            nvec[mask] = Vt[-1]
+            if nvec[np.argmax(np.abs(nvec))] < 0:
+                nvec = -nvec
+            tau += preload * nvec
+        return tau
+
+    # ---------------------------------------------------------------- singularity
+    def singularity_measure(self, q: ArrayLike) -> float:
+        """Condition number of the actuation map with the yaw column scaled.
+
+        The yaw column of ``J`` is divided by the characteristic length ``L``
+        (mean distance from the task point to the loop-closure points at
+        home, 0.06 m on the 4RRR) so all columns have units rad/m. Returns
+        ``inf`` at a singularity; 1 is isotropic.
+        """
+        J = self.jacobian_actuated_from_task(q).copy()
+        if "yaw" in self.task_coordinates:
+            J[:, self.task_coordinates.index("yaw")] /= self.characteristic_length
+        s = np.linalg.svd(J, compute_uv=False)
+        if s[-1] <= 1e-300:
+            return math.inf
+        return float(s[0] / s[-1])
+
+    def with_mass_scale(self, mass_scale: float) -> RobotModel:
+        """A copy whose link masses and inertias are multiplied by ``mass_scale``."""
+        return RobotModel(self.description, mass_scale=mass_scale)
+
+    def require_usable(self) -> None:
+        """Raise :class:`ModelProblem` if :func:`ccrobot.model.check` finds a problem."""
+        from ccrobot.model.check import check_model
+
+        rep = check_model(self)
+        if rep.problems:
+            raise ModelProblem(f"{self.description.path}: {rep.problems[0]}")
+
+    def __repr__(self) -> str:
+        return (
+            f"RobotModel({self.name!r}, n_tree={self.n_tree}, n_loops={self.n_loops}, "
+            f"n_act={self.n_act}, task={self.task_coordinates})"
+        )
+
+
+def robot_directory() -> Path:
+    """Directory of the shipped URDFs (installed package data or the checkout's ``urdf/``)."""
+    here = Path(__file__).resolve().parent.parent
+    for cand in (here / "urdf", here.parent / "urdf"):
+        if cand.is_dir():
+            return cand
+    raise UrdfError("the shipped URDF directory is missing from this installation")
+
+
+def available_robots() -> list[str]:
+    """Names of the shipped robots."""
+    try:
+        return sorted(p.stem for p in robot_directory().glob("*.urdf"))
+    except UrdfError:
+        return []
+
+
+def resolve_robot_path(name_or_path: str | Path) -> Path:
+    """Path of a shipped robot name, or the given URDF path."""
+    s = str(name_or_path)
+    p = Path(s)
+    if p.suffix.lower() == ".urdf" or p.exists() or "/" in s or "\\" in s:
+        return p
+    cand = robot_directory() / f"{s}.urdf"
+    if cand.is_file():
+        return cand
+    raise UrdfError(f"unknown robot {s!r}; shipped robots: {', '.join(available_robots())} (or give a .urdf path)")
+
+
+def load_robot(name_or_path: str | Path = "planar_4rrr") -> RobotModel:
+    """Load a shipped robot by name (``planar_4rrr``, ``planar_3rrr``, ``five_bar``) or a URDF path.
+
+    Raises:
+        UrdfError: no model can be built (missing/invalid file or element).
+    """
+    return RobotModel(read_robot_description(resolve_robot_path(name_or_path)))

@@ -1,0 +1,322 @@
+"""Parsing and validation of ccrobot's URDF extension.
+
+A ccrobot robot is a standard URDF of the *open tree* plus three kinds of
+element that Pinocchio's parser ignores and that are read here with
+``xml.etree``:
+
+* ``<loop_joint name type="revolute">`` with ``<link1 link xyz rpy/>``,
+  ``<link2 link xyz rpy/>`` and ``<axis xyz/>`` (optionally ``<dynamics
+  damping friction/>``): a cut joint; the two frames coincide when the loop
+  is closed.
+* standard ``<transmission>`` elements: their ``<joint name>`` children name
+  the actuated joints, in actuator order.
+* ``<task link coordinates="x y yaw" home="..." [xyz rpy]/>``: the task frame
+  (``xyz``/``rpy`` an optional offset in the link frame) and its coordinates.
+
+Everything that would make a model impossible to build raises
+:class:`~ccrobot.errors.UrdfError` (CLI exit code 2) with the file, the
+element and what would be valid.
+"""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ccrobot.errors import UrdfError
+
+TASK_COORDINATES = ("x", "y", "yaw")
+_TREE_JOINT_TYPES = ("revolute", "fixed")
+
+
+@dataclass(frozen=True)
+class LoopJoint:
+    """A loop-closure (cut) joint.
+
+    Attributes:
+        name: Loop joint name.
+        link1, link2: The two links it connects.
+        origin1, origin2: 4x4 placements of the joint frame in each link frame.
+        axis: Joint axis in the link1 joint frame, unit vector.
+        damping: Viscous friction [N m s/rad].
+        friction: Coulomb friction [N m].
+    """
+
+    name: str
+    link1: str
+    link2: str
+    origin1: np.ndarray
+    origin2: np.ndarray
+    axis: np.ndarray
+    damping: float = 0.0
+    friction: float = 0.0
+
+
+@dataclass(frozen=True)
+class TaskSpec:
+    """The ``<task>`` element."""
+
+    link: str
+    coordinates: tuple[str, ...]
+    home: tuple[float, ...] | None
+    origin: np.ndarray = field(default_factory=lambda: np.eye(4))
+
+
+@dataclass(frozen=True)
+class JointSpec:
+    """Facts about one tree joint read from the URDF."""
+
+    name: str
+    type: str
+    parent: str
+    child: str
+    damping: float
+    friction: float
+    effort: float
+
+
+@dataclass(frozen=True)
+class RobotDescription:
+    """Everything read from the file, validated, ready for Pinocchio."""
+
+    path: str
+    name: str
+    xml: str
+    links: tuple[str, ...]
+    joints: dict[str, JointSpec]
+    loops: tuple[LoopJoint, ...]
+    actuated: tuple[str, ...]
+    task: TaskSpec
+
+
+def _origin(elem: ET.Element | None, where: str, path: str) -> np.ndarray:
+    """4x4 homogeneous transform of an ``xyz``/``rpy`` pair (URDF convention)."""
+    xyz = _floats(elem.get("xyz", "0 0 0") if elem is not None else "0 0 0", 3, f"{where} xyz", path)
+    rpy = _floats(elem.get("rpy", "0 0 0") if elem is not None else "0 0 0", 3, f"{where} rpy", path)
+    r, p, y = rpy
+    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
+    rot = np.array(
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    )
+    T = np.eye(4)
+    T[:3, :3] = rot
+    T[:3, 3] = xyz
+    return T
+
+
+def _floats(text: str, n: int | None, what: str, path: str) -> list[float]:
+    try:
+        vals = [float(t) for t in text.split()]
+    except ValueError:
+        raise UrdfError(f"{path}: {what}={text!r} is not a list of numbers") from None
+    if n is not None and len(vals) != n:
+        raise UrdfError(f"{path}: {what}={text!r} must have {n} numbers, got {len(vals)}")
+    if not all(math.isfinite(v) for v in vals):
+        raise UrdfError(f"{path}: {what}={text!r} must be finite")
+    return vals
+
+
+def _float_attr(elem: ET.Element, attr: str, default: float, what: str, path: str) -> float:
+    text = elem.get(attr)
+    if text is None:
+        return default
+    return _floats(text, 1, f"{what} {attr}", path)[0]
+
+
+def read_robot_description(path: str | Path) -> RobotDescription:
+    """Read and validate a ccrobot URDF.
+
+    Args:
+        path: URDF file.
+
+    Returns:
+        The validated description.
+
+    Raises:
+        UrdfError: the file is missing or unreadable, not XML, or describes
+            no buildable model (the message names the element).
+    """
+    p = Path(path)
+    spath = str(p)
+    if not p.is_file():
+        raise UrdfError(f"{spath}: no such URDF file (give a shipped robot name or an existing .urdf path)")
+    try:
+        text = p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise UrdfError(f"{spath}: cannot read the file ({exc})") from None
+    return parse_robot_description(text, spath)
+
+
+def parse_robot_description(text: str, path: str = "<string>") -> RobotDescription:
+    """Validate URDF text; see :func:`read_robot_description`."""
+    try:
+        root = ET.fromstring(text)
+    except ET.ParseError as exc:
+        raise UrdfError(f"{path}: not well-formed XML ({exc}); a URDF is an XML <robot> document") from None
+    if root.tag != "robot":
+        raise UrdfError(f"{path}: root element is <{root.tag}>, a URDF needs <robot>")
+    name = root.get("name") or Path(path).stem
+
+    links: list[str] = []
+    for link in root.findall("link"):
+        lname = link.get("name")
+        if not lname:
+            raise UrdfError(f"{path}: a <link> has no name attribute")
+        if lname in links:
+            raise UrdfError(f"{path}: duplicate link name {lname!r}; link names must be unique")
+        links.append(lname)
+        _check_inertial(link, lname, path)
+    if not links:
+        raise UrdfError(f"{path}: the robot has no <link>")
+
+    joints: dict[str, JointSpec] = {}
+    children: set[str] = set()
+    for j in root.findall("joint"):
+        jname = j.get("name")
+        if not jname:
+            raise UrdfError(f"{path}: a <joint> has no name attribute")
+        if jname in joints:
+            raise UrdfError(f"{path}: duplicate joint name {jname!r}; joint names must be unique")
+        jtype = j.get("type", "")
+        if jtype not in _TREE_JOINT_TYPES:
+            raise UrdfError(
+                f"{path}: joint {jname!r} has type {jtype!r}; tree joints must be one of "
+                f"{', '.join(_TREE_JOINT_TYPES)} (use 'revolute' with limits, not 'continuous')"
+            )
+        parent_e, child_e = j.find("parent"), j.find("child")
+        parent = parent_e.get("link") if parent_e is not None else None
+        child = child_e.get("link") if child_e is not None else None
+        for role, lk in (("parent", parent), ("child", child)):
+            if not lk or lk not in links:
+                raise UrdfError(f"{path}: joint {jname!r} names {role} link {lk!r}, which is not a <link> of the robot")
+        assert parent is not None and child is not None
+        if child in children:
+            raise UrdfError(f"{path}: link {child!r} is the child of two joints; the tree must be a tree (cut loops with <loop_joint>)")
+        children.add(child)
+        _origin(j.find("origin"), f"joint {jname!r} origin", path)
+        dyn = j.find("dynamics")
+        lim = j.find("limit")
+        damping = _float_attr(dyn, "damping", 0.0, f"joint {jname!r} dynamics", path) if dyn is not None else 0.0
+        friction = _float_attr(dyn, "friction", 0.0, f"joint {jname!r} dynamics", path) if dyn is not None else 0.0
+        if damping < 0 or friction < 0:
+            raise UrdfError(f"{path}: joint {jname!r} dynamics damping/friction must be >= 0, got {damping}, {friction}")
+        effort = _float_attr(lim, "effort", 0.0, f"joint {jname!r} limit", path) if lim is not None else 0.0
+        if jtype == "revolute":
+            if lim is None:
+                raise UrdfError(f"{path}: revolute joint {jname!r} needs a <limit lower upper effort velocity/> element")
+            if effort < 0:
+                raise UrdfError(f"{path}: joint {jname!r} limit effort must be >= 0, got {effort}")
+            ax = j.find("axis")
+            axis = _floats(ax.get("xyz", "1 0 0") if ax is not None else "1 0 0", 3, f"joint {jname!r} axis", path)
+            if np.linalg.norm(axis) < 1e-12:
+                raise UrdfError(f"{path}: joint {jname!r} axis is zero; give a unit direction")
+        joints[jname] = JointSpec(jname, jtype, parent, child, damping, friction, effort)
+    roots = [lk for lk in links if lk not in children]
+    if len(roots) != 1:
+        raise UrdfError(f"{path}: the tree must have exactly one root link, found {len(roots)}: {roots}")
+
+    loops: list[LoopJoint] = []
+    loop_names: set[str] = set()
+    for lj in root.findall("loop_joint"):
+        lname = lj.get("name")
+        if not lname:
+            raise UrdfError(f"{path}: a <loop_joint> has no name attribute")
+        if lname in loop_names or lname in joints:
+            raise UrdfError(f"{path}: duplicate joint name {lname!r} (loop joint); joint names must be unique")
+        loop_names.add(lname)
+        ltype = lj.get("type", "")
+        if ltype != "revolute":
+            raise UrdfError(f"{path}: loop_joint {lname!r} has type {ltype!r}; only type=\"revolute\" is supported")
+        ends = []
+        for tag in ("link1", "link2"):
+            e = lj.find(tag)
+            if e is None:
+                raise UrdfError(f"{path}: loop_joint {lname!r} needs a <{tag} link=... xyz=... rpy=.../> child")
+            lk = e.get("link")
+            if not lk or lk not in links:
+                raise UrdfError(f"{path}: loop_joint {lname!r} <{tag}> names link {lk!r}, which is not a <link> of the robot")
+            ends.append((lk, _origin(e, f"loop_joint {lname!r} {tag}", path)))
+        if ends[0][0] == ends[1][0]:
+            raise UrdfError(f"{path}: loop_joint {lname!r} connects link {ends[0][0]!r} to itself")
+        ax = lj.find("axis")
+        axis = np.array(_floats(ax.get("xyz", "0 0 1") if ax is not None else "0 0 1", 3, f"loop_joint {lname!r} axis", path))
+        if np.linalg.norm(axis) < 1e-12:
+            raise UrdfError(f"{path}: loop_joint {lname!r} axis is zero; give a unit direction")
+        dyn = lj.find("dynamics")
+        damping = _float_attr(dyn, "damping", 0.0, f"loop_joint {lname!r} dynamics", path) if dyn is not None else 0.0
+        friction = _float_attr(dyn, "friction", 0.0, f"loop_joint {lname!r} dynamics", path) if dyn is not None else 0.0
+        if damping < 0 or friction < 0:
+            raise UrdfError(f"{path}: loop_joint {lname!r} dynamics damping/friction must be >= 0")
+        loops.append(
+            LoopJoint(lname, ends[0][0], ends[1][0], ends[0][1], ends[1][1], axis / np.linalg.norm(axis), damping, friction)
+        )
+
+    actuated: list[str] = []
+    for tr in root.findall("transmission"):
+        for je in tr.findall("joint"):
+            jn = je.get("name")
+            if jn not in joints:
+                raise UrdfError(
+                    f"{path}: transmission {tr.get('name')!r} names joint {jn!r}, which is not a tree joint "
+                    f"(valid: {', '.join(n for n, s in joints.items() if s.type == 'revolute')})"
+                )
+            if joints[jn].type != "revolute":
+                raise UrdfError(f"{path}: transmission {tr.get('name')!r} actuates {jn!r}, a {joints[jn].type} joint; only revolute joints can be actuated")
+            if jn in actuated:
+                raise UrdfError(f"{path}: joint {jn!r} appears in two transmissions")
+            actuated.append(jn)
+
+    tasks = root.findall("task")
+    if len(tasks) != 1:
+        raise UrdfError(f"{path}: need exactly one <task link=... coordinates=\"x y yaw\"/> element, found {len(tasks)}")
+    te = tasks[0]
+    tlink = te.get("link")
+    if not tlink or tlink not in links:
+        raise UrdfError(f"{path}: <task> names link {tlink!r}, which is not a <link> of the robot")
+    coords = tuple((te.get("coordinates") or "x y yaw").split())
+    if not coords or any(c not in TASK_COORDINATES for c in coords) or len(set(coords)) != len(coords):
+        raise UrdfError(f"{path}: <task> coordinates={' '.join(coords)!r}; use distinct names from {' '.join(TASK_COORDINATES)}")
+    coords = tuple(c for c in TASK_COORDINATES if c in coords)
+    home = te.get("home")
+    home_vals = tuple(_floats(home, len(coords), "<task> home", path)) if home is not None else None
+    task = TaskSpec(tlink, coords, home_vals, _origin(te, "<task>", path))
+    return RobotDescription(path, name, text, tuple(links), joints, tuple(loops), tuple(actuated), task)
+
+
+def _check_inertial(link: ET.Element, lname: str, path: str) -> None:
+    inertial = link.find("inertial")
+    if inertial is None:
+        return  # massless link (e.g. a tool frame), merged by Pinocchio
+    m = inertial.find("mass")
+    if m is None or m.get("value") is None:
+        raise UrdfError(f"{path}: link {lname!r} <inertial> needs <mass value=.../>")
+    mass = _floats(m.get("value", ""), 1, f"link {lname!r} mass", path)[0]
+    if mass <= 0.0:
+        raise UrdfError(f"{path}: link {lname!r} has mass {mass}; mass must be > 0 (omit <inertial> for a massless link)")
+    ie = inertial.find("inertia")
+    if ie is None:
+        raise UrdfError(f"{path}: link {lname!r} <inertial> needs an <inertia .../> element")
+    vals = {}
+    for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"):
+        vals[k] = _float_attr(ie, k, 0.0, f"link {lname!r} inertia", path)
+    I = np.array(
+        [
+            [vals["ixx"], vals["ixy"], vals["ixz"]],
+            [vals["ixy"], vals["iyy"], vals["iyz"]],
+            [vals["ixz"], vals["iyz"], vals["izz"]],
+        ]
+    )
+    eig = np.linalg.eigvalsh(I)
+    if eig[0] <= 0.0:
+        raise UrdfError(
+            f"{path}: link {lname!r} inertia tensor is not positive definite (eigenvalues {np.round(eig, 12).tolist()}); "
+            "all principal moments must be > 0"
+        )
