@@ -316,6 +316,28 @@ class RobotModel:
         """``J_c = ∂c/∂q``, shape (2 n_loops, n_tree)."""
         return self._kin(self._check_q(q)).Jc
 
+    def loop_joint_rate_jacobian(self, q: ArrayLike) -> FloatArray:
+        """Rate of every cut joint: ``ω_rel = nᵀ(ω_2 − ω_1) = G q̇``, shape (n_loops, n_tree).
+
+        Used for friction at the loop joints (generalized force ``−Gᵀ f``).
+        """
+        q = self._check_q(q)
+        pin.computeJointJacobians(self.model, self.data, q)
+        pin.updateFramePlacements(self.model, self.data)
+        G = np.empty((self.n_loops, self.n_tree))
+        n = self.plane_normal
+        for k, (f1, f2) in enumerate(self._loop_frames):
+            G[k] = n @ (
+                pin.getFrameJacobian(self.model, self.data, f2, _LWA)[3:]
+                - pin.getFrameJacobian(self.model, self.data, f1, _LWA)[3:]
+            )
+        return G
+
+    @property
+    def loop_frame_ids(self) -> list[tuple[int, int]]:
+        """Pinocchio frame ids of the two sides of every loop joint."""
+        return list(self._loop_frames)
+
     def task_jacobian(self, q: ArrayLike) -> FloatArray:
         """``J_t = ∂x/∂q`` of the tree, shape (n_task, n_tree)."""
         return self._kin(self._check_q(q)).Jt
