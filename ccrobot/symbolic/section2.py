@@ -302,12 +302,12 @@ _DELTA_INPUTS = (
 )
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _symbols(n: int) -> Section2Symbols:
     return SYMBOLS if n == 3 else Section2Symbols.create(n)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def omega_function(convention: Convention = "reaction", n: int = 3) -> ca.Function:
     """``casadi.Function`` ``(Jh, Ji, M, Me) -> Omega`` under ``convention``.
 
@@ -325,7 +325,7 @@ def omega_function(convention: Convention = "reaction", n: int = 3) -> ca.Functi
     )
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def delta_function(convention: Convention = "reaction", n: int = 3) -> ca.Function:
     """``casadi.Function`` evaluating :math:`\\Delta` (20) with :math:`\\Omega` of ``convention``.
 
@@ -339,7 +339,7 @@ def delta_function(convention: Convention = "reaction", n: int = 3) -> ca.Functi
     )
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def true_dynamics_function(convention: Convention = "reaction", n: int = 3) -> ca.Function:
     """``casadi.Function`` returning the linear system ``K z = b`` of the true dynamics.
 
@@ -542,7 +542,7 @@ def equation_text(equation: str, convention: Convention, *, printed: bool) -> tu
     raise ConfigError(f"equation must be one of {', '.join(EQUATIONS)}; got {equation!r}")
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _check_function(convention: str, n: int) -> ca.Function:
     """One Function giving (lhs, rhs) of every equation, printed then corrected."""
     s = _symbols(n)
@@ -557,7 +557,7 @@ def _check_function(convention: str, n: int) -> ca.Function:
     return ca.Function(f"section2_checks_{convention}", s.inputs(), outs, list(s.names), out_names)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def pd_closed_loop_function(n: int = 3) -> ca.Function:
     """Closed-loop error matrices of the PD law in free motion (F = 0).
 
@@ -762,8 +762,9 @@ _OMEGA_NOTES = (
     "Paper convention: Ω = (Ji Me⁻¹ − Jh M⁻¹ Jhᵀ)⁻¹ is undefined when the difference is singular; "
     "with Jh = Ji = I it equals M (M − Me)⁻¹ Me, singular whenever M − Me is, e.g. when M⁻¹ and "
     "Me⁻¹ share an eigenpair (M = Me in particular).",
-    "Reaction convention: Ω = (Ji Me⁻¹ + Jh M⁻¹ Jhᵀ)⁻¹; with Ji = I (reduced task coordinates) "
-    "it is (Me⁻¹ + M⁻¹)⁻¹, symmetric positive definite for SPD M, Me.",
+    "Reaction convention: Ω = (Ji Me⁻¹ + Jh M⁻¹ Jhᵀ)⁻¹; with Ji = I it is symmetric positive "
+    "definite for SPD M, Me (in reduced task coordinates (Me⁻¹ + M̄⁻¹)⁻¹ = M̄ (M̄ + Me)⁻¹ Me); "
+    "for a general Ji it can still be singular.",
 )
 
 
@@ -880,6 +881,8 @@ class Section2Report:
             f"$${_delta_tex(1.0)}$$",
             "",
             "Corrected for the reaction convention:",
+            "",
+            f"$$\\Omega = {_omega_tex(-1.0)}$$",
             "",
             f"$${_delta_tex(-1.0)}$$",
             "",
