@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import pkgutil
 import sys
 from collections.abc import Sequence
@@ -73,6 +74,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+    except Exception as exc:  # a bug: one line, the traceback only on request
+        if os.environ.get("CCROBOT_DEBUG"):
+            raise
+        print(
+            f"internal error: {type(exc).__name__}: {exc} (set CCROBOT_DEBUG=1 for the traceback and please report it)",
+            file=sys.stderr,
+        )
+        return 3
 
 
 def entry_point() -> None:

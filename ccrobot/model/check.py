@@ -51,6 +51,9 @@ class CheckReport:
     def to_text(self) -> str:
         if self.n_tree_dof is None:
             return f"{self.name}: no model could be built\n  problem: {self.problems[0]}"
+        def fmt(v: float | None, spec: str) -> str:
+            return "n/a" if v is None else format(v, spec)
+
         lines = [
             f"robot {self.name}",
             f"  tree DOF            {self.n_tree_dof}",
@@ -59,8 +62,8 @@ class CheckReport:
             f"  actuated            {self.n_actuated} (redundancy {self.redundancy})",
             f"  task coordinates    {' '.join(self.task_coordinates or [])}",
             f"  home pose           {np.round(self.home_pose, 6).tolist() if self.home_pose else None}",
-            f"  residual at home    {self.residual_at_home_m:.3e} m",
-            f"  actuation cond.     {self.actuation_condition_at_home:.4g}",
+            f"  residual at home    {fmt(self.residual_at_home_m, '.3e')} m",
+            f"  actuation cond.     {fmt(self.actuation_condition_at_home, '.4g')}",
         ]
         if self.problems:
             lines.append("  UNUSABLE:")
@@ -79,6 +82,10 @@ def check_model(robot: RobotModel) -> CheckReport:
     rep.task_coordinates = list(robot.task_coordinates)
     q0 = robot.q_home
     problems = list(robot.planar_problems)
+    if problems:
+        rep.problems = [f"{robot.description.path}: {p}" for p in problems]
+        rep.exit_code = 1
+        return rep
     # Numerical rank of the stacked in-plane loop Jacobian at home: singular
     # values above RANK_RTOL * sigma_max count (RANK_RTOL = 1e-9).
     if robot.n_loops:
@@ -121,7 +128,7 @@ def check_model(robot: RobotModel) -> CheckReport:
                 problems.append(f"<task> home {np.round(home, 6).tolist()} is not reachable: {exc}")
     rep.actuation_condition_at_home = cond
     rep.home_pose = [float(v) for v in robot.home_pose]
-    rep.problems = problems
+    rep.problems = [f"{robot.description.path}: {p}" for p in problems]
     rep.exit_code = 1 if problems else 0
     return rep
 

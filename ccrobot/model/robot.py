@@ -135,7 +135,7 @@ class RobotModel:
 
         # Extra operational frames: the two sides of every loop joint and the task frame.
         self._loop_frames: list[tuple[int, int]] = []
-        self.constraint_models: list[pin.RigidConstraintModel] = []
+        self.constraint_models = pin.StdVec_RigidConstraintModel()
         placements = []
         for lp in description.loops:
             ids = []
@@ -191,12 +191,13 @@ class RobotModel:
             axes.append(data.oMf[f1].rotation @ ax)
         self.planar_problems: list[str] = []
         n = axes[0] / np.linalg.norm(axes[0]) if axes else np.array([0.0, 0.0, 1.0])
-        for name, ax in zip(list(self.joint_names) + [lp.name for lp in self.description.loops], axes, strict=True):
-            if np.linalg.norm(np.cross(n, ax / np.linalg.norm(ax))) > 1e-9:
-                self.planar_problems.append(
-                    f"joint {name!r} axis {np.round(ax, 6).tolist()} is not parallel to {np.round(n, 6).tolist()}: "
-                    "non-planar mechanisms are out of scope"
-                )
+        names = list(self.joint_names) + [lp.name for lp in self.description.loops]
+        off = [nm for nm, ax in zip(names, axes, strict=True) if np.linalg.norm(np.cross(n, ax / np.linalg.norm(ax))) > 1e-9]
+        if off:
+            self.planar_problems.append(
+                f"non-planar: the axes of {', '.join(repr(o) for o in off)} are not parallel to the axis "
+                f"{np.round(n, 6).tolist()} of {names[0]!r} (only planar mechanisms are in scope)"
+            )
         if n[2] < 0 and abs(n[2]) > 1 - 1e-12:
             n = -n  # keep the world x-y orientation when the axes point along -z
         ref = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
