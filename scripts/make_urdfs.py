@@ -16,11 +16,10 @@ from pathlib import Path
 
 import numpy as np
 
-FMT = "{:.17g}"
 
 
 def _f(*vals: float) -> str:
-    return " ".join(FMT.format(0.0 if abs(v) < 1e-15 else v) for v in vals)
+    return " ".join(repr(0.0 if abs(v) < 1e-15 else float(v)) for v in vals)
 
 
 def _inertial(mass: float, com_x: float, izz: float) -> str:

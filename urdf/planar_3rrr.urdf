@@ -4,102 +4,102 @@
   <material name="blue"><color rgba="0.2 0.4 0.8 1"/></material>
   <material name="orange"><color rgba="0.9 0.5 0.1 1"/></material>
   <link name="base">
-    <visual><origin xyz="-0.36745457882573729 0.18784999999999996 0" rpy="0 0 0"/><geometry><cylinder radius="0.02" length="0.02"/></geometry><material name="grey"/></visual>
-    <visual><origin xyz="0.36745457882573723 0.18784999999999982 0" rpy="0 0 0"/><geometry><cylinder radius="0.02" length="0.02"/></geometry><material name="grey"/></visual>
-    <visual><origin xyz="0 0.82430000000000003 0" rpy="0 0 0"/><geometry><cylinder radius="0.02" length="0.02"/></geometry><material name="grey"/></visual>
+    <visual><origin xyz="-0.3674545788257373 0.18784999999999996 0.0" rpy="0 0 0"/><geometry><cylinder radius="0.02" length="0.02"/></geometry><material name="grey"/></visual>
+    <visual><origin xyz="0.36745457882573723 0.18784999999999982 0.0" rpy="0 0 0"/><geometry><cylinder radius="0.02" length="0.02"/></geometry><material name="grey"/></visual>
+    <visual><origin xyz="0.0 0.8243 0.0" rpy="0 0 0"/><geometry><cylinder radius="0.02" length="0.02"/></geometry><material name="grey"/></visual>
   </link>
   <link name="leg1_proximal">
-    <inertial><origin xyz="0.14999999999999999 0 0" rpy="0 0 0"/><mass value="0.40000000000000002"/><inertia ixx="0.00030000000000000003" ixy="0" ixz="0" iyy="0.0030000000000000001" iyz="0" izz="0.0030000000000000001"/></inertial>
-    <visual><origin xyz="0.14999999999999999 0 0" rpy="0 0 0"/><geometry><box size="0.29999999999999999 0.02 0.01"/></geometry><material name="blue"/></visual>
+    <inertial><origin xyz="0.15 0.0 0.0" rpy="0 0 0"/><mass value="0.4"/><inertia ixx="0.00030000000000000003" ixy="0" ixz="0" iyy="0.003" iyz="0" izz="0.003"/></inertial>
+    <visual><origin xyz="0.15 0.0 0.0" rpy="0 0 0"/><geometry><box size="0.3 0.02 0.01"/></geometry><material name="blue"/></visual>
   </link>
   <link name="leg1_distal">
-    <inertial><origin xyz="0.14999999999999999 0 0" rpy="0 0 0"/><mass value="0.29999999999999999"/><inertia ixx="0.00022499999999999999" ixy="0" ixz="0" iyy="0.0022499999999999998" iyz="0" izz="0.0022499999999999998"/></inertial>
-    <visual><origin xyz="0.14999999999999999 0 0" rpy="0 0 0"/><geometry><box size="0.29999999999999999 0.02 0.01"/></geometry><material name="orange"/></visual>
+    <inertial><origin xyz="0.15 0.0 0.0" rpy="0 0 0"/><mass value="0.3"/><inertia ixx="0.000225" ixy="0" ixz="0" iyy="0.00225" iyz="0" izz="0.00225"/></inertial>
+    <visual><origin xyz="0.15 0.0 0.0" rpy="0 0 0"/><geometry><box size="0.3 0.02 0.01"/></geometry><material name="orange"/></visual>
   </link>
   <joint name="leg1_actuator" type="revolute">
     <parent link="base"/><child link="leg1_proximal"/>
-    <origin xyz="-0.36745457882573729 0.18784999999999996 0" rpy="0 0 1.4419052402937473"/>
+    <origin xyz="-0.3674545788257373 0.18784999999999996 0.0" rpy="0.0 0.0 1.4419052402937473"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-6.2831853071795862" upper="6.2831853071795862" effort="10" velocity="50"/>
-    <dynamics damping="0.01" friction="0.050000000000000003"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" effort="10.0" velocity="50"/>
+    <dynamics damping="0.01" friction="0.05"/>
   </joint>
   <joint name="leg1_elbow" type="revolute">
     <parent link="leg1_proximal"/><child link="leg1_distal"/>
-    <origin xyz="0.29999999999999999 0 0" rpy="0 0 -1.8366129293908964"/>
+    <origin xyz="0.3 0.0 0.0" rpy="0.0 0.0 -1.8366129293908964"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-6.2831853071795862" upper="6.2831853071795862" effort="0" velocity="50"/>
-    <dynamics damping="0" friction="0.0050000000000000001"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" effort="0.0" velocity="50"/>
+    <dynamics damping="0.0" friction="0.005"/>
   </joint>
   <link name="leg1_platform_pivot">
   </link>
   <joint name="leg1_platform" type="revolute">
     <parent link="leg1_distal"/><child link="leg1_platform_pivot"/>
-    <origin xyz="0.29999999999999999 0 0" rpy="0 0 1.9655040158920456"/>
+    <origin xyz="0.3 0.0 0.0" rpy="0.0 0.0 1.9655040158920456"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-6.2831853071795862" upper="6.2831853071795862" effort="0" velocity="50"/>
-    <dynamics damping="0" friction="0.0050000000000000001"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" effort="0.0" velocity="50"/>
+    <dynamics damping="0.0" friction="0.005"/>
   </joint>
   <link name="platform">
-    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="0.5"/><inertia ixx="0.0001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.001"/></inertial>
-    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><cylinder radius="0.059999999999999998" length="0.01"/></geometry><material name="grey"/></visual>
+    <inertial><origin xyz="0.0 0.0 0.0" rpy="0 0 0"/><mass value="0.5"/><inertia ixx="0.0001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.001"/></inertial>
+    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><cylinder radius="0.06" length="0.01"/></geometry><material name="grey"/></visual>
   </link>
   <joint name="platform_mount" type="fixed">
     <parent link="leg1_platform_pivot"/><child link="platform"/>
-    <origin xyz="0.029999999999999985 -0.051961524227066319 0" rpy="0 0 0"/>
+    <origin xyz="0.029999999999999985 -0.05196152422706632 0.0" rpy="0.0 0.0 0.0"/>
   </joint>
   <link name="leg2_proximal">
-    <inertial><origin xyz="0.14999999999999999 0 0" rpy="0 0 0"/><mass value="0.40000000000000002"/><inertia ixx="0.00030000000000000003" ixy="0" ixz="0" iyy="0.0030000000000000001" iyz="0" izz="0.0030000000000000001"/></inertial>
-    <visual><origin xyz="0.14999999999999999 0 0" rpy="0 0 0"/><geometry><box size="0.29999999999999999 0.02 0.01"/></geometry><material name="blue"/></visual>
+    <inertial><origin xyz="0.15 0.0 0.0" rpy="0 0 0"/><mass value="0.4"/><inertia ixx="0.00030000000000000003" ixy="0" ixz="0" iyy="0.003" iyz="0" izz="0.003"/></inertial>
+    <visual><origin xyz="0.15 0.0 0.0" rpy="0 0 0"/><geometry><box size="0.3 0.02 0.01"/></geometry><material name="blue"/></visual>
   </link>
   <link name="leg2_distal">
-    <inertial><origin xyz="0.14999999999999999 0 0" rpy="0 0 0"/><mass value="0.29999999999999999"/><inertia ixx="0.00022499999999999999" ixy="0" ixz="0" iyy="0.0022499999999999998" iyz="0" izz="0.0022499999999999998"/></inertial>
-    <visual><origin xyz="0.14999999999999999 0 0" rpy="0 0 0"/><geometry><box size="0.29999999999999999 0.02 0.01"/></geometry><material name="orange"/></visual>
+    <inertial><origin xyz="0.15 0.0 0.0" rpy="0 0 0"/><mass value="0.3"/><inertia ixx="0.000225" ixy="0" ixz="0" iyy="0.00225" iyz="0" izz="0.00225"/></inertial>
+    <visual><origin xyz="0.15 0.0 0.0" rpy="0 0 0"/><geometry><box size="0.3 0.02 0.01"/></geometry><material name="orange"/></visual>
   </link>
   <joint name="leg2_actuator" type="revolute">
     <parent link="base"/><child link="leg2_proximal"/>
-    <origin xyz="0.36745457882573723 0.18784999999999982 0" rpy="0 0 -2.7468849644926445"/>
+    <origin xyz="0.36745457882573723 0.18784999999999982 0.0" rpy="0.0 0.0 -2.7468849644926445"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-6.2831853071795862" upper="6.2831853071795862" effort="10" velocity="50"/>
-    <dynamics damping="0.01" friction="0.050000000000000003"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" effort="10.0" velocity="50"/>
+    <dynamics damping="0.01" friction="0.05"/>
   </joint>
   <joint name="leg2_elbow" type="revolute">
     <parent link="leg2_proximal"/><child link="leg2_distal"/>
-    <origin xyz="0.29999999999999999 0 0" rpy="0 0 4.4465723777886907"/>
+    <origin xyz="0.3 0.0 0.0" rpy="0.0 0.0 4.446572377788691"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-6.2831853071795862" upper="6.2831853071795862" effort="0" velocity="50"/>
-    <dynamics damping="0" friction="0.0050000000000000001"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" effort="0.0" velocity="50"/>
+    <dynamics damping="0.0" friction="0.005"/>
   </joint>
   <link name="leg3_proximal">
-    <inertial><origin xyz="0.14999999999999999 0 0" rpy="0 0 0"/><mass value="0.40000000000000002"/><inertia ixx="0.00030000000000000003" ixy="0" ixz="0" iyy="0.0030000000000000001" iyz="0" izz="0.0030000000000000001"/></inertial>
-    <visual><origin xyz="0.14999999999999999 0 0" rpy="0 0 0"/><geometry><box size="0.29999999999999999 0.02 0.01"/></geometry><material name="blue"/></visual>
+    <inertial><origin xyz="0.15 0.0 0.0" rpy="0 0 0"/><mass value="0.4"/><inertia ixx="0.00030000000000000003" ixy="0" ixz="0" iyy="0.003" iyz="0" izz="0.003"/></inertial>
+    <visual><origin xyz="0.15 0.0 0.0" rpy="0 0 0"/><geometry><box size="0.3 0.02 0.01"/></geometry><material name="blue"/></visual>
   </link>
   <link name="leg3_distal">
-    <inertial><origin xyz="0.14999999999999999 0 0" rpy="0 0 0"/><mass value="0.29999999999999999"/><inertia ixx="0.00022499999999999999" ixy="0" ixz="0" iyy="0.0022499999999999998" iyz="0" izz="0.0022499999999999998"/></inertial>
-    <visual><origin xyz="0.14999999999999999 0 0" rpy="0 0 0"/><geometry><box size="0.29999999999999999 0.02 0.01"/></geometry><material name="orange"/></visual>
+    <inertial><origin xyz="0.15 0.0 0.0" rpy="0 0 0"/><mass value="0.3"/><inertia ixx="0.000225" ixy="0" ixz="0" iyy="0.00225" iyz="0" izz="0.00225"/></inertial>
+    <visual><origin xyz="0.15 0.0 0.0" rpy="0 0 0"/><geometry><box size="0.3 0.02 0.01"/></geometry><material name="orange"/></visual>
   </link>
   <joint name="leg3_actuator" type="revolute">
     <parent link="base"/><child link="leg3_proximal"/>
-    <origin xyz="0 0.82430000000000003 0" rpy="0 0 -0.65248986209944859"/>
+    <origin xyz="0.0 0.8243 0.0" rpy="0.0 0.0 -0.6524898620994486"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-6.2831853071795862" upper="6.2831853071795862" effort="10" velocity="50"/>
-    <dynamics damping="0.01" friction="0.050000000000000003"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" effort="10.0" velocity="50"/>
+    <dynamics damping="0.01" friction="0.05"/>
   </joint>
   <joint name="leg3_elbow" type="revolute">
     <parent link="leg3_proximal"/><child link="leg3_distal"/>
-    <origin xyz="0.29999999999999999 0 0" rpy="0 0 -1.8366129293908962"/>
+    <origin xyz="0.3 0.0 0.0" rpy="0.0 0.0 -1.8366129293908962"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-6.2831853071795862" upper="6.2831853071795862" effort="0" velocity="50"/>
-    <dynamics damping="0" friction="0.0050000000000000001"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" effort="0.0" velocity="50"/>
+    <dynamics damping="0.0" friction="0.005"/>
   </joint>
   <loop_joint name="leg2_platform" type="revolute">
-    <link1 link="leg2_distal" xyz="0.29999999999999999 0 0" rpy="0 0 0"/>
-    <link2 link="platform" xyz="-0.030000000000000027 -0.051961524227066298 0" rpy="0 0 0"/>
+    <link1 link="leg2_distal" xyz="0.3 0.0 0.0" rpy="0 0 0"/>
+    <link2 link="platform" xyz="-0.030000000000000027 -0.0519615242270663 0.0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <dynamics damping="0" friction="0.005"/>
   </loop_joint>
   <loop_joint name="leg3_platform" type="revolute">
-    <link1 link="leg3_distal" xyz="0.29999999999999999 0 0" rpy="0 0 0"/>
-    <link2 link="platform" xyz="0.059999999999999998 0 0" rpy="0 0 0"/>
+    <link1 link="leg3_distal" xyz="0.3 0.0 0.0" rpy="0 0 0"/>
+    <link2 link="platform" xyz="0.06 0.0 0.0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <dynamics damping="0" friction="0.005"/>
   </loop_joint>
@@ -118,5 +118,5 @@
     <joint name="leg3_actuator"><hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface></joint>
     <actuator name="leg3_actuator_motor"><mechanicalReduction>1</mechanicalReduction></actuator>
   </transmission>
-  <task link="platform" coordinates="x y yaw" home="0 0.40000000000000002 1.5707963267948966"/>
+  <task link="platform" coordinates="x y yaw" home="0.0 0.4 1.5707963267948966"/>
 </robot>

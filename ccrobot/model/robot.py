@@ -73,6 +73,7 @@ class _Kin:
     t: FloatArray  # (n_task,)
     Jc: FloatArray  # (n_c, n_tree)
     Jt: FloatArray  # (n_task, n_tree)
+    A: FloatArray  # [Jc; Jt], (n_c + n_task, n_tree)
 
 
 class RobotModel:
@@ -167,10 +168,11 @@ class RobotModel:
         self._loop_axes_local = [lp.axis for lp in description.loops]
         self._setup_plane()
         self.q_home = np.zeros(self.n_tree)
+        self._zero_v = np.zeros(self.n_tree)
+        self._tril = np.tril_indices(self.n_tree, -1)
         self._yaw_ref = 0.0
-        self._yaw_ref = self._raw_task(self.q_home)[2] if "yaw" in self.task_coordinates else 0.0
-        t0 = self._raw_task(self.q_home)
-        self._yaw_ref = float(t0[2]) if "yaw" in self.task_coordinates else 0.0
+        if "yaw" in self.task_coordinates:  # unwrap yaw within ±π of its value at q = 0
+            self._yaw_ref = float(self._raw_task(self.q_home)[self.task_coordinates.index("yaw")])
         self.home_pose = (
             np.array(description.task.home, dtype=float) if description.task.home is not None else self.task_pose(self.q_home)
         )
@@ -220,6 +222,21 @@ class RobotModel:
                 r[3:] = n
             rows.append(r)
         self._task_rows = np.array(rows)
+        # Stacked-frame selectors used by _kin: frames = loop sides (1, 2 per loop) then the task frame.
+        self._kin_frames = [f for pair in self._loop_frames for f in pair] + [self.task_frame_id]
+        nf = len(self._kin_frames)
+        nc = self.n_constraint_rows
+        P = np.zeros((nc + self.n_task, 6 * nf))
+        Ppos = np.zeros((nc, 3 * nf))
+        for k in range(self.n_loops):
+            P[2 * k : 2 * k + 2, 12 * k : 12 * k + 3] = self._E
+            P[2 * k : 2 * k + 2, 12 * k + 6 : 12 * k + 9] = -self._E
+            Ppos[2 * k : 2 * k + 2, 6 * k : 6 * k + 3] = self._E
+            Ppos[2 * k : 2 * k + 2, 6 * k + 3 : 6 * k + 6] = -self._E
+        P[nc:, 6 * (nf - 1) :] = self._task_rows
+        self._P, self._Ppos = P, Ppos
+        self._jac_buf = np.zeros((6 * nf, self.n_tree))
+        self._pos_buf = np.zeros(3 * nf)
 
     def _characteristic_length(self) -> float:
         """Mean distance from the task point to the loop-closure points at home [m]."""
@@ -267,25 +284,26 @@ class RobotModel:
         return out
 
     def _kin(self, q: FloatArray) -> _Kin:
-        """Constraint, task and their Jacobians at ``q`` (one kinematics pass)."""
+        """Constraint, task and their Jacobians at ``q`` (one kinematics pass).
+
+        The 6D frame Jacobians (LOCAL_WORLD_ALIGNED) of all loop sides and the
+        task frame are stacked into one buffer and mapped to the in-plane rows
+        with a single matrix product (``self._P``).
+        """
         model, data = self.model, self.data
         pin.computeJointJacobians(model, data, q)
-        pin.updateFramePlacements(model, data)
+        buf = self._jac_buf
+        pos = self._pos_buf
+        for k, fid in enumerate(self._kin_frames):
+            buf[6 * k : 6 * k + 6] = pin.getFrameJacobian(model, data, fid, _LWA)
+            pos[3 * k : 3 * k + 3] = pin.updateFramePlacement(model, data, fid).translation
+        A = self._P @ buf
         nc = self.n_constraint_rows
-        c = np.empty(nc)
-        Jc = np.empty((nc, self.n_tree))
-        E = self._E
-        for k, (f1, f2) in enumerate(self._loop_frames):
-            c[2 * k : 2 * k + 2] = E @ (data.oMf[f1].translation - data.oMf[f2].translation)
-            J1 = pin.getFrameJacobian(model, data, f1, _LWA)[:3]
-            J2 = pin.getFrameJacobian(model, data, f2, _LWA)[:3]
-            Jc[2 * k : 2 * k + 2] = E @ (J1 - J2)
-        Jt = self._task_rows @ pin.getFrameJacobian(model, data, self.task_frame_id, _LWA)
-        return _Kin(c, self._task_from_data(), Jc, Jt)
+        c = self._Ppos @ pos
+        return _Kin(c, self._task_from_data(), A[:nc], A[nc:], A)
 
     def _newton_matrix(self, q: FloatArray) -> FloatArray:
-        k = self._kin(q)
-        return np.vstack([k.Jc, k.Jt])
+        return self._kin(q).A
 
     def task_pose(self, q: ArrayLike) -> FloatArray:
         """Task pose ``x`` of configuration ``q``, shape (n_task,) [m, rad]."""
@@ -345,16 +363,17 @@ class RobotModel:
 
     # -------------------------------------------------------------- inverse kinematics
     def _newton(self, x: FloatArray, q0: FloatArray, max_iter: int = 30) -> tuple[FloatArray, float]:
+        """Newton iterations; returns (q, residual) and keeps the last Newton matrix in ``self._last_A``."""
         q = q0.copy()
-        nc = self.n_constraint_rows
         res = math.inf
         for _ in range(max_iter):
             k = self._kin(q)
+            A = k.A
+            self._last_A = A
             F = np.concatenate([k.c, k.t - x])
             res = float(np.max(np.abs(F))) if F.size else 0.0
             if res <= IK_TOLERANCE:
                 return q, res
-            A = np.vstack([k.Jc, k.Jt])
             try:
                 dq = np.linalg.solve(A, -F) if self._square else np.linalg.lstsq(A, -F, rcond=None)[0]
             except np.linalg.LinAlgError:
@@ -363,13 +382,13 @@ class RobotModel:
             if step > 0.3:  # keep Newton inside its basin (and in the working mode)
                 dq *= 0.3 / step
             q = q + dq
-        del nc
         return q, res
 
-    def _in_working_mode(self, q: FloatArray) -> bool:
+    def _in_working_mode(self, q: FloatArray, A: FloatArray | None = None) -> bool:
         if not self._square:
             return True
-        return float(np.sign(np.linalg.det(self._newton_matrix(q)))) == self._home_det_sign
+        A = self._newton_matrix(q) if A is None else A
+        return float(np.sign(np.linalg.det(A))) == self._home_det_sign
 
     def inverse_kinematics(self, x: ArrayLike, q_guess: ArrayLike | None = None) -> FloatArray:
         """Configuration with all loops closed that places the task frame at ``x``.
@@ -392,7 +411,7 @@ class RobotModel:
         x = self._check_task(x)
         q0 = self.q_home if q_guess is None else self._check_q(q_guess, "q_guess")
         q, res = self._newton(x, q0)
-        if res <= IK_TOLERANCE and self._in_working_mode(q):
+        if res <= IK_TOLERANCE and self._in_working_mode(q, self._last_A):
             return q
         # Continuation from home through the task-space segment.
         x_home = self._raw_task(self.q_home)
@@ -456,7 +475,7 @@ class RobotModel:
 
     # ---------------------------------------------------------------- velocity maps
     def _S_from_kin(self, k: _Kin) -> FloatArray:
-        A = np.vstack([k.Jc, k.Jt])
+        A = k.A
         rhs = np.zeros((self.n_tree if self._square else A.shape[0], self.n_task))
         rhs[self.n_constraint_rows :] = np.eye(self.n_task)
         if self._square:
@@ -472,10 +491,15 @@ class RobotModel:
         return self.velocity_map_tree_from_task(q)[self.actuated_index]
 
     # ------------------------------------------------------------------- dynamics
+    def _sym(self, M: FloatArray) -> FloatArray:
+        """Symmetric copy of CRBA's output (Pinocchio fills the upper triangle)."""
+        out = M.copy()
+        out[self._tril] = M.T[self._tril]
+        return out
+
     def mass_matrix(self, q: ArrayLike) -> FloatArray:
         """Tree joint-space mass matrix ``M(q)``, shape (n_tree, n_tree), symmetric."""
-        M = pin.crba(self.model, self.data, self._check_q(q))
-        return np.triu(M) + np.triu(M, 1).T
+        return self._sym(pin.crba(self.model, self.data, self._check_q(q)))
 
     def bias_forces(self, q: ArrayLike, v: ArrayLike) -> FloatArray:
         """Tree Coriolis/centrifugal + gravity forces ``h(q, v)`` (no friction)."""
@@ -491,7 +515,7 @@ class RobotModel:
 
     def _drift(self, q: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
         model, data = self.model, self.data
-        pin.forwardKinematics(model, data, q, v, np.zeros(self.n_tree))
+        pin.forwardKinematics(model, data, q, v, self._zero_v)
         E = self._E
         dc = np.empty(self.n_constraint_rows)
         for k, (f1, f2) in enumerate(self._loop_frames):
@@ -516,14 +540,14 @@ class RobotModel:
         q = self._check_q(q)
         xdot = self._check_task(xdot, "xdot")
         k = self._kin(q)
-        S = self._S_from_kin(k)
+        Ainv = np.linalg.inv(k.A) if self._square else np.linalg.pinv(k.A)
+        nc = self.n_constraint_rows
+        S = Ainv[:, nc:]
         v = S @ xdot
         dc, dt = self._drift(q, v)
-        A = np.vstack([k.Jc, k.Jt])
-        a0 = np.linalg.solve(A, -np.concatenate([dc, dt])) if self._square else np.linalg.lstsq(A, -np.concatenate([dc, dt]), rcond=None)[0]
-        M = pin.crba(self.model, self.data, q)
-        M = np.triu(M) + np.triu(M, 1).T
-        h = pin.rnea(self.model, self.data, q, v, np.zeros(self.n_tree))
+        a0 = -(Ainv[:, :nc] @ dc + S @ dt)
+        M = self._sym(pin.crba(self.model, self.data, q))
+        h = pin.rnea(self.model, self.data, q, v, self._zero_v)
         Mbar = S.T @ M @ S
         Mbar = 0.5 * (Mbar + Mbar.T)
         hbar = S.T @ (M @ a0 + h)
