@@ -65,7 +65,11 @@ reference generation (force error = stiffness error, one to one); with the
 paper's ``K_d = 500``, ``K_e = 10`` the default ``g = 1`` attenuates it only
 to 98 %, a larger ``g`` trades this against a stiffer, more contact-coupled
 filter (effective filter stiffness ``K_d + g K_e``, mass ``M_d + g M_e``,
-damping ``B_d + g B_e``).
+damping ``B_d + g B_e``). Because the measured force contains the
+environment's inertial reaction ``M_e ẍ`` and reaches the filter one sample
+late, the sampled loop also needs ``g M_e < M_d`` (a neutral delay loop
+otherwise: ``ẍ_{c,k} ≈ -(g M_e / M_d) ẍ_{c,k-1}``); the paper's ``M_d = 1``,
+``M_e = 0.5`` allow ``g < 2``.
 
 Departures from the paper
 -------------------------
