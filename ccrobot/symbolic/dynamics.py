@@ -214,12 +214,14 @@ class SymbolicRobot:
         # Closed-chain reduction (RobotModel.task_dynamics, symbolically).
         A = ca.vertcat(self.Jc, self.Jt)
         self.A = A
-        rhs = ca.vertcat(SX.zeros(self.n_c, self.n_task), SX.eye(self.n_task))
-        self.S = self._solve(A, rhs)
+        # One factorisation: A⁻¹ = [P | S] gives both S and a0 = -(P J̇c q̇ + S J̇t q̇).
+        Ainv = self._solve(A, SX.eye(self.n_c + self.n_task))
+        P, self.S = Ainv[:, : self.n_c], Ainv[:, self.n_c :]
         self.J = self.S[robot.actuated_index.tolist(), :]
         vx = ca.mtimes(self.S, self.xdot)
-        drift = ca.substitute(ca.vertcat(self.Jc_dot_v, self.Jt_dot_v), v, vx)
-        self.a0 = -self._solve(A, drift)
+        dc = ca.substitute(self.Jc_dot_v, v, vx)
+        dt = ca.substitute(self.Jt_dot_v, v, vx)
+        self.a0 = -(ca.mtimes(P, dc) + ca.mtimes(self.S, dt))
         h_x = ca.substitute(self.h, v, vx)
         Mbar = ca.mtimes([self.S.T, self.M, self.S])
         self.Mbar = 0.5 * (Mbar + Mbar.T)
@@ -240,7 +242,11 @@ class SymbolicRobot:
         self.task_pose_fn = ca.Function("task_pose", [q], [self.t], qn, ["x"])
         self.task_jacobian_fn = ca.Function("task_jacobian", [q], [self.Jt], qn, ["Jt"])
         self.drift_fn = ca.Function(
-            "acceleration_drift", [q, v], [self.Jc_dot_v, self.Jt_dot_v], vn, ["Jc_dot_v", "Jt_dot_v"]
+            "acceleration_drift",
+            [q, v],
+            [self.Jc_dot_v, self.Jt_dot_v],
+            vn,
+            ["Jc_dot_v", "Jt_dot_v"],
         )
         self.velocity_map_fn = ca.Function("velocity_map_tree_from_task", [q], [self.S], qn, ["S"])
         self.jacobian_fn = ca.Function("jacobian_actuated_from_task", [q], [self.J], qn, ["J"])
@@ -448,7 +454,8 @@ class SymbolicRobot:
         return ca.vertcat(*out)
 
     def _solve(self, A: SX, b: SX) -> SX:
-        """``A⁻¹ b`` (square) or the least-squares / minimum-norm solution, like numpy."""
+        """``A⁻¹ b`` (square), else the least-squares / minimum-norm solution (numpy's ``lstsq``
+        for full-rank ``A``)."""
         r, n = A.shape
         if r == n:
             return ca.solve(A, b)
