@@ -193,7 +193,15 @@ def test_mixed_force_axis_matches_continuous_eq_24_with_held_force_reference():
         xe_dot = np.array([0.0, 0.03 * np.cos(3 * t0), 0.0])
         ke = 10.0 + rng.uniform(-1, 1)
         xc, xc_dot, _ = filt.step(
-            xd, vd, ad, Fk, force_axes=mask, Fd=Fd, x_env=xe, stiffness_estimate=ke, x_env_dot=xe_dot
+            xd,
+            vd,
+            ad,
+            Fk,
+            force_axes=mask,
+            Fd=Fd,
+            x_env=xe,
+            stiffness_estimate=ke,
+            x_env_dot=xe_dot,
         )
         worst = max(worst, np.max(np.abs(xc - z[:n])), np.max(np.abs(xc_dot - z[n:])) * DT)
         w = -Fk.copy()
