@@ -227,7 +227,8 @@ def _build(
     f: ca.Function, directory: Path, stem: str, compiler: Compiler, flags: Sequence[str]
 ) -> None:
     """Generate, compile and atomically install ``stem.so`` and ``stem.so.sha256``."""
-    tmp = Path(tempfile.mkdtemp(prefix=f".{stem}.", dir=directory))
+    # The directory name must not contain "<stem>.c" (CodeGenerator.generate rejects such prefixes).
+    tmp = Path(tempfile.mkdtemp(prefix=".build-", dir=directory))
     try:
         cg = ca.CodeGenerator(f"{stem}.c", {"with_header": False})
         cg.add(f)
