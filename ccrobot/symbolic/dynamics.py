@@ -158,6 +158,9 @@ class _Joint:
         return self.axis, np.zeros(3)
 
 
+_IDENTITY = _Placement(SX.eye(3), SX.zeros(3, 1))
+
+
 class SymbolicRobot:
     """CasADi ``SX`` kinematics, dynamics and closed-chain reduction of a robot.
 
@@ -168,20 +171,34 @@ class SymbolicRobot:
         v: Tree velocity symbol, shape (n_tree, 1) [rad/s].
         a: Tree acceleration symbol, shape (n_tree, 1) [rad/s²].
         xdot: Task velocity symbol, shape (n_task, 1) [m/s, rad/s].
-        M: Mass matrix ``M(q)``, (n_tree, n_tree) [kg m², ...].
+        M: Mass matrix ``M(q)``, (n_tree, n_tree) [kg m²] (revolute joints).
         h: Bias ``h(q, v)`` = Coriolis/centrifugal + gravity, (n_tree, 1) [N m].
         c: In-plane loop constraint ``c(q)``, (n_c, 1) [m].
-        t: Task pose ``x = t(q)``, (n_task, 1) [m, rad] (yaw unwrapped near home).
+        t: Task pose ``x = t(q)``, (n_task, 1) [m, rad]. Yaw is
+            ``atan2(e2·R e1, e1·R e1)`` unwrapped within ±π of the home yaw,
+            as in :class:`RobotModel`; only its derivatives enter the
+            dynamics (for planar mechanisms ``∂yaw/∂q = nᵀ J_ω``).
         Jc, Jt: ``∂c/∂q`` (n_c, n_tree) and ``∂t/∂q`` (n_task, n_tree).
         Jc_dot_v, Jt_dot_v: ``J̇_c v``, ``J̇_t v`` as functions of (q, v).
+        A: ``[J_c; J_t]``, (n_tree, n_tree) for the shipped robots.
         S: ``q̇ = S ẋ``, (n_tree, n_task), function of q.
         J: ``q̇_a = J ẋ``, (n_act, n_task), function of q.
         a0: Tree acceleration at ``ẍ = 0``, (n_tree, 1), function of (q, xdot).
-        Mbar: ``Sᵀ M S``, (n_task, n_task), function of q.
-        hbar: ``Sᵀ (M a0 + h(q, S ẋ))``, (n_task, 1), function of (q, xdot).
+        Mbar: ``Sᵀ M S``, (n_task, n_task) [kg, kg m, kg m²], function of q.
+        hbar: ``Sᵀ (M a0 + h(q, S ẋ))``, (n_task, 1) [N, N m], function of (q, xdot).
 
-    The ``*_fn`` attributes are :class:`casadi.Function` objects of the same
-    quantities (inputs ``q``; ``q, v``; or ``q, xdot`` as named).
+    Functions (:class:`casadi.Function`, inputs and outputs named):
+        ``mass_matrix_fn(q) -> M``, ``bias_fn(q, v) -> h``,
+        ``inverse_dynamics_fn(q, v, a) -> tau``, ``constraint_fn(q) -> c``,
+        ``constraint_jacobian_fn(q) -> Jc``, ``task_pose_fn(q) -> x``,
+        ``task_jacobian_fn(q) -> Jt``, ``drift_fn(q, v) -> (Jc_dot_v, Jt_dot_v)``,
+        ``velocity_map_fn(q) -> S``, ``jacobian_fn(q) -> J``,
+        ``task_dynamics_fn(q, xdot) -> (Mbar, hbar)`` and
+        ``reduction_fn(q, xdot) -> (Mbar, hbar, J)`` (one shared graph).
+
+    ``q`` must be a closed configuration (e.g. from
+    :meth:`RobotModel.inverse_kinematics`) for the reduced quantities to mean
+    anything; the tree quantities accept any ``q``.
     """
 
     def __init__(self, robot: RobotModel):
@@ -263,11 +280,11 @@ class SymbolicRobot:
 
     # ------------------------------------------------------------------ tree
     @staticmethod
-    def _read_joints(model: pin.Model) -> list[_Joint | None]:
-        """Kind and axis of every joint from its motion subspace at ``q = 0``."""
+    def _read_joints(model: pin.Model) -> list[_Joint]:
+        """Kind and axis of every joint from its motion subspace at ``q = 0`` (index 0: the universe)."""
         data = model.createData()
         pin.computeJointJacobians(model, data, pin.neutral(model))
-        joints: list[_Joint | None] = [None]
+        joints: list[_Joint] = [_Joint(True, np.zeros(3), -1)]  # universe placeholder
         for j in range(1, model.njoints):
             jm = model.joints[j]
             if jm.nq != 1 or jm.nv != 1:
@@ -299,7 +316,6 @@ class SymbolicRobot:
     def _local_placement(self, j: int, qj: SX) -> _Placement:
         """``liMi`` of joint ``j``: joint placement times joint motion."""
         joint = self._joints[j]
-        assert joint is not None  # j >= 1 (internal invariant, not input validation)
         return _Placement.from_se3(self.model.jointPlacements[j]) * joint.motion(qj)
 
     def joint_placements(self, q: SX) -> list[_Placement]:
@@ -308,7 +324,6 @@ class SymbolicRobot:
         oMi: list[_Placement] = [_Placement(SX.eye(3), SX.zeros(3, 1))]
         for j in range(1, model.njoints):
             jt = self._joints[j]
-            assert jt is not None
             oMi.append(oMi[model.parents[j]] * self._local_placement(j, q[jt.idx]))
         return oMi
 
@@ -337,10 +352,9 @@ class SymbolicRobot:
         vel: list[tuple[SX, SX]] = [(SX.zeros(3, 1), SX.zeros(3, 1))]
         acc: list[tuple[SX, SX]] = [(_const(-g), SX.zeros(3, 1))]
         frc: list[list[SX]] = [[SX.zeros(3, 1), SX.zeros(3, 1)] for _ in range(nj)]
-        lis: list[_Placement | None] = [None]
+        lis: list[_Placement] = [_IDENTITY]
         for j in range(1, nj):
             jt = self._joints[j]
-            assert jt is not None
             k = jt.idx
             X = self._local_placement(j, q[k])
             lis.append(X)
@@ -368,14 +382,12 @@ class SymbolicRobot:
         tau = [SX(0)] * self.n_tree
         for j in range(nj - 1, 0, -1):
             jt = self._joints[j]
-            assert jt is not None
             Sl, Sa = jt.subspace()
             fl, fa = frc[j]
             tau[jt.idx] = ca.dot(_const(Sl), fl) + ca.dot(_const(Sa), fa)
             p = model.parents[j]
             if p > 0:
                 X = lis[j]
-                assert X is not None
                 pl, pa = X.act_force(fl, fa)
                 frc[p][0] = frc[p][0] + pl
                 frc[p][1] = frc[p][1] + pa
@@ -386,10 +398,9 @@ class SymbolicRobot:
         model = self.model
         nj = model.njoints
         Ic: list[SX] = [SX.zeros(6, 6)]
-        lis: list[_Placement | None] = [None]
+        lis: list[_Placement] = [_IDENTITY]
         for j in range(1, nj):
             jt = self._joints[j]
-            assert jt is not None
             lis.append(self._local_placement(j, q[jt.idx]))
             In = model.inertias[j]
             Ic.append(_const(In.matrix()))
@@ -399,24 +410,20 @@ class SymbolicRobot:
             p = model.parents[j]
             if p > 0:
                 X = lis[j]
-                assert X is not None
                 Xinv = _inverse_motion_matrix(X)
                 Ic[p] = Ic[p] + ca.mtimes([Xinv.T, Ic[j], Xinv])
         M = SX.zeros(self.n_tree, self.n_tree)
         for j in range(1, nj):
             jt = self._joints[j]
-            assert jt is not None
             Sj = _const(np.concatenate(jt.subspace()))
             F = ca.mtimes(Ic[j], Sj)  # force in frame j
             M[jt.idx, jt.idx] = ca.dot(Sj, F)
             i = j
             while model.parents[i] > 0:
                 X = lis[i]
-                assert X is not None
                 F = _act_force_vec(X, F)
                 i = model.parents[i]
                 ji = self._joints[i]
-                assert ji is not None
                 Si = _const(np.concatenate(ji.subspace()))
                 val = ca.dot(Si, F)
                 M[ji.idx, jt.idx] = val
