@@ -367,4 +367,4 @@ def test_learning_improves_on_the_robust_pd_for_a_one_axis_plant():
 
     pd_error = simulate(0.0, 0.0)
     nn_error = simulate(10.0, 20.0)
-    assert nn_error < 0.2 * pd_error  # about 0.024 vs 0.23 rad
+    assert nn_error < 0.2 * pd_error  # max |e| about 0.024 vs 0.23
