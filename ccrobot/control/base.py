@@ -1,0 +1,152 @@
+"""The controller protocol and the commanded-trajectory generator shared by controllers.
+
+Controllers are built from a *nominal* :class:`~ccrobot.model.RobotModel`
+(rigid bodies only: no friction, no environment) and a config; they only see
+:class:`~ccrobot.types.Measurement` objects, never the plant.
+
+Every controller here follows the paper's structure: a desired trajectory
+``x_d(t)`` goes through an optional impedance filter (eqs. 23/24) that uses
+the measured contact force and gives the commanded trajectory ``x_c``; a
+position-tracking law (FL-PD or Lewis NN) makes ``x`` follow ``x_c``; the
+task wrench is mapped to the actuators by the redundancy resolution
+(the paper's augmented Jacobian, :meth:`RobotModel.resolve_redundancy`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from ccrobot.control.estimator import StiffnessEstimator, StiffnessEstimatorConfig
+from ccrobot.control.impedance import ImpedanceConfig, ImpedanceFilter
+from ccrobot.errors import ConfigError, UnreachablePose
+from ccrobot.model.robot import RobotModel
+from ccrobot.types import FloatArray, Measurement
+
+#: A desired trajectory: t -> (xd, xd_dot, xd_ddot).
+Trajectory = Callable[[float], tuple[FloatArray, FloatArray, FloatArray]]
+
+
+class Controller(Protocol):
+    """What the experiment runner needs from a controller."""
+
+    def reset(self, t0: float, measurement: Measurement) -> None:
+        """Start a run at time ``t0`` from the first measurement."""
+
+    def step(self, t: float, measurement: Measurement) -> FloatArray:
+        """Actuator torques ``tau_actuated`` (n_act,) [N m] for the coming control period."""
+
+    def signals(self) -> dict[str, FloatArray | float]:
+        """Internal signals of the last step worth logging (xc, r, weight norms, ...)."""
+
+
+@dataclass(frozen=True)
+class CommandConfig:
+    """How the commanded trajectory ``x_c`` is produced.
+
+    Attributes:
+        impedance: Target impedance; ``None`` tracks ``x_d`` directly.
+        force_axes: Boolean mask of task axes in force mode (eq. 24).
+        Fd: Desired contact force per axis (force axes only) [N, N m].
+        estimator: Stiffness estimator settings for the force axes.
+    """
+
+    impedance: ImpedanceConfig | None = None
+    force_axes: tuple[bool, ...] = ()
+    Fd: tuple[float, ...] = ()
+    estimator: StiffnessEstimatorConfig | None = None
+
+    def __post_init__(self) -> None:
+        if any(self.force_axes) and self.impedance is None:
+            raise ConfigError("force-controlled axes need the impedance filter (impedance.enabled = true)")
+
+
+class CommandGenerator:
+    """``x_d(t)`` + measured force → ``x_c`` (impedance filter, stiffness estimation).
+
+    On force axes the filter's reference is ``x_env + F_d / K̂_e`` with
+    ``K̂_e`` from one :class:`StiffnessEstimator` per force axis, updated
+    every control period from ``δ = x − x_env``, ``δ̇ = ẋ`` and the
+    measured force on that axis.
+    """
+
+    def __init__(self, n_task: int, dt: float, trajectory: Trajectory, config: CommandConfig):
+        self.n = n_task
+        self.dt = dt
+        self.trajectory = trajectory
+        self.config = config
+        self.filter = ImpedanceFilter(config.impedance, dt, n_task) if config.impedance is not None else None
+        mask = np.array(config.force_axes if config.force_axes else [False] * n_task, dtype=bool)
+        if mask.shape != (n_task,):
+            raise ConfigError(f"impedance.mode must have {n_task} entries, got {len(config.force_axes)}")
+        self.force_mask = mask
+        self.Fd = np.array(config.Fd if config.Fd else [0.0] * n_task, dtype=float)
+        if self.Fd.shape != (n_task,):
+            raise ConfigError(f"impedance.Fd must have {n_task} entries")
+        self.estimators = {int(i): StiffnessEstimator(config.estimator) for i in np.flatnonzero(mask)}
+        self.k_hat = np.full(n_task, np.nan)
+        self.xd = np.zeros(n_task)
+        self.xc = np.zeros(n_task)
+        self.xc_dot = np.zeros(n_task)
+        self.xc_ddot = np.zeros(n_task)
+
+    def reset(self, t0: float, m: Measurement) -> None:
+        xd, xd_dot, _ = self.trajectory(t0)
+        for est in self.estimators.values():
+            est.reset()
+        if self.filter is not None:
+            x0 = xd.copy()
+            x0_dot = xd_dot.copy()
+            # force axes start at the environment pose (paper: xc(0) = xe(0))
+            x0[self.force_mask] = m.x[self.force_mask]
+            x0_dot[self.force_mask] = 0.0
+            self.filter.reset(x0, x0_dot)
+
+    def step(self, t: float, m: Measurement) -> tuple[FloatArray, FloatArray, FloatArray]:
+        xd, xd_dot, xd_ddot = self.trajectory(t)
+        self.xd = xd
+        if self.filter is None:
+            self.xc, self.xc_dot, self.xc_ddot = xd, xd_dot, xd_ddot
+            return xd, xd_dot, xd_ddot
+        if self.estimators:
+            for i, est in self.estimators.items():
+                delta = float(m.x[i] - m.x_env[i])
+                est.update(delta, float(m.xdot[i]), float(m.force[i]), self.dt)
+                self.k_hat[i] = est.estimate
+            xc, xc_dot, xc_ddot = self.filter.step(
+                xd, xd_dot, xd_ddot, m.force, force_axes=self.force_mask, Fd=self.Fd, x_env=m.x_env,
+                stiffness_estimate=np.where(self.force_mask, self.k_hat, 1.0),
+            )
+        else:
+            xc, xc_dot, xc_ddot = self.filter.step(xd, xd_dot, xd_ddot, m.force)
+        self.xc, self.xc_dot, self.xc_ddot = xc, xc_dot, xc_ddot
+        return xc, xc_dot, xc_ddot
+
+
+class ConfigurationTracker:
+    """Closed tree configuration of the nominal model from the measured task pose.
+
+    The controller measures the task pose ``x``; the full configuration
+    ``q(x)`` (needed for ``J``, ``Mbar``, ``hbar``) is implicit for a closed
+    chain and comes from the nominal model's IK, warm-started at the previous
+    tick's solution.
+    """
+
+    def __init__(self, robot: RobotModel):
+        self.robot = robot
+        self.q = robot.q_home.copy()
+
+    def reset(self, x: FloatArray) -> FloatArray:
+        self.q = self.robot.inverse_kinematics(x)
+        return self.q
+
+    def update(self, x: FloatArray) -> FloatArray:
+        try:
+            self.q = self.robot.inverse_kinematics(x, self.q)
+        except UnreachablePose:
+            # measurement noise can put x marginally outside; keep the last closed q
+            pass
+        return self.q

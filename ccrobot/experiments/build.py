@@ -1,0 +1,221 @@
+"""Turn a :class:`ScenarioConfig` into a plant, a controller and a trajectory."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ccrobot.control.base import CommandConfig, CommandGenerator, Controller
+from ccrobot.control.estimator import StiffnessEstimatorConfig
+from ccrobot.control.flpd import FLPDConfig, FLPDController
+from ccrobot.control.impedance import ImpedanceConfig
+from ccrobot.control.nn import NNConfig
+from ccrobot.control.nn_impedance import NNImpedanceConfig, NNImpedanceController
+from ccrobot.errors import ConfigError
+from ccrobot.experiments.config import ScenarioConfig, matrix, vector
+from ccrobot.experiments.trajectory import SineTrajectory, trajectory_from_config
+from ccrobot.model.robot import RobotModel, load_robot
+from ccrobot.types import FloatArray, Measurement
+
+
+class ZeroController:
+    """No torque (the ``passive`` scenario)."""
+
+    def __init__(self, n_act: int):
+        self._tau = np.zeros(n_act)
+
+    def reset(self, t0: float, measurement: Measurement) -> None:
+        pass
+
+    def step(self, t: float, measurement: Measurement) -> FloatArray:
+        return self._tau.copy()
+
+    def signals(self) -> dict[str, FloatArray | float]:
+        return {}
+
+
+def _tuple(v) -> tuple[float, ...] | float:
+    return tuple(float(a) for a in v) if isinstance(v, list) else float(v)
+
+
+def environment_from_config(cfg: ScenarioConfig, robot: RobotModel):
+    """``None``, a ``MassSpringDamper`` or a ``Wall`` (ccrobot.sim)."""
+    from ccrobot.sim import MassSpringDamper, Wall
+
+    kind = cfg["environment.kind"]
+    n = robot.n_task
+    if kind == "none":
+        return None
+    if kind == "mass_spring_damper":
+        rest = cfg["environment.rest_pose"]
+        rest_pose = None if rest == [] else tuple(vector(rest, n, "environment.rest_pose"))
+        return MassSpringDamper(
+            Me=matrix(cfg["environment.Me"], n, "environment.Me", "psd"),
+            Be=matrix(cfg["environment.Be"], n, "environment.Be", "psd"),
+            Ke=matrix(cfg["environment.Ke"], n, "environment.Ke", "psd"),
+            rest_pose=rest_pose,
+            attached=bool(cfg["environment.attached"]),
+        )
+    normal = vector(cfg["environment.wall_normal"], 2, "environment.wall_normal")
+    if np.linalg.norm(normal) < 1e-12:
+        raise ConfigError("environment.wall_normal must be a non-zero (x, y) vector")
+    return Wall(
+        normal=(float(normal[0]), float(normal[1])),
+        offset=float(cfg["environment.wall_offset"]),
+        stiffness=float(cfg["environment.wall_stiffness"]),
+        damping=float(cfg["environment.wall_damping"]),
+    )
+
+
+def plant_from_config(cfg: ScenarioConfig, robot: RobotModel):
+    from ccrobot.sim import DisturbanceConfig, Plant, SensorConfig
+
+    dist = None
+    if cfg["disturbance.kind"] != "none":
+        amp = cfg["disturbance.amplitude"]
+        vector(amp, robot.n_act, "disturbance.amplitude")  # shape check with the key name
+        dist = DisturbanceConfig(kind=cfg["disturbance.kind"], amplitude=_tuple(amp), frequency_hz=float(cfg["disturbance.frequency_hz"]))
+    std = {}
+    for ch, key in (("x", "sensors.position_noise_std"), ("xdot", "sensors.velocity_noise_std"), ("force", "sensors.force_noise_std")):
+        if cfg[key] > 0:
+            std[ch] = float(cfg[key])
+    sensors = SensorConfig(std=std, seed=int(cfg["seed"])) if std else None
+    return Plant(
+        robot,
+        environment=environment_from_config(cfg, robot),
+        friction=bool(cfg["plant.friction"]),
+        mass_scale=float(cfg["plant.mass_scale"]),
+        disturbance=dist,
+        sensors=sensors,
+        dt=float(cfg["plant.dt"]),
+    )
+
+
+def command_from_config(cfg: ScenarioConfig, robot: RobotModel, trajectory: SineTrajectory, dt: float) -> CommandGenerator:
+    n = robot.n_task
+    imp = None
+    force_axes: tuple[bool, ...] = ()
+    fd: tuple[float, ...] = ()
+    est = None
+    if cfg["impedance.enabled"]:
+        imp = ImpedanceConfig(
+            Md=matrix(cfg["impedance.Md"], n, "impedance.Md", "pd"),
+            Bd=matrix(cfg["impedance.Bd"], n, "impedance.Bd", "psd"),
+            Kd=matrix(cfg["impedance.Kd"], n, "impedance.Kd", "pd"),
+        )
+        modes = cfg["impedance.mode"]
+        if len(modes) != n:
+            raise ConfigError(f"impedance.mode = {modes} needs {n} entries (one per task axis {list(robot.task_coordinates)})")
+        force_axes = tuple(m == "force" for m in modes)
+        fd = tuple(vector(cfg["impedance.Fd"], n, "impedance.Fd"))
+        if any(force_axes):
+            if cfg["environment.kind"] == "mass_spring_damper":
+                Ke = matrix(cfg["environment.Ke"], n, "environment.Ke", "psd")
+                for i in np.flatnonzero(force_axes):
+                    if Ke[i, i] <= 0:
+                        raise ConfigError(
+                            f"force control on axis {robot.task_coordinates[i]!r} needs a stiff environment: environment.Ke[{i},{i}] = 0 "
+                            "gives no force for any position (use impedance.mode = position there)"
+                        )
+            est = StiffnessEstimatorConfig(
+                initial_stiffness=float(cfg["estimator.initial_stiffness"]),
+                stiffness_lower_bound=float(cfg["estimator.lower_bound"]),
+                forgetting_factor=float(cfg["estimator.forgetting"]),
+                filter_bandwidth=float(cfg["estimator.bandwidth"]),
+            )
+    elif "force" in cfg["impedance.mode"]:
+        raise ConfigError("impedance.mode has a force axis but impedance.enabled = false")
+    return CommandGenerator(n, dt, trajectory, CommandConfig(imp, force_axes, fd, est))
+
+
+def controller_from_config(cfg: ScenarioConfig, robot: RobotModel, trajectory: SineTrajectory) -> Controller:
+    """Controller on the nominal ``robot``."""
+    dt = cfg.control_period
+    kind = cfg["controller.type"]
+    if kind == "none":
+        return ZeroController(robot.n_act)
+    w = cfg["redundancy.weights"]
+    weights = None if w == [] else tuple(vector(w, robot.n_act, "redundancy.weights"))
+    preload = float(cfg["redundancy.preload"])
+    if preload and robot.n_act <= robot.n_task:
+        raise ConfigError(f"redundancy.preload = {preload} needs a redundantly actuated robot; {robot.name} has none")
+    command = command_from_config(cfg, robot, trajectory, dt)
+    n = robot.n_task
+    if kind == "pd":
+        kp, kv = vector(cfg["controller.kp"], n, "controller.kp"), vector(cfg["controller.kv"], n, "controller.kv")
+        return FLPDController(robot, FLPDConfig(tuple(kp), tuple(kv), bool(cfg["controller.force_feedforward"]), weights, preload), command)
+    lam = vector(cfg["controller.lambda"], n, "controller.lambda")
+    kv = vector(cfg["controller.kv"], n, "controller.kv")
+    rho = vector(cfg["controller.rho"], n, "controller.rho")
+    mode = "partitioned" if cfg["controller.partitioned"] else cfg["controller.preprocess"]
+    angular = (robot.task_coordinates.index("yaw"),) if cfg["controller.angle_features"] and "yaw" in robot.task_coordinates else ()
+    nn = NNConfig(
+        n_hidden=int(cfg["controller.hidden"]), Lambda=tuple(lam), Kv=tuple(kv), rho=float(np.max(rho)),
+        ZM=float(cfg["controller.zm"]), eta1=float(cfg["controller.eta1"]), eta2=float(cfg["controller.eta2"]),
+        k=float(cfg["controller.k"]), input_mode=mode, angular_coordinates=angular,
+    )
+    scale = vector(cfg["controller.task_scale"], n, "controller.task_scale")
+    return NNImpedanceController(robot, NNImpedanceConfig(nn, tuple(rho), tuple(scale), weights, preload), command, dt)
+
+
+def check_trajectory(cfg: ScenarioConfig, robot: RobotModel, trajectory: SineTrajectory, *, n_samples: int = 200,
+                     max_condition: float = 50.0) -> dict[str, float]:
+    """Before running: the desired trajectory must be reachable, away from singularities and within torque limits.
+
+    Samples one period of the slowest oscillation (or the run). The torque
+    check uses the nominal rigid-body model: the task wrench
+    ``Mbar ẍ_d + hbar`` resolved with minimum norm must stay below the
+    effort limits.
+
+    Raises:
+        ConfigError: naming the time and what fails.
+    """
+    from ccrobot.errors import UnreachablePose
+
+    f = trajectory.frequency_hz[trajectory.frequency_hz > 0]
+    horizon = min(float(cfg["duration"]), 1.0 / float(np.min(f)) if f.size else 0.0) + trajectory.ramp_s
+    times = np.linspace(0.0, max(horizon, 0.0), n_samples)
+    q = None
+    worst_cond, worst_tau = 0.0, 0.0
+    limit = robot.effort_limit
+    for t in times:
+        xd, xd_dot, xd_ddot = trajectory(float(t))
+        try:
+            q = robot.inverse_kinematics(xd, q)
+        except UnreachablePose as exc:
+            raise ConfigError(f"trajectory: desired pose at t = {t:.3f} s is not reachable ({exc})") from None
+        cond = robot.singularity_measure(q)
+        worst_cond = max(worst_cond, cond)
+        if not cond < max_condition:
+            raise ConfigError(
+                f"trajectory: at t = {t:.3f} s the robot is near a singularity (actuation condition {cond:.3g} > {max_condition:g}); "
+                "reduce trajectory.amplitude or move trajectory.center"
+            )
+        Mbar, hbar = robot.task_dynamics(q, xd_dot)
+        tau = robot.resolve_redundancy(q, Mbar @ xd_ddot + hbar)
+        ratio = float(np.max(np.abs(tau) / np.where(limit > 0, limit, math.inf)))
+        worst_tau = max(worst_tau, ratio)
+        if ratio > 1.0:
+            raise ConfigError(
+                f"trajectory: at t = {t:.3f} s the nominal torque needed is {np.round(tau, 3).tolist()} N m, above the effort limits "
+                f"{limit.tolist()}; slow the trajectory down"
+            )
+    return {"max_condition": worst_cond, "max_torque_ratio": worst_tau}
+
+
+def robots_for(cfg: ScenarioConfig) -> RobotModel:
+    """The nominal model of the scenario's robot (also the plant's before mass scaling)."""
+    return load_robot(cfg["robot"])
+
+
+__all__ = [
+    "ZeroController",
+    "check_trajectory",
+    "command_from_config",
+    "controller_from_config",
+    "environment_from_config",
+    "plant_from_config",
+    "robots_for",
+    "trajectory_from_config",
+]

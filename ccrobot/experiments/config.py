@@ -1,0 +1,450 @@
+"""Scenario configuration: TOML files, dotted keys, validation.
+
+A scenario is a TOML document whose tables map onto dotted keys
+(``[controller] kp = 200`` is ``controller.kp``). Every key has a default, a
+type and a valid range (:data:`SCHEMA`); ``ccrobot show SCENARIO`` prints them.
+Unknown keys, wrong types and out-of-range values raise
+:class:`~ccrobot.errors.ConfigError` naming the key (with a did-you-mean for
+unknown keys). Shipped scenarios live in ``ccrobot/scenarios/*.toml``.
+"""
+
+from __future__ import annotations
+
+import difflib
+import hashlib
+import json
+import math
+import sys
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ccrobot.errors import ConfigError
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+PI = math.pi
+
+
+@dataclass(frozen=True)
+class Key:
+    """One configuration key.
+
+    Attributes:
+        default: Default value (TOML-representable).
+        kind: ``float``, ``int``, ``bool``, ``str``, ``vector`` (number or list,
+            scalars broadcast), ``matrix`` (number, diagonal list or nested list),
+            ``strlist``.
+        doc: One-line description with units.
+        lo / lo_open / hi: Range of numbers (each element for vectors).
+        choices: Valid strings (``str``/``strlist``).
+        spd: For matrices: ``"pd"`` positive definite, ``"psd"`` positive semidefinite.
+    """
+
+    default: Any
+    kind: str
+    doc: str
+    lo: float | None = None
+    lo_open: bool = False
+    hi: float | None = None
+    choices: tuple[str, ...] | None = None
+    spd: str | None = None
+
+    def valid_text(self) -> str:
+        if self.choices:
+            return "one of " + ", ".join(repr(c) for c in self.choices)
+        if self.kind == "bool":
+            return "true or false"
+        parts = []
+        if self.lo is not None:
+            parts.append(("> " if self.lo_open else ">= ") + f"{self.lo:g}")
+        if self.hi is not None:
+            parts.append(f"<= {self.hi:g}")
+        rng = " and ".join(parts) if parts else "any finite value"
+        if self.kind == "vector":
+            return f"a number or list of numbers, each {rng}"
+        if self.kind == "matrix":
+            what = {"pd": "positive definite", "psd": "positive semidefinite"}.get(self.spd or "", "")
+            return f"a number, a diagonal list or a symmetric {what} matrix (nested list)".replace("  ", " ")
+        if self.kind == "int":
+            return f"an integer {rng}"
+        if self.kind == "str":
+            return "a string"
+        return f"a number {rng}"
+
+
+_MODES = ("position", "force")
+
+#: Every scenario key, its default and its valid range.
+SCHEMA: dict[str, Key] = {
+    "name": Key("custom", "str", "scenario name"),
+    "description": Key("", "str", "one-line description"),
+    "robot": Key("planar_4rrr", "str", "shipped robot name or URDF path"),
+    "seed": Key(0, "int", "seed of every random generator (sensor noise)", lo=0),
+    "duration": Key(10.0, "float", "simulated time [s]", lo=0.0, lo_open=True),
+    "control.rate_hz": Key(1000.0, "float", "controller rate [Hz]", lo=0.0, lo_open=True),
+    "plant.dt": Key(0.001, "float", "plant integration step [s]; the control period must be a multiple", lo=0.0, lo_open=True),
+    "plant.initial": Key("on_trajectory", "str", "initial state: x(0)=xd(0), xdot(0)=xd_dot(0), or at rest", choices=("on_trajectory", "rest")),
+    "plant.mass_scale": Key(1.0, "float", "plant link masses/inertias multiplied by this (controller model unchanged)", lo=0.0, lo_open=True),
+    "plant.friction": Key(True, "bool", "joint friction from the URDF in the plant"),
+    "environment.kind": Key("none", "str", "environment model", choices=("none", "mass_spring_damper", "wall")),
+    "environment.Me": Key(0.5, "matrix", "environment mass matrix (paper eq. 44) [kg, kg m^2]", spd="psd"),
+    "environment.Be": Key(1.0, "matrix", "environment damping matrix [N s/m, N m s/rad]", spd="psd"),
+    "environment.Ke": Key(10.0, "matrix", "environment stiffness matrix [N/m, N m/rad]", spd="psd"),
+    "environment.attached": Key(True, "bool", "contact point moves with the platform (paper eq. 7)"),
+    "environment.rest_pose": Key([], "vector", "environment rest pose x_env; empty = robot home pose [m, rad]"),
+    "environment.wall_normal": Key([0.0, -1.0], "vector", "wall normal in the (x, y) plane pointing into free space (normalised)"),
+    "environment.wall_offset": Key(-0.45, "float", "free space is normal·p >= offset [m] (default: wall at y = 0.45)"),
+    "environment.wall_stiffness": Key(2000.0, "float", "wall stiffness [N/m]", lo=0.0),
+    "environment.wall_damping": Key(5.0, "float", "wall damping [N s/m]", lo=0.0),
+    "disturbance.kind": Key("none", "str", "actuator-torque disturbance tau_d (paper eq. 5)", choices=("none", "constant", "sine")),
+    "disturbance.amplitude": Key(0.2, "vector", "per-actuator amplitude [N m] (scalar broadcasts)"),
+    "disturbance.frequency_hz": Key(10.0, "float", "sine frequency [Hz] (paper: 0.2 sin(20 pi t))", lo=0.0),
+    "sensors.position_noise_std": Key(0.0, "float", "task pose noise std [m, rad]", lo=0.0),
+    "sensors.velocity_noise_std": Key(0.0, "float", "task velocity noise std [m/s, rad/s]", lo=0.0),
+    "sensors.force_noise_std": Key(0.0, "float", "force sensor noise std [N, N m]", lo=0.0),
+    "trajectory.kind": Key("sine", "str", "desired trajectory: center + amplitude sin(2 pi f t + phase)", choices=("sine", "constant")),
+    "trajectory.center": Key([0.0, 0.4, PI / 2], "vector", "center pose (paper eqs. 41-43) [m, rad]"),
+    "trajectory.amplitude": Key([0.1, 0.1, PI / 20], "vector", "amplitude per task coordinate [m, rad]"),
+    "trajectory.frequency_hz": Key(1.0, "vector", "frequency per task coordinate [Hz]", lo=0.0),
+    "trajectory.phase": Key(0.0, "vector", "phase per task coordinate [rad]"),
+    "trajectory.ramp_s": Key(0.0, "float", "smooth (C2) ramp-in time of the oscillation [s]; 0 = none", lo=0.0),
+    "controller.type": Key("pd", "str", "controller", choices=("pd", "nn", "none")),
+    "controller.kp": Key(200.0, "vector", "FL-PD proportional gain [1/s^2]", lo=0.0, lo_open=True),
+    "controller.kv": Key(10.0, "vector", "FL-PD derivative gain [1/s]; NN: gain Kv on r [N s/m]", lo=0.0, lo_open=True),
+    "controller.force_feedforward": Key(False, "bool", "FL-PD: add the measured contact force to the task wrench"),
+    "controller.lambda": Key(100.0, "vector", "NN: filtered-error gain Lambda [1/s] (r = e_dot + Lambda e)", lo=0.0, lo_open=True),
+    "controller.rho": Key(1.0, "vector", "NN: robustifying gain rho (eq. 38)", lo=0.0),
+    "controller.zm": Key(10.0, "float", "NN: weight bound Z_M (eq. 38)", lo=0.0),
+    "controller.eta1": Key(50.0, "float", "NN: learning rate of V (eq. 40)", lo=0.0),
+    "controller.eta2": Key(10.0, "float", "NN: learning rate of W (eq. 39)", lo=0.0),
+    "controller.k": Key(0.1, "float", "NN: e-modification gain k", lo=0.0),
+    "controller.task_scale": Key(1.0, "vector", "NN: per-axis coordinate scale s (works in s*x, wrench F/s); e.g. [1, 1, 0.06] makes the yaw inertia comparable to x, y [m/rad on yaw]", lo=0.0, lo_open=True),
+    "controller.hidden": Key(10, "int", "NN: hidden sigmoid neurons", lo=1),
+    "controller.preprocess": Key("preprocessed", "str", "NN input y: paper eq. (34), or (xd_dot + Lambda e), (xd_ddot + Lambda e_dot) in place of e, e_dot (paper Sec. 4)", choices=("paper", "preprocessed")),
+    "controller.angle_features": Key(False, "bool", "NN: sin/cos of the yaw coordinate in the input"),
+    "controller.partitioned": Key(False, "bool", "NN: three 2-layer NNs (inertia, Coriolis, friction terms)"),
+    "impedance.enabled": Key(False, "bool", "impedance filter (paper eqs. 23/24) turns xd into the commanded xc"),
+    "impedance.Md": Key(1.0, "matrix", "desired inertia (eq. 45)", spd="pd"),
+    "impedance.Bd": Key(20.0, "matrix", "desired damping (eq. 45)", spd="psd"),
+    "impedance.Kd": Key(500.0, "matrix", "desired stiffness (eq. 45)", spd="pd"),
+    "impedance.mode": Key(["position", "position", "position"], "strlist", "per task axis: position (eq. 23) or force (eq. 24)", choices=_MODES),
+    "impedance.Fd": Key(0.0, "vector", "desired contact force on force axes [N, N m]"),
+    "estimator.initial_stiffness": Key(5.0, "float", "initial environment stiffness estimate [N/m]", lo=0.0, lo_open=True),
+    "estimator.lower_bound": Key(1.0, "float", "lower bound of the stiffness estimate [N/m]", lo=0.0, lo_open=True),
+    "estimator.forgetting": Key(0.9995, "float", "RLS forgetting factor", lo=0.0, lo_open=True, hi=1.0),
+    "estimator.bandwidth": Key(30.0, "float", "state-variable filter bandwidth [rad/s]", lo=0.0, lo_open=True),
+    "redundancy.weights": Key([], "vector", "actuator weights W (empty = ones)", lo=0.0, lo_open=True),
+    "redundancy.preload": Key(0.0, "float", "internal preload along the null space [N m]"),
+    "metrics.eval_start": Key(2.0, "float", "evaluation window start [s]", lo=0.0),
+    "metrics.eval_end": Key(0.0, "float", "evaluation window end [s]; 0 = end of run", lo=0.0),
+}
+
+
+def _flatten(d: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for k, v in d.items():
+        key = f"{prefix}{k}"
+        if isinstance(v, Mapping):
+            out.update(_flatten(v, key + "."))
+        else:
+            out[key] = v
+    return out
+
+
+def _nest(flat: Mapping[str, Any]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for k, v in flat.items():
+        parts = k.split(".")
+        d = out
+        for p in parts[:-1]:
+            d = d.setdefault(p, {})
+        d[parts[-1]] = v
+    return out
+
+
+def _unknown(key: str, where: str) -> ConfigError:
+    close = difflib.get_close_matches(key, list(SCHEMA), n=1, cutoff=0.5)
+    hint = f"; did you mean {close[0]!r}?" if close else f"; valid keys: {', '.join(SCHEMA)}"
+    return ConfigError(f"{where}: unknown key {key!r}{hint}")
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _check_value(key: str, spec: Key, value: Any, where: str) -> Any:
+    """Type and range check of one value; returns it normalised (floats, lists)."""
+
+    def bad(why: str = "") -> ConfigError:
+        got = json.dumps(value) if _jsonable(value) else repr(value)
+        return ConfigError(f"{where}: {key} = {got} is invalid{why}; valid: {spec.valid_text()}")
+
+    def num(x: Any) -> float:
+        if not _is_number(x):
+            raise bad()
+        xf = float(x)
+        if not math.isfinite(xf):
+            raise bad(" (not finite)")
+        if spec.lo is not None and (xf < spec.lo or (spec.lo_open and xf == spec.lo)):
+            raise bad()
+        if spec.hi is not None and xf > spec.hi:
+            raise bad()
+        return xf
+
+    k = spec.kind
+    if k == "bool":
+        if not isinstance(value, bool):
+            raise bad()
+        return value
+    if k == "str":
+        if not isinstance(value, str):
+            raise bad()
+        if spec.choices and value not in spec.choices:
+            raise bad()
+        return value
+    if k == "strlist":
+        vals = [value] if isinstance(value, str) else value
+        if not isinstance(vals, list) or not vals or not all(isinstance(v, str) for v in vals):
+            raise bad()
+        if spec.choices and any(v not in spec.choices for v in vals):
+            raise bad()
+        return list(vals)
+    if k == "int":
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise bad()
+        num(value)
+        return int(value)
+    if k == "float":
+        return num(value)
+    if k == "vector":
+        if isinstance(value, list):
+            return [num(v) for v in value]
+        return num(value)
+    if k == "matrix":
+        if _is_number(value):
+            return num(value)
+        if isinstance(value, list) and value and all(_is_number(v) for v in value):
+            return [num(v) for v in value]
+        if isinstance(value, list) and value and all(isinstance(r, list) and r and all(_is_number(v) for v in r) for r in value):
+            return [[num(v) for v in r] for r in value]
+        raise bad()
+    raise AssertionError(k)  # pragma: no cover
+
+
+def _jsonable(v: Any) -> bool:
+    try:
+        json.dumps(v)
+    except (TypeError, ValueError):
+        return False
+    return True
+
+
+def parse_set_value(text: str) -> Any:
+    """Value of ``--set key=VALUE``: a TOML value (number, bool, list, quoted string), else a bare string."""
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text
+
+
+def vector(value: Any, n: int, key: str) -> np.ndarray:
+    """Broadcast a ``vector`` key to length ``n``."""
+    if isinstance(value, list):
+        if len(value) != n:
+            raise ConfigError(f"{key} = {value} must have {n} entries (one per axis/actuator) or be a single number")
+        return np.array(value, dtype=float)
+    return np.full(n, float(value))
+
+
+def matrix(value: Any, n: int, key: str, spd: str | None = None) -> np.ndarray:
+    """Broadcast a ``matrix`` key to an n×n symmetric matrix and check definiteness."""
+    if _is_number(value):
+        M = float(value) * np.eye(n)
+    elif value and not isinstance(value[0], list):
+        if len(value) != n:
+            raise ConfigError(f"{key} = {value}: a diagonal needs {n} entries")
+        M = np.diag(np.asarray(value, dtype=float))
+    else:
+        M = np.asarray(value, dtype=float)
+        if M.shape != (n, n):
+            raise ConfigError(f"{key}: matrix must be {n}x{n}, got {M.shape}")
+        if not np.allclose(M, M.T, rtol=0, atol=1e-12 * max(1.0, float(np.max(np.abs(M))))):
+            raise ConfigError(f"{key} = {value} must be symmetric")
+    if spd:
+        eig = np.linalg.eigvalsh(0.5 * (M + M.T))
+        if spd == "pd" and eig[0] <= 0:
+            raise ConfigError(f"{key} = {value} must be positive definite (eigenvalues {np.round(eig, 9).tolist()})")
+        if spd == "psd" and eig[0] < -1e-12 * max(1.0, float(eig[-1])):
+            raise ConfigError(f"{key} = {value} must be positive semidefinite (eigenvalues {np.round(eig, 9).tolist()})")
+    return M
+
+
+@dataclass(frozen=True)
+class ScenarioConfig:
+    """A fully resolved scenario: every key of :data:`SCHEMA` with its value."""
+
+    values: dict[str, Any]
+    source: str = "<defaults>"
+    overrides: tuple[str, ...] = field(default_factory=tuple)
+
+    def __getitem__(self, key: str) -> Any:
+        if key not in self.values:
+            raise _unknown(key, self.source)
+        return self.values[key]
+
+    @property
+    def name(self) -> str:
+        return str(self.values["name"])
+
+    def with_overrides(self, overrides: Mapping[str, Any], where: str = "--set") -> ScenarioConfig:
+        vals = dict(self.values)
+        for k, v in overrides.items():
+            if k not in SCHEMA:
+                raise _unknown(k, where)
+            vals[k] = _check_value(k, SCHEMA[k], v, where)
+        cfg = ScenarioConfig(vals, self.source, self.overrides + tuple(f"{k}={v!r}" for k, v in overrides.items()))
+        cfg.validate()
+        return cfg
+
+    def to_nested(self) -> dict[str, Any]:
+        return _nest(self.values)
+
+    def to_toml(self) -> str:
+        import tomli_w
+
+        return tomli_w.dumps(self.to_nested())
+
+    def config_hash(self) -> str:
+        """SHA-256 of the canonical values and the ccrobot version."""
+        from ccrobot import __version__
+
+        blob = json.dumps({"values": self.values, "version": __version__}, sort_keys=True)
+        return hashlib.sha256(blob.encode()).hexdigest()
+
+    @property
+    def control_period(self) -> float:
+        return 1.0 / float(self.values["control.rate_hz"])
+
+    @property
+    def plant_substeps(self) -> int:
+        return int(round(self.control_period / float(self.values["plant.dt"])))
+
+    def validate(self) -> None:
+        """Cross-key checks (what single-key checks cannot see)."""
+        v = self.values
+        where = self.source
+        period = 1.0 / v["control.rate_hz"]
+        ratio = period / v["plant.dt"]
+        if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1:
+            raise ConfigError(
+                f"{where}: control period 1/control.rate_hz = {period:g} s must be a positive integer multiple of plant.dt = {v['plant.dt']:g} s"
+            )
+        if v["duration"] < period:
+            raise ConfigError(f"{where}: duration = {v['duration']:g} s is shorter than one control period ({period:g} s)")
+        if v["metrics.eval_end"] and v["metrics.eval_end"] <= v["metrics.eval_start"]:
+            raise ConfigError(f"{where}: metrics.eval_end must be 0 (end of run) or > metrics.eval_start")
+        if v["metrics.eval_start"] >= v["duration"]:
+            # keep short runs usable: the window then starts at 0
+            pass
+        for key, spec in SCHEMA.items():
+            if spec.kind == "matrix" and spec.spd:
+                val = v[key]
+                matrix(val, len(val) if isinstance(val, list) else 1, f"{where}: {key}", spec.spd)
+        modes = v["impedance.mode"]
+        if "force" in modes and v["impedance.enabled"]:
+            if v["environment.kind"] == "none":
+                raise ConfigError(f"{where}: impedance.mode has a force axis but environment.kind = 'none' (force control needs contact)")
+        if v["controller.type"] == "pd" and v["impedance.enabled"] and "force" in modes:
+            pass
+
+
+def defaults() -> ScenarioConfig:
+    return ScenarioConfig({k: s.default for k, s in SCHEMA.items()})
+
+
+def load_scenario_text(text: str, source: str) -> ScenarioConfig:
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{source}: not valid TOML ({exc})") from None
+    flat = _flatten(data)
+    vals = {k: s.default for k, s in SCHEMA.items()}
+    for k, v in flat.items():
+        if k not in SCHEMA:
+            raise _unknown(k, source)
+        vals[k] = _check_value(k, SCHEMA[k], v, source)
+    cfg = ScenarioConfig(vals, source)
+    cfg.validate()
+    return cfg
+
+
+def scenario_names() -> list[str]:
+    """Names of the shipped scenarios."""
+    d = resources.files("ccrobot") / "scenarios"
+    return sorted(p.name[:-5] for p in d.iterdir() if p.name.endswith(".toml"))
+
+
+def load_scenario(name_or_path: str | Path, overrides: Mapping[str, Any] | None = None) -> ScenarioConfig:
+    """Load a shipped scenario by name or a TOML file, then apply ``overrides`` (dotted keys)."""
+    s = str(name_or_path)
+    p = Path(s)
+    if p.suffix == ".toml" or p.exists():
+        if not p.is_file():
+            raise ConfigError(f"{s}: no such scenario file")
+        try:
+            text = p.read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as exc:
+            raise ConfigError(f"{s}: cannot read ({exc})") from None
+        cfg = load_scenario_text(text, s)
+        if cfg.values["name"] == "custom":
+            cfg = ScenarioConfig({**cfg.values, "name": p.stem}, s)
+    else:
+        names = scenario_names()
+        if s not in names:
+            close = difflib.get_close_matches(s, names, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise ConfigError(f"unknown scenario {s!r}{hint}; available: {', '.join(names)} (or give a .toml path)")
+        text = (resources.files("ccrobot") / "scenarios" / f"{s}.toml").read_text(encoding="utf-8")
+        cfg = load_scenario_text(text, f"scenario {s}")
+    if overrides:
+        cfg = cfg.with_overrides(overrides)
+    return cfg
+
+
+def parse_set_options(items: list[str] | None) -> dict[str, Any]:
+    """``["a.b=1", ...]`` → ``{"a.b": 1}``; malformed items raise ConfigError."""
+    out: dict[str, Any] = {}
+    for item in items or []:
+        if "=" not in item:
+            raise ConfigError(f"--set {item!r}: expected KEY=VALUE, e.g. --set controller.kp=400")
+        k, _, v = item.partition("=")
+        k = k.strip()
+        if k not in SCHEMA:
+            raise _unknown(k, "--set")
+        out[k] = parse_set_value(v.strip())
+    return out
+
+
+def describe(cfg: ScenarioConfig) -> str:
+    """Every key with its value, default and valid range (``ccrobot show``)."""
+    lines = [f"# scenario {cfg.name} ({cfg.source})"]
+    if cfg.values.get("description"):
+        lines.append(f"# {cfg.values['description']}")
+    w = max(len(k) for k in SCHEMA)
+    for k, spec in SCHEMA.items():
+        val = json.dumps(cfg.values[k])
+        default = json.dumps(spec.default)
+        mark = " " if cfg.values[k] == spec.default else "*"
+        lines.append(f"{mark} {k:<{w}} = {val:<28} default {default:<22} valid: {spec.valid_text()} — {spec.doc}")
+    return "\n".join(lines)
+
+
+Validator = Callable[[ScenarioConfig], None]

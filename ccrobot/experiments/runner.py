@@ -1,0 +1,362 @@
+"""Closed-loop runs: scenario → plant + controller → log, metrics, run directory.
+
+Every control period ``T = 1/control.rate_hz`` the runner reads the plant's
+measurement, asks the controller for torques and holds them (zero-order
+hold) over ``T`` in the plant. Row ``k`` of the log is the state at
+``t_k = k T`` and the torque applied over ``[t_k, t_k + T)``.
+
+Metrics (window ``[t0, t1]`` = ``[metrics.eval_start, metrics.eval_end or duration]``;
+``t0`` falls back to 0 when the run is shorter than ``t0``):
+
+* ``rms_position_error_m`` = RMS over the window of ``‖(x, y) − (x_c, y_c)‖``
+  (``x_c = x_d`` without an impedance filter); ``max_position_error_m`` its max;
+  ``rms_position_error_desired_m`` the same against ``x_d``;
+* ``rms_orientation_error_rad`` = RMS of ``ψ − ψ_c`` (null without yaw);
+* ``rms_force_error_N``, ``mean_force_N`` on the first force-controlled axis
+  (true contact force against ``F_d``; null without force control);
+* ``max_constraint_residual_m`` (plant loop mismatch over the whole run),
+  ``max_torque_Nm`` (applied, after saturation), ``saturation_events``;
+* ``energy_drift_rel`` = ``|E(T) − E(0)| / E(0)`` for the passive scenario
+  (controller ``none``), else null;
+* ``wall_time_s``, ``realtime_factor`` = simulated / wall time, ``diverged``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import platform
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ccrobot.errors import CcrobotError, ConfigError, OutputError, SimulationDiverged, SingularConfiguration
+from ccrobot.experiments.build import (
+    check_trajectory,
+    controller_from_config,
+    plant_from_config,
+    robots_for,
+    trajectory_from_config,
+)
+from ccrobot.experiments.config import ScenarioConfig, load_scenario_text, vector
+
+LOG_FORMAT_VERSION = 1
+
+
+@dataclass
+class RunResult:
+    """Result of :func:`run_scenario`.
+
+    Attributes:
+        config: The resolved scenario.
+        log: Flat arrays (see module docstring), all loadable without pickle.
+        metrics: The metrics dictionary (``metrics.json``).
+        provenance: Versions, git hash, seed, host.
+        error: Divergence message, if the run diverged.
+    """
+
+    config: ScenarioConfig
+    log: dict[str, np.ndarray]
+    metrics: dict[str, Any]
+    provenance: dict[str, Any] = field(default_factory=dict)
+    error: str | None = None
+
+    @property
+    def diverged(self) -> bool:
+        return bool(self.metrics.get("diverged"))
+
+
+def _git_hash() -> str | None:
+    try:
+        here = Path(__file__).resolve().parents[2]
+        out = subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5)
+        return out.stdout.strip() or None if out.returncode == 0 else None
+    except (OSError, subprocess.SubprocessError):
+        return None
+
+
+def provenance(cfg: ScenarioConfig) -> dict[str, Any]:
+    import casadi
+    import pinocchio
+
+    from ccrobot import __version__
+
+    return {
+        "ccrobot": __version__,
+        "pinocchio": pinocchio.__version__,
+        "casadi": casadi.__version__,
+        "numpy": np.__version__,
+        "python": sys.version.split()[0],
+        "platform": platform.platform(),
+        "git": _git_hash(),
+        "seed": int(cfg["seed"]),
+        "config_hash": cfg.config_hash(),
+        "created_unix": time.time(),
+    }
+
+
+def _initial_state(cfg: ScenarioConfig, traj, n: int) -> tuple[np.ndarray, np.ndarray]:
+    xd, xd_dot, _ = traj(0.0)
+    if cfg["plant.initial"] == "rest":
+        return xd, np.zeros(n)
+    return xd, xd_dot
+
+
+def run_scenario(cfg: ScenarioConfig, *, progress: bool = False, check: bool = True, log: bool = True) -> RunResult:
+    """Run one closed-loop scenario.
+
+    Args:
+        cfg: Resolved scenario (:func:`ccrobot.experiments.config.load_scenario`).
+        progress: Show a tqdm progress bar on stderr.
+        check: Check the desired trajectory first (reachability, singularity, torque).
+        log: Keep the full time-series log (``False``: metrics only).
+
+    Returns:
+        The :class:`RunResult`; a diverged run has ``metrics["diverged"] = True``
+        and the log up to the divergence.
+    """
+    robot = robots_for(cfg)
+    n, na = robot.n_task, robot.n_act
+    traj = trajectory_from_config(cfg, n)
+    if check:
+        check_trajectory(cfg, robot, traj)
+    plant = plant_from_config(cfg, robot)
+    controller = controller_from_config(cfg, robot, traj)
+    T = cfg.control_period
+    n_ticks = int(round(float(cfg["duration"]) / T))
+    x0, xdot0 = _initial_state(cfg, traj, n)
+    plant.reset(x0, xdot0)
+    m0 = plant.measure()
+    controller.reset(0.0, m0)
+    fd = vector(cfg["impedance.Fd"], n, "impedance.Fd") if cfg["impedance.enabled"] else np.zeros(n)
+    force_axes = [i for i, m in enumerate(cfg["impedance.mode"]) if m == "force"] if cfg["impedance.enabled"] else []
+
+    rows: dict[str, list] = {k: [] for k in ("t", "q", "x", "xdot", "xd", "xc", "x_env", "F", "F_meas", "tau_cmd", "tau", "residual")}
+    sig_rows: dict[str, list] = {}
+    e0 = plant.energy()
+    err: str | None = None
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=n_ticks, desc=cfg.name, unit="tick", mininterval=0.5, file=sys.stderr, leave=False)
+    limit = np.where(robot.effort_limit > 0, robot.effort_limit, np.inf)
+    t_wall = time.perf_counter()
+    k = 0
+    max_res = 0.0
+    max_tau = 0.0
+    try:
+        for k in range(n_ticks):
+            t = k * T
+            m = plant.measure()
+            tau_cmd = np.asarray(controller.step(t, m), dtype=float)
+            if tau_cmd.shape != (na,) or not np.all(np.isfinite(tau_cmd)):
+                raise SimulationDiverged(f"controller returned a non-finite torque at t = {t:.4f} s", t=t)
+            tau = np.clip(tau_cmd, -limit, limit)
+            res = plant.constraint_residual()
+            max_res = max(max_res, res)
+            max_tau = max(max_tau, float(np.max(np.abs(tau))))
+            if log:
+                ts = plant.task_state()
+                rows["t"].append(t)
+                rows["q"].append(plant.q.copy())
+                rows["x"].append(ts.x)
+                rows["xdot"].append(ts.xdot)
+                xd, _, _ = traj(t)
+                rows["xd"].append(xd)
+                sig = controller.signals()
+                rows["xc"].append(np.asarray(sig.get("xc", xd)))
+                rows["x_env"].append(m.x_env)
+                rows["F"].append(plant.contact_force())
+                rows["F_meas"].append(m.force)
+                rows["tau_cmd"].append(tau_cmd)
+                rows["tau"].append(tau)
+                rows["residual"].append(res)
+                for name, val in sig.items():
+                    if name in ("xc",):
+                        continue
+                    sig_rows.setdefault(name, []).append(np.asarray(val, dtype=float))
+            plant.step(tau_cmd, T)
+            if bar is not None and (k + 1) % 100 == 0:
+                bar.update(100)
+        k = n_ticks
+    except (SimulationDiverged, SingularConfiguration) as exc:
+        # the plant left its manifold, or the controller drove it into a singularity
+        err = f"{type(exc).__name__} at t = {k * T:.4f} s: {exc}"
+    finally:
+        if bar is not None:
+            bar.close()
+    wall = time.perf_counter() - t_wall
+    logd = _finish_log(rows, sig_rows, fd) if log else {}
+    t_end = k * T
+    metrics = compute_metrics(cfg, robot, logd, force_axes, fd) if log else {}
+    metrics.update(
+        {
+            "scenario": cfg.name,
+            "duration_s": float(cfg["duration"]),
+            "simulated_s": t_end,
+            "max_constraint_residual_m": max(max_res, plant.constraint_residual()) if err is None else max_res,
+            "max_torque_Nm": max_tau,
+            "saturation_events": int(plant.saturation_events),
+            "energy_drift_rel": (abs(plant.energy() - e0) / e0 if e0 > 0 else None) if cfg["controller.type"] == "none" and err is None else None,
+            "wall_time_s": wall,
+            "realtime_factor": t_end / wall if wall > 0 else None,
+            "diverged": err is not None,
+        }
+    )
+    return RunResult(cfg, logd, metrics, provenance(cfg), err)
+
+
+def _finish_log(rows: dict[str, list], sig_rows: dict[str, list], fd: np.ndarray) -> dict[str, np.ndarray]:
+    out: dict[str, np.ndarray] = {}
+    for k, v in rows.items():
+        out[k] = np.array(v, dtype=float)
+    nrow = len(rows["t"])
+    out["Fd"] = np.tile(fd, (nrow, 1))
+    for name, vals in sig_rows.items():
+        if len(vals) == nrow:
+            out[f"signal.{name}"] = np.array(vals, dtype=float)
+    out["format_version"] = np.array(LOG_FORMAT_VERSION)
+    return out
+
+
+def _window(cfg: ScenarioConfig, t: np.ndarray) -> np.ndarray:
+    t0 = float(cfg["metrics.eval_start"])
+    t1 = float(cfg["metrics.eval_end"]) or float(cfg["duration"])
+    if t.size and t0 >= t[-1]:
+        t0 = 0.0
+    return (t >= t0 - 1e-12) & (t <= t1 + 1e-12)
+
+
+def compute_metrics(cfg: ScenarioConfig, robot, log: dict[str, np.ndarray], force_axes: list[int], fd: np.ndarray) -> dict[str, Any]:
+    """Tracking metrics over the evaluation window (formulas in the module docstring)."""
+    t = log["t"]
+    t0 = float(cfg["metrics.eval_start"])
+    t1 = float(cfg["metrics.eval_end"]) or float(cfg["duration"])
+    if t.size and t0 >= t[-1]:
+        t0 = 0.0
+    w = _window(cfg, t)
+    coords = robot.task_coordinates
+    pos = [i for i, c in enumerate(coords) if c in ("x", "y")]
+    out: dict[str, Any] = {"eval_window_s": [t0, t1]}
+
+    def rms(a: np.ndarray) -> float | None:
+        return float(np.sqrt(np.mean(a**2))) if a.size else None
+
+    if w.any():
+        ep = np.linalg.norm(log["x"][w][:, pos] - log["xc"][w][:, pos], axis=1)
+        ed = np.linalg.norm(log["x"][w][:, pos] - log["xd"][w][:, pos], axis=1)
+        out["rms_position_error_m"] = rms(ep)
+        out["max_position_error_m"] = float(np.max(ep))
+        out["rms_position_error_desired_m"] = rms(ed)
+        if "yaw" in coords:
+            j = coords.index("yaw")
+            out["rms_orientation_error_rad"] = rms(log["x"][w][:, j] - log["xc"][w][:, j])
+            out["rms_orientation_error_desired_rad"] = rms(log["x"][w][:, j] - log["xd"][w][:, j])
+        else:
+            out["rms_orientation_error_rad"] = None
+            out["rms_orientation_error_desired_rad"] = None
+        if force_axes:
+            i = force_axes[0]
+            f = log["F"][w][:, i]
+            out["rms_force_error_N"] = rms(f - fd[i])
+            out["mean_force_N"] = float(np.mean(f))
+        else:
+            out["rms_force_error_N"] = None
+            out["mean_force_N"] = None
+    else:
+        for key in ("rms_position_error_m", "max_position_error_m", "rms_position_error_desired_m",
+                    "rms_orientation_error_rad", "rms_orientation_error_desired_rad", "rms_force_error_N", "mean_force_N"):
+            out[key] = None
+    return out
+
+
+# ----------------------------------------------------------------------------- run directories
+def _json_default(o: Any) -> Any:
+    if isinstance(o, np.generic):
+        return o.item()
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    raise TypeError(type(o))
+
+
+def _clean(o: Any) -> Any:
+    """NaN/inf → None so metrics.json is strict JSON."""
+    if isinstance(o, float) and not math.isfinite(o):
+        return None
+    if isinstance(o, dict):
+        return {k: _clean(v) for k, v in o.items()}
+    if isinstance(o, list):
+        return [_clean(v) for v in o]
+    return o
+
+
+def prepare_output_dir(out: Path, force: bool) -> None:
+    """Refuse a non-empty directory unless ``force``; check it can be written."""
+    if out.exists():
+        if not out.is_dir():
+            raise OutputError(f"{out}: exists and is not a directory")
+        if any(out.iterdir()) and not force:
+            raise OutputError(f"{out}: directory is not empty (use --force to overwrite or choose another --out)")
+    parent = out.parent if not out.exists() else out
+    probe = parent
+    while not probe.exists():
+        probe = probe.parent
+    if not os.access(probe, os.W_OK):
+        raise OutputError(f"{out}: not writable (no write permission on {probe})")
+
+
+def write_run(result: RunResult, out: Path, force: bool = False) -> Path:
+    """Write ``config.toml``, ``log.npz``, ``metrics.json``, ``provenance.json`` atomically.
+
+    Files go to a temporary sibling directory that replaces ``out`` by a rename,
+    so a crash never leaves a half-written run directory.
+    """
+    out = Path(out)
+    prepare_output_dir(out, force)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    try:
+        (tmp / "config.toml").write_text(result.config.to_toml())
+        np.savez_compressed(tmp / "log.npz", **result.log)
+        (tmp / "metrics.json").write_text(json.dumps(_clean(result.metrics), indent=2, default=_json_default) + "\n")
+        prov = dict(result.provenance)
+        if result.error:
+            prov["error"] = result.error
+        (tmp / "provenance.json").write_text(json.dumps(_clean(prov), indent=2, default=_json_default) + "\n")
+        (tmp / "COMPLETE").write_text(result.config.config_hash() + "\n")
+        if out.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old.", dir=out.parent))
+            os.replace(out, old / "run")
+            os.replace(tmp, out)
+            shutil.rmtree(old, ignore_errors=True)
+        else:
+            os.replace(tmp, out)
+    except OSError as exc:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise OutputError(f"{out}: cannot write the run ({exc})") from None
+    return out
+
+
+def load_run(directory: str | Path) -> RunResult:
+    """Read a run directory written by :func:`write_run` (no pickle)."""
+    d = Path(directory)
+    if not (d / "COMPLETE").is_file():
+        raise CcrobotError(f"{d}: not a complete ccrobot run directory (missing COMPLETE marker)")
+    try:
+        cfg = load_scenario_text((d / "config.toml").read_text(), str(d / "config.toml"))
+        with np.load(d / "log.npz", allow_pickle=False) as z:
+            logd = {k: z[k] for k in z.files}
+        metrics = json.loads((d / "metrics.json").read_text())
+        prov = json.loads((d / "provenance.json").read_text())
+    except (OSError, ValueError, ConfigError) as exc:
+        raise CcrobotError(f"{d}: cannot read the run ({exc})") from None
+    return RunResult(cfg, logd, metrics, prov, prov.get("error"))
