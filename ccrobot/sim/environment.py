@@ -1,0 +1,377 @@
+"""Environments the end-effector touches: an attached mass-spring-damper and a wall.
+
+Sign convention (used everywhere in ccrobot)
+--------------------------------------------
+``F`` is the wrench the **end-effector exerts on the environment**, in task
+coordinates ``(f_x, f_y, m_ψ)`` [N, N, N m]. The robot feels ``-F``: its
+tree dynamics carry the generalized force ``-J_tᵀ F`` (paper eq. 6 with the
+environment's reaction), so the task-space balance reads
+
+.. math:: \\bar M \\ddot x + \\bar h = J^T \\tau_{net} - F .
+
+Pushing into a spring environment gives ``F = K_e δ`` with ``δ > 0``.
+
+Environments
+------------
+:class:`MassSpringDamper` is paper eq. (1),
+
+.. math:: F = M_e \\ddot\\delta + B_e \\dot\\delta + K_e \\delta,
+          \\qquad \\delta = x - x_{env},
+
+with ``x_env`` the environment's rest pose (default: the robot's home pose)
+and the yaw component of ``δ`` wrapped to ``(-π, π]``. *Attached* (the paper's
+contact condition, eq. 7) means the contact point moves with the task frame,
+so ``δ̇ = ẋ``, ``δ̈ = ẍ`` and the environment mass adds to the robot's
+inertia exactly: the plant puts ``J_tᵀ M_e J_t`` into its mass matrix.
+A detached environment (``attached=False``) is inert: it rests at
+``x_env``, exerts no force and stores no energy (useful to hand a controller
+an environment pose in free space); free-space → contact transitions are
+modelled with :class:`Wall`.
+
+:class:`Wall` is a massless unilateral half-plane of the task (x, y) plane
+with unit outward normal ``n`` (pointing from the wall into free space) and
+surface ``n·p = offset``. With the penetration ``d = offset − n·p`` of the
+task point ``p`` (Kelvin–Voigt contact, clamped so the wall never pulls):
+
+.. math:: f = \\max(0,\\; k d + b \\dot d)\\ \\text{if}\\ d > 0\\ \\text{else}\\ 0,
+          \\qquad F = -f\\, n\\ (\\text{no moment}),
+
+i.e. ``F`` points into the wall and the robot is pushed out along ``+n``.
+Its potential ``½ k d²`` (``d > 0``) counts in the plant's energy; the
+dissipated power ``(f − k d) ḋ ≥ 0`` (``d > 0``) is reported for energy
+balances.
+
+Both classes are frozen, validated configurations. :meth:`bind` resolves
+them against a robot (task dimension, home pose) into a
+:class:`BoundEnvironment` that the plant evaluates in its hot loop.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ccrobot.errors import ConfigError
+from ccrobot.model.robot import RobotModel
+
+FloatArray = NDArray[np.float64]
+
+#: Relative eigenvalue tolerance of the positive-semidefinite checks.
+PSD_RTOL = 1e-12
+
+_Nested = float | tuple[float, ...] | tuple[tuple[float, ...], ...]
+
+
+def _wrap(a: float) -> float:
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def _matrix_field(value: ArrayLike, name: str) -> _Nested:
+    """Validate a scalar / diagonal / symmetric PSD matrix; return it as nested tuples."""
+    try:
+        a = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ConfigError(
+            f"{name} must be a number, a diagonal vector or a square matrix, got {value!r}"
+        ) from None
+    if not np.all(np.isfinite(a)):
+        raise ConfigError(f"{name} must be finite, got {a.tolist()}")
+    if a.ndim == 0:
+        if a < 0:
+            raise ConfigError(f"{name}={float(a)} must be >= 0 (positive semidefinite)")
+        return float(a)
+    if a.ndim == 1:
+        if np.any(a < 0):
+            raise ConfigError(f"{name} diagonal {a.tolist()} must be >= 0 (positive semidefinite)")
+        return tuple(float(x) for x in a)
+    if a.ndim != 2 or a.shape[0] != a.shape[1]:
+        raise ConfigError(
+            f"{name} must be a scalar, a vector or a square matrix, got shape {a.shape}"
+        )
+    scale = max(float(np.max(np.abs(a))), 1e-300)
+    if np.max(np.abs(a - a.T)) > 1e-12 * scale:
+        raise ConfigError(f"{name} must be symmetric, got {a.tolist()}")
+    w = np.linalg.eigvalsh(0.5 * (a + a.T))
+    if w[0] < -PSD_RTOL * scale:
+        raise ConfigError(f"{name} must be positive semidefinite, smallest eigenvalue {w[0]:.3g}")
+    return tuple(tuple(float(x) for x in row) for row in a)
+
+
+def _as_matrix(value: _Nested, n: int, name: str) -> FloatArray:
+    a = np.array(value, dtype=float)
+    if a.ndim == 0:
+        return float(a) * np.eye(n)
+    if a.ndim == 1:
+        if a.shape != (n,):
+            raise ConfigError(
+                f"{name} diagonal must have {n} entries (one per task coordinate), got {a.shape[0]}"
+            )
+        return np.diag(a)
+    if a.shape != (n, n):
+        raise ConfigError(f"{name} must be {n}x{n} (task coordinates), got {a.shape}")
+    return 0.5 * (a + a.T)
+
+
+class BoundEnvironment(Protocol):
+    """An environment resolved against a robot; what :class:`~ccrobot.sim.Plant` evaluates.
+
+    Attributes:
+        mass: Attached task-space mass ``M_e``, shape (n_task, n_task), or
+            ``None`` when the environment adds no inertia.
+        rest_pose: Pose reported as ``Measurement.x_env`` for a robot at
+            ``x`` (see :meth:`env_pose`), shape (n_task,).
+    """
+
+    mass: FloatArray | None
+
+    def force(self, x: FloatArray, xdot: FloatArray) -> FloatArray:
+        """Part of ``F`` that does not depend on ``ẍ`` (``F = M_e ẍ + force``), shape (n_task,)."""
+        ...
+
+    def evaluate(self, x: FloatArray, xdot: FloatArray) -> tuple[FloatArray, float]:
+        """``(force(x, ẋ), dissipation(x, ẋ))`` in one call (the plant's hot path)."""
+        ...
+
+    def potential(self, x: FloatArray) -> float:
+        """Stored energy [J]."""
+        ...
+
+    def dissipation(self, x: FloatArray, xdot: FloatArray) -> float:
+        """Dissipated power ``≥ 0`` [W]."""
+        ...
+
+    def env_pose(self, x: FloatArray) -> FloatArray:
+        """Environment pose for the measurement ``x_env``, shape (n_task,)."""
+        ...
+
+    def linearization(self) -> tuple[FloatArray, FloatArray]:
+        """Worst-case task stiffness and damping ``(K, D)`` (step-size selection)."""
+        ...
+
+
+@dataclass(frozen=True)
+class MassSpringDamper:
+    """Paper eq. (1): ``F = M_e δ̈ + B_e δ̇ + K_e δ`` with ``δ = x − x_env``.
+
+    Every matrix may be given as a scalar (times identity), a diagonal vector
+    or a full symmetric matrix, shape (n_task, n_task); each must be positive
+    semidefinite. ``Me = 0`` gives a massless spring-damper.
+
+    Attributes:
+        Me: Environment mass [kg, kg m²].
+        Be: Environment damping [N s/m, N m s/rad].
+        Ke: Environment stiffness [N/m, N m/rad].
+        rest_pose: Rest pose ``x_env``, shape (n_task,) [m, rad]; ``None``
+            means the robot's home pose.
+        attached: The contact point moves with the task frame (paper eq. 7);
+            ``False`` makes the environment inert (no force, no energy).
+    """
+
+    Me: _Nested = 0.0
+    Be: _Nested = 0.0
+    Ke: _Nested = 0.0
+    rest_pose: tuple[float, ...] | None = None
+    attached: bool = True
+
+    def __post_init__(self) -> None:
+        for name in ("Me", "Be", "Ke"):
+            object.__setattr__(self, name, _matrix_field(getattr(self, name), name))
+        if self.rest_pose is not None:
+            r = np.asarray(self.rest_pose, dtype=float)
+            if r.ndim != 1 or not np.all(np.isfinite(r)):
+                raise ConfigError(
+                    f"rest_pose must be a finite task pose vector, got {self.rest_pose!r}"
+                )
+            object.__setattr__(self, "rest_pose", tuple(float(x) for x in r))
+        if not isinstance(self.attached, bool):
+            raise ConfigError(f"attached must be True or False, got {self.attached!r}")
+
+    @classmethod
+    def paper(cls, **overrides: object) -> MassSpringDamper:
+        """The paper's environment, eq. (44): ``Me = 0.5 I``, ``Be = I``, ``Ke = 10 I``."""
+        kw: dict[str, object] = {"Me": 0.5, "Be": 1.0, "Ke": 10.0}
+        kw.update(overrides)
+        return cls(**kw)  # type: ignore[arg-type]
+
+    def bind(self, robot: RobotModel) -> BoundMassSpringDamper:
+        """Resolve against ``robot`` (task dimension and default rest pose)."""
+        return BoundMassSpringDamper(self, robot)
+
+
+class BoundMassSpringDamper:
+    """:class:`MassSpringDamper` resolved against a robot (see :class:`BoundEnvironment`)."""
+
+    def __init__(self, cfg: MassSpringDamper, robot: RobotModel):
+        n = robot.n_task
+        self.config = cfg
+        self.n_task = n
+        Me = _as_matrix(cfg.Me, n, "Me")
+        self.Be = _as_matrix(cfg.Be, n, "Be")
+        self.Ke = _as_matrix(cfg.Ke, n, "Ke")
+        if cfg.rest_pose is None:
+            self.rest_pose = np.array(robot.home_pose, dtype=float)
+        else:
+            self.rest_pose = np.array(cfg.rest_pose, dtype=float)
+            if self.rest_pose.shape != (n,):
+                raise ConfigError(
+                    f"rest_pose must have {n} entries {robot.task_coordinates}, got {self.rest_pose.shape[0]}"
+                )
+        self.attached = cfg.attached
+        self.mass: FloatArray | None = Me if (cfg.attached and np.any(Me != 0.0)) else None
+        self._Me = Me
+        self._yaw = robot.task_coordinates.index("yaw") if "yaw" in robot.task_coordinates else -1
+        self._zeros = np.zeros(n)
+
+    def delta(self, x: FloatArray) -> FloatArray:
+        """``δ = x − x_env`` with the yaw entry wrapped to ``(-π, π]``, shape (n_task,)."""
+        d = x - self.rest_pose
+        if self._yaw >= 0:
+            d[self._yaw] = _wrap(float(d[self._yaw]))
+        return d
+
+    def force(self, x: FloatArray, xdot: FloatArray) -> FloatArray:
+        if not self.attached:
+            return self._zeros
+        return self.Be @ xdot + self.Ke @ self.delta(x)
+
+    def evaluate(self, x: FloatArray, xdot: FloatArray) -> tuple[FloatArray, float]:
+        if not self.attached:
+            return self._zeros, 0.0
+        bx = self.Be @ xdot
+        return bx + self.Ke @ self.delta(x), float(xdot @ bx)
+
+    def potential(self, x: FloatArray) -> float:
+        if not self.attached:
+            return 0.0
+        d = self.delta(x)
+        return 0.5 * float(d @ self.Ke @ d)
+
+    def dissipation(self, x: FloatArray, xdot: FloatArray) -> float:
+        if not self.attached:
+            return 0.0
+        return float(xdot @ self.Be @ xdot)
+
+    def env_pose(self, x: FloatArray) -> FloatArray:
+        return self.rest_pose.copy()
+
+    def linearization(self) -> tuple[FloatArray, FloatArray]:
+        if not self.attached:
+            return np.zeros((self.n_task, self.n_task)), np.zeros((self.n_task, self.n_task))
+        return self.Ke.copy(), self.Be.copy()
+
+
+@dataclass(frozen=True)
+class Wall:
+    """A massless unilateral half-plane ``n·p ≥ offset`` of the task (x, y) plane.
+
+    Attributes:
+        normal: Outward normal (from the wall into free space), 2 entries
+            (x, y); normalized on construction.
+        offset: Position of the surface along ``normal`` [m].
+        stiffness: Contact stiffness ``k`` [N/m], > 0.
+        damping: Contact damping ``b`` [N s/m], >= 0.
+    """
+
+    normal: tuple[float, float] = (0.0, -1.0)
+    offset: float = 0.0
+    stiffness: float = 1000.0
+    damping: float = 0.0
+
+    def __post_init__(self) -> None:
+        nrm = np.asarray(self.normal, dtype=float)
+        if nrm.shape != (2,) or not np.all(np.isfinite(nrm)) or np.linalg.norm(nrm) < 1e-12:
+            raise ConfigError(
+                f"normal must be a non-zero finite (x, y) vector, got {self.normal!r}"
+            )
+        nrm = nrm / np.linalg.norm(nrm)
+        object.__setattr__(self, "normal", (float(nrm[0]), float(nrm[1])))
+        for name, lo_ok in (("offset", None), ("stiffness", "gt"), ("damping", "ge")):
+            val = getattr(self, name)
+            try:
+                f = float(val)
+            except (TypeError, ValueError):
+                raise ConfigError(f"{name} must be a number, got {val!r}") from None
+            if not math.isfinite(f):
+                raise ConfigError(f"{name} must be finite, got {f}")
+            if lo_ok == "gt" and f <= 0:
+                raise ConfigError(f"{name}={f} must be > 0 [N/m]")
+            if lo_ok == "ge" and f < 0:
+                raise ConfigError(f"{name}={f} must be >= 0 [N s/m]")
+            object.__setattr__(self, name, f)
+
+    def bind(self, robot: RobotModel) -> BoundWall:
+        """Resolve against ``robot`` (needs task coordinates ``x`` and ``y``)."""
+        return BoundWall(self, robot)
+
+
+class BoundWall:
+    """:class:`Wall` resolved against a robot (see :class:`BoundEnvironment`)."""
+
+    mass = None
+
+    def __init__(self, cfg: Wall, robot: RobotModel):
+        coords = robot.task_coordinates
+        if "x" not in coords or "y" not in coords:
+            raise ConfigError(f"a Wall needs task coordinates x and y; the robot has {coords}")
+        self.config = cfg
+        self.n_task = robot.n_task
+        self._ix, self._iy = coords.index("x"), coords.index("y")
+        # Normal embedded in task coordinates: d = offset - nt·x, F = -f nt.
+        self.nt = np.zeros(self.n_task)
+        self.nt[self._ix], self.nt[self._iy] = cfg.normal
+        self.k, self.b, self.offset = cfg.stiffness, cfg.damping, cfg.offset
+        self.rest_pose = np.array(robot.home_pose, dtype=float)
+        self._zeros = np.zeros(self.n_task)
+
+    def penetration(self, x: FloatArray) -> float:
+        """``d = offset − n·p`` [m] (> 0 inside the wall)."""
+        return self.offset - float(self.nt @ x)
+
+    def _normal_force(self, x: FloatArray, xdot: FloatArray) -> tuple[float, float, float]:
+        d = self.penetration(x)
+        if d <= 0.0:
+            return 0.0, d, 0.0
+        dd = -float(self.nt @ xdot)
+        return max(0.0, self.k * d + self.b * dd), d, dd
+
+    def force(self, x: FloatArray, xdot: FloatArray) -> FloatArray:
+        f, _, _ = self._normal_force(x, xdot)
+        return -f * self.nt
+
+    def evaluate(self, x: FloatArray, xdot: FloatArray) -> tuple[FloatArray, float]:
+        f, d, dd = self._normal_force(x, xdot)
+        if d <= 0.0:
+            return self._zeros, 0.0
+        return -f * self.nt, (f - self.k * d) * dd
+
+    def potential(self, x: FloatArray) -> float:
+        d = self.penetration(x)
+        return 0.5 * self.k * d * d if d > 0.0 else 0.0
+
+    def dissipation(self, x: FloatArray, xdot: FloatArray) -> float:
+        f, d, dd = self._normal_force(x, xdot)
+        return (f - self.k * d) * dd if d > 0.0 else 0.0
+
+    def env_pose(self, x: FloatArray) -> FloatArray:
+        """The task pose with (x, y) projected onto the wall surface."""
+        return x + self.penetration(x) * self.nt
+
+    def linearization(self) -> tuple[FloatArray, FloatArray]:
+        nn = np.outer(self.nt, self.nt)
+        return self.k * nn, self.b * nn
+
+
+Environment = MassSpringDamper | Wall
+
+__all__ = [
+    "BoundEnvironment",
+    "BoundMassSpringDamper",
+    "BoundWall",
+    "Environment",
+    "MassSpringDamper",
+    "Wall",
+]

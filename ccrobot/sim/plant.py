@@ -1,0 +1,821 @@
+"""``Plant``: the simulated "real robot" every controller is tested against.
+
+State and dynamics
+------------------
+The state is the full tree ``(q, v)`` (``n_tree`` each) plus time. Every
+evaluation solves the KKT system of the tree with all loop closures (the
+in-plane rows ``c(q) = 0`` of :class:`~ccrobot.model.RobotModel`, two per
+loop, full rank):
+
+.. math::
+
+    \\begin{bmatrix} M + J_t^T M_e J_t & J_c^T \\\\ J_c & 0 \\end{bmatrix}
+    \\begin{bmatrix} \\ddot q \\\\ -\\lambda \\end{bmatrix}
+    = \\begin{bmatrix} Q - h(q, v) - J_t^T M_e \\dot J_t v \\\\
+                       -\\dot J_c v \\end{bmatrix},
+
+    Q = B^T(\\tau_{sat} - \\tau_d(t)) - f_{tree}(v) - G^T f_{loop}(G v)
+        - J_t^T F_r(x, \\dot x),
+
+with ``M, h`` the tree mass matrix and Coriolis/gravity forces, ``B`` the
+actuator selection, ``τ_d`` the disturbance of paper eq. (5) (it subtracts),
+``f`` the joint friction (:mod:`ccrobot.sim.friction`), ``G`` the loop-joint
+rate Jacobian and ``F = M_e ẍ + F_r`` the environment wrench
+(:mod:`ccrobot.sim.environment`; an attached mass enters the inertia exactly,
+``ẍ = J_t q̈ + J̇_t v``). Gravity is along −z, normal to the plane: it does no
+work and has no potential-energy change.
+
+Integration
+-----------
+Classical fourth-order Runge–Kutta on ``(q, v)`` with a fixed step, default
+:data:`DEFAULT_DT` = 1 ms, the paper-scale 1 kHz control tick. RK4 was chosen
+by the accuracy requirement (task trajectory within 1e-6 m of a tight
+reference over 0.5 s): from rest under constant torques that move the
+4RRR's platform 0.16 m and 0.8 rad in 0.5 s, RK4 is 1.7e-9 m off at 1 ms and
+3e-8 m at 2 ms, RK3 1.7e-7 / 1.4e-6 m and Heun/midpoint 8e-6 / 3e-5 m. After
+EVERY step the state is projected onto the constraint manifold: Newton
+(minimum-norm corrections ``Δq = −J_c⁺ c``) until ``max|c| ≤``
+:data:`NEWTON_TOLERANCE` (1e-12 m), then the kinetic-energy-metric velocity
+projection ``v ← v − M⁻¹J_cᵀ(J_c M⁻¹ J_cᵀ)⁻¹ J_c v`` (it never increases the
+kinetic energy). The loop residual therefore stays ≤ 1e-12 m, far below the
+required 1e-9 m.
+
+Explicit integration is stable only for ``h ρ`` small, where ``ρ`` is the
+spectral radius of the linearized task-space system (friction slopes
+``F_c/ω_s + b``, environment damping and stiffness; RK4's stability region
+contains the left half-disc of radius 2.6). The plant estimates ``ρ`` at the
+home pose and at every reset pose and uses the sub-step
+``substep = min(dt, STABILITY_LIMIT / ρ)`` (:data:`STABILITY_LIMIT` = 1):
+with the shipped 4RRR and the paper environment this is ``dt`` itself
+(``ρ ≈ 600 1/s`` from friction); a massless damper ``Be = 100`` against the
+0.0054 kg m² platform rotation needs ~55 µs sub-steps and gets them.
+
+Torques, time and accounting
+----------------------------
+``step(tau_a, duration)`` holds ``tau_a`` constant (zero-order hold) for
+``duration`` seconds in ``ceil(duration / substep)`` equal sub-steps.
+Torques are clipped to the URDF effort limit; ``saturation_events`` counts
+the ``step`` calls in which at least one actuator was clipped (one per call,
+however many actuators or sub-steps). The disturbance is evaluated at every
+RK stage time and is not clipped. The plant accumulates, with the same RK4
+quadrature as the state, the actuator work ``∫ τ_satᵀ q̇_a``, the
+disturbance work ``−∫ τ_dᵀ q̇_a``, the friction dissipation ``∫ Σ f ω`` and
+the environment dissipation (:meth:`Plant.work`), so
+``energy() − energy(0) = actuator + disturbance − friction − environment``
+up to the integration error.
+
+Mass changes
+------------
+``mass_scale = s`` multiplies every link mass and rotational inertia of the
+plant (``RobotModel.with_mass_scale``), hence ``M`` and the Coriolis terms
+``N`` by ``s``; friction is NOT scaled (it comes from the URDF joints). The
+paper's "M and N reduced by 80 %" is ambiguous; experiments run both
+``s = 0.2`` and ``s = 0.8``. Controllers keep their nominal model.
+
+Divergence
+----------
+A non-finite state, a joint speed above :data:`MAX_JOINT_SPEED`, a singular
+KKT matrix or a loop residual above :data:`DIVERGENCE_RESIDUAL` after the
+projection raise :class:`~ccrobot.errors.SimulationDiverged` with ``t`` and
+``state`` (the :class:`PlantState` at the start of the failing sub-step, the
+plant is left in it) instead of returning NaN.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import ArrayLike, NDArray
+from scipy.linalg import get_lapack_funcs
+
+from ccrobot.errors import CcrobotError, ConfigError, ModelProblem, SimulationDiverged
+from ccrobot.model.robot import RobotModel
+from ccrobot.sim.disturbance import DisturbanceConfig
+from ccrobot.sim.environment import BoundEnvironment, MassSpringDamper, Wall
+from ccrobot.sim.friction import (
+    FRICTION_VELOCITY_SCALE,
+    check_velocity_scale,
+    friction_slope,
+)
+from ccrobot.sim.sensors import SensorConfig, Sensors
+from ccrobot.types import Measurement, TaskState
+
+FloatArray = NDArray[np.float64]
+
+#: Default (largest) integration step [s].
+DEFAULT_DT = 1e-3
+#: Newton tolerance of the position projection, max |c(q)| [m].
+NEWTON_TOLERANCE = 1e-12
+#: Newton iterations allowed per projection.
+NEWTON_MAX_ITER = 10
+#: Loop residual after projection that counts as divergence [m].
+DIVERGENCE_RESIDUAL = 1e-6
+#: Joint speed that counts as divergence [rad/s] (20x the shipped URDF limits).
+MAX_JOINT_SPEED = 1e3
+#: Largest ``substep · ρ`` (RK4 is stable up to ≈ 2.6 in every left-half-plane direction).
+STABILITY_LIMIT = 1.0
+
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+_dgesv = get_lapack_funcs("gesv", dtype=np.float64)
+_posv = get_lapack_funcs("posv", dtype=np.float64)
+
+
+@dataclass(frozen=True)
+class EnergyLedger:
+    """Work and dissipation accumulated since the last reset [J].
+
+    Attributes:
+        actuator: ``∫ τ_satᵀ q̇_a dt`` (work of the saturated actuator torques).
+        disturbance: ``−∫ τ_dᵀ q̇_a dt`` (work of the disturbance, which subtracts).
+        friction: ``∫ Σ f(ω) ω dt ≥ 0`` over tree and loop joints (dissipated).
+        environment: ``∫`` environment dissipation ``dt ≥ 0`` (dissipated).
+    """
+
+    actuator: float
+    disturbance: float
+    friction: float
+    environment: float
+
+    @property
+    def net(self) -> float:
+        """Energy change these terms predict: ``actuator + disturbance − friction − environment``."""
+        return self.actuator + self.disturbance - self.friction - self.environment
+
+
+@dataclass(frozen=True)
+class PlantState:
+    """Everything :meth:`Plant.set_state` needs to continue bit for bit.
+
+    The environments are stateless (an attached one is a function of ``x``),
+    so the state is the tree state, time, the held torque, the counters and
+    the sensor noise stream.
+    """
+
+    t: float
+    q: FloatArray
+    v: FloatArray
+    tau_applied: FloatArray
+    saturation_events: int
+    ledger: FloatArray
+    rng_state: dict[str, Any]
+    substep: float
+
+
+def _float(value: Any, name: str) -> float:
+    try:
+        f = float(value)
+    except (TypeError, ValueError):
+        raise ConfigError(f"{name} must be a number, got {value!r}") from None
+    return f
+
+
+class Plant:
+    """Constrained forward dynamics of a closed-chain robot with friction, disturbance, environment and sensors.
+
+    Args:
+        robot: The robot (the plant keeps its own Pinocchio data; with
+            ``mass_scale != 1`` it uses a scaled copy).
+        environment: :class:`~ccrobot.sim.MassSpringDamper`,
+            :class:`~ccrobot.sim.Wall` or ``None`` (free space).
+        friction: Joint friction from the URDF at tree and loop joints.
+        mass_scale: Factor on every link mass and inertia (friction not scaled).
+        disturbance: Actuator-torque disturbance ``τ_d(t)`` (paper eq. 5), or ``None``.
+        sensors: Sensor noise/bias, or ``None`` (exact measurements).
+        dt: Largest integration step [s] (RK4), default :data:`DEFAULT_DT`.
+        saturate: Clip torques at the URDF effort limit.
+        friction_velocity_scale: ``ω_s`` of the tanh Coulomb friction [rad/s].
+
+    Attributes:
+        robot: The plant's (possibly mass-scaled) model.
+        t: Simulated time [s].
+        dt: Requested largest step [s]; ``substep`` is the one actually used.
+        saturation_events: Number of ``step`` calls in which a torque was clipped.
+    """
+
+    def __init__(
+        self,
+        robot: RobotModel,
+        environment: MassSpringDamper | Wall | None = None,
+        friction: bool = True,
+        mass_scale: float = 1.0,
+        disturbance: DisturbanceConfig | None = None,
+        sensors: SensorConfig | None = None,
+        dt: float = DEFAULT_DT,
+        *,
+        saturate: bool = True,
+        friction_velocity_scale: float = FRICTION_VELOCITY_SCALE,
+    ):
+        if not isinstance(robot, RobotModel):
+            raise ConfigError(
+                f"robot must be a RobotModel (ccrobot.load_robot), got {type(robot).__name__}"
+            )
+        s = _float(mass_scale, "mass_scale")
+        if not (math.isfinite(s) and s > 0):
+            raise ConfigError(f"mass_scale={s} must be a finite number > 0")
+        dt = _float(dt, "dt")
+        if not (math.isfinite(dt) and dt > 0):
+            raise ConfigError(f"dt={dt} must be a finite number > 0 [s]")
+        if environment is not None and not isinstance(environment, (MassSpringDamper, Wall)):
+            raise ConfigError(
+                f"environment must be MassSpringDamper, Wall or None, got {type(environment).__name__}"
+            )
+        if disturbance is not None and not isinstance(disturbance, DisturbanceConfig):
+            raise ConfigError(
+                f"disturbance must be a DisturbanceConfig or None, got {type(disturbance).__name__}"
+            )
+        if sensors is not None and not isinstance(sensors, SensorConfig):
+            raise ConfigError(
+                f"sensors must be a SensorConfig or None, got {type(sensors).__name__}"
+            )
+        if robot.model.nq != robot.model.nv:
+            raise ModelProblem(f"{robot.name}: the plant needs nq == nv (revolute trees)")
+
+        self.mass_scale = s
+        self.robot = robot if s == 1.0 else robot.with_mass_scale(s)
+        self.dt = dt
+        self.saturate = bool(saturate)
+        self.friction = bool(friction)
+        self.friction_velocity_scale = check_velocity_scale(friction_velocity_scale)
+        self.environment_config = environment
+        self.disturbance = disturbance
+        r = self.robot
+        self._model = r.model
+        self._data = r.model.createData()
+        self.n_tree, self.n_act, self.n_task, self.n_loops = r.n_tree, r.n_act, r.n_task, r.n_loops
+        self._nc = r.n_constraint_rows
+        self._act = np.asarray(r.actuated_index, dtype=int)
+        self._limit = np.asarray(r.effort_limit, dtype=float)
+
+        self._env: BoundEnvironment | None = (
+            environment.bind(r) if environment is not None else None
+        )
+        self._Me = None if self._env is None else self._env.mass
+        self._x_env_default = np.array(r.home_pose, dtype=float)
+
+        self._fc_tree = np.asarray(r.joint_friction, dtype=float)
+        self._b_tree = np.asarray(r.joint_damping, dtype=float)
+        self._fc_loop = np.asarray(r.loop_friction, dtype=float)
+        self._b_loop = np.asarray(r.loop_damping, dtype=float)
+        self._ws = self.friction_velocity_scale
+
+        self._dist = disturbance if disturbance is not None and disturbance.kind != "none" else None
+        self._dist_amp = (
+            disturbance.amplitude_vector(self.n_act)
+            if disturbance is not None
+            else np.zeros(self.n_act)
+        )
+
+        self._sensors = Sensors(
+            sensors,
+            {
+                "x": self.n_task,
+                "xdot": self.n_task,
+                "q_a": self.n_act,
+                "qdot_a": self.n_act,
+                "force": self.n_task,
+                "x_env": self.n_task,
+            },
+        )
+        self._setup_selection()
+        self._K = np.zeros((self.n_tree + self._nc, self.n_tree + self._nc))
+        self._Bt = np.ascontiguousarray(r.B.T)
+        self._fc_all = np.concatenate([self._fc_tree, self._fc_loop])
+        self._b_all = np.concatenate([self._b_tree, self._b_loop])
+        self._inv_ws = 1.0 / self._ws
+        self._zeros_task = np.zeros(self.n_task)
+        self._il = np.tril_indices(self.n_tree, -1)
+        self._iu = (self._il[1], self._il[0])
+        self._M_full = self._mass_matrix_is_full()
+        self._rhs = np.zeros(self.n_tree + self._nc)
+        self._home_substep = self._stable_step(r.q_home)
+
+        self.t = 0.0
+        self.saturation_events = 0
+        self.substep = min(self.dt, self._home_substep)
+        self._q = r.q_home.copy()
+        self._v = np.zeros(self.n_tree)
+        self._tau = np.zeros(self.n_act)
+        self._ledger = np.zeros(4)
+        self._version = 0
+        self._force_cache: tuple[int, FloatArray] | None = None
+        self.reset()
+
+    # ------------------------------------------------------------------ setup
+    def _setup_selection(self) -> None:
+        """Selection matrices mapping stacked 6D frame Jacobians to ``J_c, J_t, G``.
+
+        Rows: ``E (J_{f1} − J_{f2})_lin`` per loop (the RobotModel constraint),
+        the task rows, then ``n·(J_{f2} − J_{f1})_ang`` per loop (loop-joint rate).
+        The in-plane basis follows RobotModel's rule and is verified against
+        its public Jacobians below.
+        """
+        r = self.robot
+        n = np.asarray(r.plane_normal, dtype=float)
+        ref = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+        e1 = ref - n * (ref @ n)
+        e1 /= np.linalg.norm(e1)
+        e2 = np.cross(n, e1)
+        self._e1, self._e2, self._n = e1, e2, n
+        E = np.vstack([e1, e2])
+        loops = r.loop_frame_ids
+        self._loop_frames = [f for pair in loops for f in pair]
+        self._frames = self._loop_frames + [r.task_frame_id]
+        nf = len(self._frames)
+        nc, nt, nl = self._nc, self.n_task, self.n_loops
+        sel = np.zeros((nc + nt + nl, 6 * nf))
+        for k in range(nl):
+            b1, b2 = 6 * (2 * k), 6 * (2 * k + 1)
+            sel[2 * k : 2 * k + 2, b1 : b1 + 3] = E
+            sel[2 * k : 2 * k + 2, b2 : b2 + 3] = -E
+            sel[nc + nt + k, b2 + 3 : b2 + 6] = n
+            sel[nc + nt + k, b1 + 3 : b1 + 6] = -n
+        bt = 6 * (nf - 1)
+        for i, c in enumerate(r.task_coordinates):
+            if c == "x":
+                sel[nc + i, bt : bt + 3] = e1
+            elif c == "y":
+                sel[nc + i, bt : bt + 3] = e2
+            else:
+                sel[nc + i, bt + 3 : bt + 6] = n
+        self._sel = sel
+        self._sel_drift = sel[: nc + nt]
+        self._sel_c = sel[:nc, : 6 * len(self._loop_frames)]
+        self._E = E
+        self._yaw_index = r.task_coordinates.index("yaw") if "yaw" in r.task_coordinates else -1
+        self._yaw_ref = (
+            float(r.task_pose(r.q_home)[self._yaw_index]) if self._yaw_index >= 0 else 0.0
+        )
+        self._task_frame = r.task_frame_id
+        self._pose_rows = np.zeros((nt, 3))
+        for i, c in enumerate(r.task_coordinates):
+            if c in ("x", "y"):
+                self._pose_rows[i] = e1 if c == "x" else e2
+
+        # Verify against RobotModel's public maps at a closed, non-trivial configuration.
+        rng = np.random.default_rng(1)
+        q = r.q_home.copy()
+        try:
+            q = r.inverse_kinematics(r.home_pose + 0.005 * rng.standard_normal(r.n_task), r.q_home)
+        except CcrobotError:  # any closed configuration will do for the check
+            q = r.q_home.copy()
+        v = rng.standard_normal(r.n_tree)
+        Jc, Jt, G, dc, dtt = self._jacobians(q, v)
+        ref_dc, ref_dt = r.acceleration_drift(q, v)
+        checks = [
+            ("constraint Jacobian", Jc, r.constraint_jacobian(q)),
+            ("task Jacobian", Jt, r.task_jacobian(q)),
+            ("loop-joint rate Jacobian", G, r.loop_joint_rate_jacobian(q)),
+            ("constraint drift", dc, ref_dc),
+            ("task drift", dtt, ref_dt),
+            ("task pose", self._task_pose_data(), r.task_pose(q)),
+        ]
+        for what, mine, theirs in checks:
+            if mine.shape != theirs.shape or np.max(np.abs(mine - theirs), initial=0.0) > 1e-10:
+                raise ModelProblem(f"{r.name}: the plant's {what} disagrees with RobotModel")
+
+    def _jacobians(
+        self, q: FloatArray, v: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+        """``(J_c, J_t, G, J̇_c v, J̇_t v)``; leaves ``M`` and ``h`` in the data."""
+        m, d = self._model, self._data
+        pin.computeAllTerms(m, d, q, v)
+        pin.updateFramePlacements(m, d)
+        J6 = np.concatenate([pin.getFrameJacobian(m, d, f, _LWA) for f in self._frames])
+        A6 = np.concatenate(
+            [pin.getFrameClassicalAcceleration(m, d, f, _LWA).vector for f in self._frames]
+        )
+        JJ = self._sel @ J6
+        drift = self._sel_drift @ A6
+        nc, nt = self._nc, self.n_task
+        return JJ[:nc], JJ[nc : nc + nt], JJ[nc + nt :], drift[:nc], drift[nc:]
+
+    def _mass_matrix_is_full(self) -> bool:
+        """Whether ``computeAllTerms``/``computeMinverse`` fill both triangles (Pinocchio-version dependent)."""
+        rng = np.random.default_rng(2)
+        for _ in range(2):
+            q = rng.standard_normal(self.n_tree)
+            pin.computeAllTerms(self._model, self._data, q, rng.standard_normal(self.n_tree))
+            M = np.array(self._data.M)
+            if not np.array_equal(M, M.T) or np.max(np.abs(M - self.robot.mass_matrix(q))) > 1e-12:
+                return False
+            Mi = np.array(pin.computeMinverse(self._model, self._data, q))
+            if not np.array_equal(Mi, Mi.T):
+                return False
+        return True
+
+    def _task_pose_data(self) -> FloatArray:
+        """Task pose from the frame placements in the plant data (RobotModel's convention)."""
+        M = self._data.oMf[self._task_frame]
+        out = self._pose_rows @ M.translation
+        iy = self._yaw_index
+        if iy >= 0:
+            Re1 = M.rotation @ self._e1
+            yaw = math.atan2(float(self._e2 @ Re1), float(self._e1 @ Re1)) - self._yaw_ref
+            out[iy] = self._yaw_ref + ((yaw + math.pi) % (2.0 * math.pi) - math.pi)
+        return out
+
+    def _stable_step(self, q: FloatArray) -> float:
+        """``STABILITY_LIMIT / ρ`` of the linearized task-space dynamics at ``q`` [s]."""
+        r = self.robot
+        S = r.velocity_map_tree_from_task(q)
+        Mbar, _ = r.task_dynamics(q, np.zeros(self.n_task))
+        D = np.zeros((self.n_task, self.n_task))
+        K = np.zeros((self.n_task, self.n_task))
+        if self.friction:
+            D += S.T @ (friction_slope(self._fc_tree, self._b_tree, self._ws)[:, None] * S)
+            if self.n_loops:
+                GS = r.loop_joint_rate_jacobian(q) @ S
+                D += GS.T @ (friction_slope(self._fc_loop, self._b_loop, self._ws)[:, None] * GS)
+        if self._env is not None:
+            Ke, De = self._env.linearization()
+            K += Ke
+            D += De
+            if self._Me is not None:
+                Mbar = Mbar + self._Me
+        n = self.n_task
+        A = np.zeros((2 * n, 2 * n))
+        A[:n, n:] = np.eye(n)
+        A[n:, :n] = -np.linalg.solve(Mbar, K)
+        A[n:, n:] = -np.linalg.solve(Mbar, D)
+        rho = float(np.max(np.abs(np.linalg.eigvals(A))))
+        return STABILITY_LIMIT / rho if rho > 0 else math.inf
+
+    # ------------------------------------------------------------------ dynamics
+    def _disturbance(self, t: float) -> FloatArray | None:
+        if self._dist is None:
+            return None
+        return self._dist.torque(t, self._dist_amp)
+
+    def _evaluate(
+        self, t: float, q: FloatArray, v: FloatArray, tau: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+        """Tree acceleration and powers at one state (the hot path).
+
+        Returns:
+            ``(qdd, powers, Jt, J̇_t v, F_r)``: ``powers`` = (actuator,
+            disturbance, friction dissipation, environment dissipation) [W];
+            ``F_r`` the environment wrench without its mass term (zeros
+            without environment).
+        """
+        n, nc, nt = self.n_tree, self._nc, self.n_task
+        m, d = self._model, self._data
+        pin.computeAllTerms(m, d, q, v)
+        pin.updateFramePlacements(m, d)
+        frames = self._frames
+        JJ = self._sel @ np.concatenate([pin.getFrameJacobian(m, d, f, _LWA) for f in frames])
+        drift = self._sel_drift @ np.concatenate(
+            [pin.getFrameClassicalAcceleration(m, d, f, _LWA).vector for f in frames]
+        )
+        Jc = JJ[:nc]
+        Jt = JJ[nc : nc + nt]
+        va = v[self._act]
+        P = np.zeros(4)
+        P[0] = tau @ va
+        taud = self._disturbance(t)
+        rhs = self._rhs
+        if taud is None:
+            Q = self._Bt @ tau
+        else:
+            Q = self._Bt @ (tau - taud)
+            P[1] = -(taud @ va)
+        if self.friction:
+            # Joint rates: tree joints, then loop joints (ω_loop = G v).
+            G = JJ[nc + nt :]
+            w = np.concatenate([v, G @ v])
+            f = self._fc_all * np.tanh(w * self._inv_ws) + self._b_all * w
+            Q = Q - f[:n] - G.T @ f[n:]
+            P[2] = f @ w
+        K = self._K
+        K[:n, :n] = d.M
+        if not self._M_full:
+            K[self._il] = K[self._iu]
+        if self._env is not None:
+            x = self._task_pose_data()
+            xdot = Jt @ v
+            Fr, P[3] = self._env.evaluate(x, xdot)
+            if self._Me is not None:
+                K[:n, :n] += Jt.T @ self._Me @ Jt
+                Q = Q - Jt.T @ (Fr + self._Me @ drift[nc:])
+            else:
+                Q = Q - Jt.T @ Fr
+        else:
+            Fr = self._zeros_task
+        K[:n, n:] = Jc.T
+        K[n:, :n] = Jc
+        rhs[:n] = Q - d.nle
+        rhs[n:] = -drift[:nc]
+        _, _, sol, info = _dgesv(K, rhs)
+        if info != 0:
+            raise SimulationDiverged(
+                f"singular KKT matrix at t={t:.6g} s: the loop constraints lost rank",
+                t=t,
+                state=self.get_state(),
+            )
+        return sol[:n], P, Jt, drift[nc:], Fr
+
+    def _project(
+        self, q: FloatArray, v: FloatArray, t: float
+    ) -> tuple[FloatArray, FloatArray, float]:
+        """Newton onto ``c(q) = 0`` then the kinetic-metric velocity projection."""
+        if not self.n_loops:
+            return q, v, 0.0
+        m, d = self._model, self._data
+        frames = self._loop_frames
+        res = math.inf
+        Jc = self._sel_c
+        for it in range(NEWTON_MAX_ITER + 1):
+            pin.computeJointJacobians(m, d, q)
+            pin.updateFramePlacements(m, d)
+            P = np.array([d.oMf[f].translation for f in frames])
+            c = ((P[0::2] - P[1::2]) @ self._E.T).ravel()
+            Jc = self._sel_c @ np.concatenate([pin.getFrameJacobian(m, d, f, _LWA) for f in frames])
+            res = float(np.max(np.abs(c)))
+            if res <= NEWTON_TOLERANCE or not math.isfinite(res) or it == NEWTON_MAX_ITER:
+                break
+            q = q - Jc.T @ _posv(Jc @ Jc.T, c)[1]
+        if not math.isfinite(res) or res > DIVERGENCE_RESIDUAL:
+            raise SimulationDiverged(
+                f"loop residual {res:.3g} m after projection at t={t:.6g} s (limit {DIVERGENCE_RESIDUAL:g} m)",
+                t=t,
+                state=self.get_state(),
+            )
+        Minv = pin.computeMinverse(m, d, q)
+        if not self._M_full:
+            Minv = np.array(Minv)
+            Minv[self._il] = Minv[self._iu]
+        X = Minv @ Jc.T
+        _, y, info = _posv(Jc @ X, Jc @ v)
+        if info != 0:
+            raise SimulationDiverged(
+                f"singular constraint Jacobian at t={t:.6g} s (velocity projection)",
+                t=t,
+                state=self.get_state(),
+            )
+        return q, v - X @ y, res
+
+    def _rk4(
+        self, t: float, q: FloatArray, v: FloatArray, tau: FloatArray, h: float
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        ev = self._evaluate
+        hh = 0.5 * h
+        a1, p1, *_ = ev(t, q, v, tau)
+        v2 = v + hh * a1
+        a2, p2, *_ = ev(t + hh, q + hh * v, v2, tau)
+        v3 = v + hh * a2
+        a3, p3, *_ = ev(t + hh, q + hh * v2, v3, tau)
+        v4 = v + h * a3
+        a4, p4, *_ = ev(t + h, q + h * v3, v4, tau)
+        h6 = h / 6.0
+        qn = q + h6 * (v + 2.0 * (v2 + v3) + v4)
+        vn = v + h6 * (a1 + 2.0 * (a2 + a3) + a4)
+        return qn, vn, h6 * (p1 + 2.0 * (p2 + p3) + p4)
+
+    # ------------------------------------------------------------------ inputs
+    def _check_tau(self, tau_a: ArrayLike) -> FloatArray:
+        try:
+            tau = np.array(tau_a, dtype=float)
+        except (TypeError, ValueError):
+            raise ConfigError(
+                f"tau_a must be {self.n_act} actuator torques, got {tau_a!r}"
+            ) from None
+        if tau.shape != (self.n_act,):
+            raise ConfigError(
+                f"tau_a must have shape ({self.n_act},) for actuators {list(self.robot.actuated_joint_names)}, "
+                f"got {tau.shape}"
+            )
+        if not np.all(np.isfinite(tau)):
+            raise ConfigError(f"tau_a must be finite, got {tau.tolist()}")
+        return tau
+
+    def _saturate(self, tau: FloatArray) -> tuple[FloatArray, bool]:
+        if not self.saturate:
+            return tau, False
+        clipped = np.clip(tau, -self._limit, self._limit)
+        return clipped, bool(np.any(clipped != tau))
+
+    # ------------------------------------------------------------------ public API
+    def reset(self, x: ArrayLike | None = None, xdot: ArrayLike | None = None) -> None:
+        """Put the robot at task pose ``x`` with task velocity ``xdot`` at ``t = 0``.
+
+        Args:
+            x: Task pose, shape (n_task,) [m, rad]; default the home pose.
+            xdot: Task velocity, shape (n_task,); default zero.
+
+        Raises:
+            ConfigError: bad shapes or non-finite values.
+            UnreachablePose: no loop-closing configuration reaches ``x``.
+        """
+        r = self.robot
+        xv = np.array(r.home_pose if x is None else x, dtype=float)
+        if xv.shape != (self.n_task,) or not np.all(np.isfinite(xv)):
+            raise ConfigError(
+                f"x must be {self.n_task} finite numbers {r.task_coordinates}, got {xv.tolist()}"
+            )
+        xd = np.zeros(self.n_task) if xdot is None else np.array(xdot, dtype=float)
+        if xd.shape != (self.n_task,) or not np.all(np.isfinite(xd)):
+            raise ConfigError(f"xdot must be {self.n_task} finite numbers, got {xd.tolist()}")
+        q = r.inverse_kinematics(xv)
+        v = r.velocity_map_tree_from_task(q) @ xd
+        self.substep = min(self.dt, self._home_substep, self._stable_step(q))
+        self._q, self._v = q, v
+        self.t = 0.0
+        self.saturation_events = 0
+        self._tau = np.zeros(self.n_act)
+        self._ledger = np.zeros(4)
+        self._sensors.reseed()
+        self._version += 1
+
+    def step(self, tau_a: ArrayLike, duration: float) -> None:
+        """Advance by ``duration`` with ``tau_a`` held constant (ZOH).
+
+        Args:
+            tau_a: Actuator torques, shape (n_act,) [N m]; clipped at the
+                effort limit when ``saturate``.
+            duration: Positive time [s]; split into ``ceil(duration/substep)``
+                equal RK4 sub-steps.
+
+        Raises:
+            ConfigError: non-finite or wrongly shaped torques, bad duration.
+            SimulationDiverged: see the module docstring.
+        """
+        tau = self._check_tau(tau_a)
+        dur = _float(duration, "duration")
+        if not (math.isfinite(dur) and dur > 0):
+            raise ConfigError(f"duration={dur} must be a finite number > 0 [s]")
+        tau, clipped = self._saturate(tau)
+        if clipped:
+            self.saturation_events += 1
+        self._tau = tau
+        self._version += 1
+        n_sub = max(1, math.ceil(dur / self.substep - 1e-9))
+        h = dur / n_sub
+        t0 = self.t
+        for i in range(n_sub):
+            t = t0 + i * h
+            qn, vn, dW = self._rk4(t, self._q, self._v, tau, h)
+            t_end = t0 + (i + 1) * h if i + 1 < n_sub else t0 + dur
+            if not (np.all(np.isfinite(qn)) and np.all(np.isfinite(vn))):
+                raise SimulationDiverged(
+                    f"non-finite state at t={t_end:.6g} s", t=t_end, state=self.get_state()
+                )
+            qn, vn, _ = self._project(qn, vn, t_end)
+            speed = float(np.max(np.abs(vn)))
+            if speed > MAX_JOINT_SPEED:
+                raise SimulationDiverged(
+                    f"joint speed {speed:.3g} rad/s exceeds {MAX_JOINT_SPEED:g} rad/s at t={t_end:.6g} s",
+                    t=t_end,
+                    state=self.get_state(),
+                )
+            self._q, self._v = qn, vn
+            self._ledger = self._ledger + dW
+            self.t = t_end
+
+    def tree_acceleration(self, tau_a: ArrayLike) -> FloatArray:
+        """Instantaneous tree acceleration ``q̈`` for ``tau_a`` (saturated, not counted), shape (n_tree,)."""
+        tau, _ = self._saturate(self._check_tau(tau_a))
+        return self._evaluate(self.t, self._q, self._v, tau)[0].copy()
+
+    def task_acceleration(self, tau_a: ArrayLike) -> FloatArray:
+        """Instantaneous task acceleration ``ẍ = J_t q̈ + J̇_t v`` at the current state, shape (n_task,).
+
+        Includes friction, disturbance (at the current ``t``), environment
+        and saturation like :meth:`step`; no side effects.
+        """
+        tau, _ = self._saturate(self._check_tau(tau_a))
+        a, _, Jt, dtt, _ = self._evaluate(self.t, self._q, self._v, tau)
+        return Jt @ a + dtt
+
+    def contact_force(self) -> FloatArray:
+        """Wrench ``F`` the end-effector exerts on the environment now, shape (n_task,) [N, N m].
+
+        Uses the torque held by the last :meth:`step` (zeros after a reset)
+        for the attached mass term ``M_e ẍ``; zeros in free space.
+        """
+        if self._env is None:
+            return np.zeros(self.n_task)
+        if self._force_cache is not None and self._force_cache[0] == self._version:
+            return self._force_cache[1].copy()
+        a, _, Jt, dtt, Fr = self._evaluate(self.t, self._q, self._v, self._tau)
+        F = Fr.copy()
+        if self._Me is not None:
+            F = F + self._Me @ (Jt @ a + dtt)
+        self._force_cache = (self._version, F)
+        return F.copy()
+
+    def _pose_velocity(self) -> tuple[FloatArray, FloatArray]:
+        m, d = self._model, self._data
+        pin.computeJointJacobians(m, d, self._q)
+        pin.updateFramePlacements(m, d)
+        Jt = self._sel[self._nc : self._nc + self.n_task, -6:] @ pin.getFrameJacobian(
+            m, d, self.robot.task_frame_id, _LWA
+        )
+        return self._task_pose_data(), Jt @ self._v
+
+    def task_state(self) -> TaskState:
+        """Exact task pose and velocity (no sensor model)."""
+        x, xd = self._pose_velocity()
+        return TaskState(x=x, xdot=xd)
+
+    def measure(self) -> Measurement:
+        """Sensor readings at the current time (noise and bias per :class:`SensorConfig`)."""
+        x, xd = self._pose_velocity()
+        F = self.contact_force()
+        x_env = self._env.env_pose(x) if self._env is not None else self._x_env_default.copy()
+        s = self._sensors
+        return Measurement(
+            t=self.t,
+            x=s.apply("x", x),
+            xdot=s.apply("xdot", xd),
+            q_a=s.apply("q_a", self._q[self._act].copy()),
+            qdot_a=s.apply("qdot_a", self._v[self._act].copy()),
+            force=s.apply("force", F),
+            x_env=s.apply("x_env", x_env),
+        )
+
+    def energy(self) -> float:
+        """Kinetic energy of robot and attached environment mass + environment potential [J]."""
+        M = self.robot.mass_matrix(self._q)
+        E = 0.5 * float(self._v @ M @ self._v)
+        if self._env is not None:
+            x, xd = self._pose_velocity()
+            if self._Me is not None:
+                E += 0.5 * float(xd @ self._Me @ xd)
+            E += self._env.potential(x)
+        return E
+
+    def work(self) -> EnergyLedger:
+        """Work and dissipation accumulated since the last reset (RK4 quadrature)."""
+        a, d, f, e = (float(w) for w in self._ledger)
+        return EnergyLedger(actuator=a, disturbance=d, friction=f, environment=e)
+
+    def constraint_residual(self) -> float:
+        """Largest loop-closure position mismatch of the current state [m]."""
+        return self.robot.constraint_residual(self._q)
+
+    @property
+    def q(self) -> FloatArray:
+        """Tree configuration, shape (n_tree,) (a copy)."""
+        return self._q.copy()
+
+    @property
+    def v(self) -> FloatArray:
+        """Tree velocity, shape (n_tree,) (a copy)."""
+        return self._v.copy()
+
+    @property
+    def tau_applied(self) -> FloatArray:
+        """Saturated torque held by the last step, shape (n_act,) [N m] (a copy)."""
+        return self._tau.copy()
+
+    def get_state(self) -> PlantState:
+        """Snapshot for :meth:`set_state` (time, tree state, counters, sensor stream)."""
+        return PlantState(
+            t=self.t,
+            q=self._q.copy(),
+            v=self._v.copy(),
+            tau_applied=self._tau.copy(),
+            saturation_events=self.saturation_events,
+            ledger=self._ledger.copy(),
+            rng_state=self._sensors.get_rng_state(),
+            substep=self.substep,
+        )
+
+    def set_state(self, state: PlantState) -> None:
+        """Restore a :meth:`get_state` snapshot bit for bit."""
+        if not isinstance(state, PlantState):
+            raise ConfigError(
+                f"state must be a PlantState from Plant.get_state(), got {type(state).__name__}"
+            )
+        if (
+            state.q.shape != (self.n_tree,)
+            or state.v.shape != (self.n_tree,)
+            or state.tau_applied.shape != (self.n_act,)
+        ):
+            raise ConfigError("state does not belong to this robot (shape mismatch)")
+        self.t = float(state.t)
+        self._q = state.q.copy()
+        self._v = state.v.copy()
+        self._tau = state.tau_applied.copy()
+        self.saturation_events = int(state.saturation_events)
+        self._ledger = state.ledger.copy()
+        self._sensors.set_rng_state(state.rng_state)
+        self.substep = float(state.substep)
+        self._version += 1
+
+    def __repr__(self) -> str:
+        env = (
+            type(self.environment_config).__name__
+            if self.environment_config is not None
+            else "free space"
+        )
+        return (
+            f"Plant({self.robot.name!r}, {env}, friction={self.friction}, mass_scale={self.mass_scale}, "
+            f"dt={self.dt:g}, substep={self.substep:.3g}, t={self.t:.6g})"
+        )
+
+
+__all__ = ["DEFAULT_DT", "EnergyLedger", "Plant", "PlantState"]
