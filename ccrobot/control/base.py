@@ -138,15 +138,26 @@ class ConfigurationTracker:
     def __init__(self, robot: RobotModel):
         self.robot = robot
         self.q = robot.q_home.copy()
+        self.S = robot.velocity_map_tree_from_task(self.q)
+        self.x = robot.task_pose(self.q)
 
     def reset(self, x: FloatArray) -> FloatArray:
-        self.q = self.robot.inverse_kinematics(x)
+        self.q, self.S = self.robot.inverse_kinematics_with_map(x)
+        self.x = np.array(x, dtype=float)
         return self.q
 
     def update(self, x: FloatArray) -> FloatArray:
+        """Closed ``q`` for the measured ``x`` (warm start predicted with ``S``: one or two Newton steps)."""
+        guess = self.q + self.S @ (x - self.x)
         try:
-            self.q = self.robot.inverse_kinematics(x, self.q)
+            self.q, self.S = self.robot.inverse_kinematics_with_map(x, guess)
+            self.x = np.array(x, dtype=float)
         except UnreachablePose:
             # measurement noise can put x marginally outside; keep the last closed q
             pass
         return self.q
+
+    @property
+    def jacobian(self) -> FloatArray:
+        """``J = B S`` at the tracked configuration, (n_act, n_task)."""
+        return self.S[self.robot.actuated_index]

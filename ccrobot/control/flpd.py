@@ -86,7 +86,7 @@ class FLPDController:
 
     def step(self, t: float, measurement: Measurement) -> FloatArray:
         F = self.task_wrench(t, measurement)
-        J = self.robot.jacobian_actuated_from_task(self.tracker.q)
+        J = self.tracker.jacobian
         tau = self.robot.resolve_redundancy_with(J, F, self.weights, self.config.preload)
         self._sig["F_task"] = F
         return tau

@@ -109,8 +109,8 @@ class NNImpedanceController:
 
     def step(self, t: float, measurement: Measurement) -> FloatArray:
         F = self.task_force(t, measurement)
-        q = self.tracker.update(measurement.x)
-        J = self.robot.jacobian_actuated_from_task(q)
+        self.tracker.update(measurement.x)
+        J = self.tracker.jacobian
         return self.robot.resolve_redundancy_with(J, F, self.weights, self.config.preload)
 
     def signals(self) -> dict[str, FloatArray | float]:

@@ -431,6 +431,19 @@ class RobotModel:
             raise UnreachablePose(f"pose {np.round(x, 6).tolist()}: Newton did not converge (residual {res:.2e})")
         return qc
 
+    def inverse_kinematics_with_map(self, x: ArrayLike, q_guess: ArrayLike | None = None) -> tuple[FloatArray, FloatArray]:
+        """:meth:`inverse_kinematics` plus the velocity map ``S`` at the solution.
+
+        Reuses the Newton matrix of the converged iterate, so ``S`` costs one
+        linear solve (hot loops: controllers track ``q(x)`` every tick).
+        """
+        q = self.inverse_kinematics(x, q_guess)
+        A = self._last_A
+        rhs = np.zeros((A.shape[0], self.n_task))
+        rhs[self.n_constraint_rows :] = np.eye(self.n_task)
+        S = np.linalg.solve(A, rhs) if self._square else np.linalg.lstsq(A, rhs, rcond=None)[0]
+        return q, S
+
     def is_reachable(self, x: ArrayLike) -> bool:
         """Whether :meth:`inverse_kinematics` finds a working-mode solution."""
         try:
@@ -637,8 +650,15 @@ class RobotModel:
         Ja = J[mask]
         winv = 1.0 / w[mask]
         G = Ja.T @ (winv[:, None] * Ja)
-        s = np.linalg.svd(G, compute_uv=False)
-        if s.size == 0 or s[-1] <= RANK_RTOL * max(s[0], 1e-300):
+        try:
+            # Cholesky succeeds for SPD G; a (numerically) rank-deficient actuation fails it or
+            # leaves a tiny pivot relative to the largest diagonal entry.
+            L = np.linalg.cholesky(G)
+            ok = float(np.min(np.diag(L))) ** 2 > RANK_RTOL * float(np.max(np.diag(G)))
+        except np.linalg.LinAlgError:
+            ok = False
+        if not ok:
+            s = np.linalg.svd(G, compute_uv=False)
             raise SingularConfiguration(
                 f"the active actuators {np.flatnonzero(mask).tolist()} cannot produce an arbitrary task wrench here "
                 f"(singular actuation, singular values {np.round(s, 12).tolist()})"
