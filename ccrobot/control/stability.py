@@ -1,0 +1,417 @@
+r"""Discrete-time stability of the zero-weight closed loop (issue 5).
+
+The controllers run at the control period ``T`` (zero-order hold), and the
+planar platform's yaw inertia is tiny (``M̄_ψψ ≈ 0.0054 kg m²`` at home
+against ``≈ 1.6 kg`` in x, y), so a gain that is harmless in continuous time
+can make the *sampled* loop unstable. This module builds the exact linear
+discrete closed loop of a scenario about rest at the home pose and reports
+its spectral radius ``max |eig|`` (``< 1``: asymptotically stable).
+
+Linear model
+------------
+Plant (task space, about rest at the home pose; :class:`~ccrobot.model.RobotModel`
+documents ``M̄ ẍ + h̄ = Jᵀτ − F``):
+
+.. math::
+
+    (\bar M + M_e)\, \ddot x = u - B_e \dot x - K_e (x - x_{env}),
+    \qquad u = J^T τ,
+
+with ``M̄`` the task inertia of the *plant* (the nominal model's, times
+``plant.mass_scale``), and ``M_e, B_e, K_e`` of an attached
+``environment.kind = "mass_spring_damper"`` (zeros for ``none``, a detached
+environment or a wall out of contact; ``K_e = k n nᵀ``, ``B_e = b n nᵀ``,
+``M_e = 0`` for a wall in contact). ``h̄`` is quadratic in ``ẋ`` and
+vanishes to first order at rest. **Ignored:** joint friction (its
+linearization only adds damping to the continuous plant), torque
+saturation, sensor noise, and the stiffness estimator's dynamics on force
+axes (its estimate only shifts the force-axis reference, a constant). The
+redundancy resolution gives ``Jᵀτ = F_task`` exactly, so ``u`` is the
+controller's task wrench.
+
+Discretization: exact ZOH of the continuous plant over ``T``,
+``expm([[A, B], [0, 0]] T)``, the same construction as
+:class:`~ccrobot.control.impedance.ImpedanceFilter` (whose own ``(Φ, Γ)`` are
+used for the filter).
+
+Measured force. :meth:`ccrobot.sim.Plant.contact_force` evaluates
+``F = M_e ẍ + B_e ẋ + K_e δ`` with the state at ``t_k`` and the torque held
+over the *previous* period, so ``ẍ(t_k^-) = (M̄ + M_e)^{-1}(u_{k-1} − B_e ẋ_k
+− K_e δ_k)``: the measured force carries a one-sample delayed copy of the
+control through ``M_e``. The loop therefore has the state
+
+.. math:: X_k = [δx_k,\; δ\dot x_k,\; u_{k-1},\; e_{f,k},\; \dot e_{f,k},\; \hat f_k],
+
+(filter deviation ``e_f`` only with ``impedance.enabled``, ``f̂`` only with
+``learning=True``) and ``X_{k+1} = A X_k`` exactly for the linear plant.
+
+Controllers at zero weights (learning frozen unless ``learning=True``):
+
+* NN (paper eqs. 35, 38 at ``Ŵ = V̂ = 0``) in scaled coordinates ``s``:
+  ``u = s ⊙ (K_v + ρ Z_M) r'``, ``r' = s ⊙ (ė + Λ e)``, ``e = x_c − x``.
+* FL-PD: ``u = M̄_{nom} (ẍ_c + K_v ė + K_p e) (+ F_meas)`` (``ë + K_v ė + K_p e = 0``
+  in continuous time for a perfect model, sampled here).
+* ``controller.type = "none"``: ``u = 0``; the free rigid body has the
+  double eigenvalue 1 (marginal, spectral radius exactly 1).
+
+Impedance filter perturbation (both modes): ``M_d \ddot e_f + B_d \dot e_f
++ K_d e_f = −G F`` with ``G = I`` on position axes and
+``force_error_gain`` on force axes, ``δx_c = e_f``.
+
+``learning=True`` adds the first-order effect of the weight update (39) at
+zero weights: with ``V̂ = 0`` the hidden output is the constant ``σ̂_0``
+(bias 1 and ``s(0) = 1/2``), so one control period of (39) changes ``f̂`` by
+``T η_2 ‖σ̂_0‖² r'`` (an integral action on ``r'``); (40) and the
+e-modification are second order. The gain is measured on the controller's
+own network (one update with a tiny ``r``), so the linearization follows the
+implemented scheme.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import scipy.linalg
+
+from ccrobot.errors import ConfigError
+from ccrobot.types import FloatArray
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ccrobot.experiments.config import ScenarioConfig
+
+__all__ = [
+    "ZeroWeightLoop",
+    "closed_loop_matrix",
+    "plant_discretization",
+    "zero_weight_loop",
+    "zero_weight_spectral_radius",
+]
+
+
+def plant_discretization(
+    mass: FloatArray, damping: FloatArray, stiffness: FloatArray, T: float
+) -> tuple[FloatArray, FloatArray]:
+    """Exact ZOH of ``M ẍ + B ẋ + K x = u`` over ``T``.
+
+    Args:
+        mass: ``M`` (n, n), positive definite [kg, kg m²].
+        damping: ``B`` (n, n) [N s/m].
+        stiffness: ``K`` (n, n) [N/m].
+        T: Sample time [s].
+
+    Returns:
+        ``(Φ, Γ)`` of ``[x; ẋ]_{k+1} = Φ [x; ẋ]_k + Γ u_k``: (2n, 2n), (2n, n).
+    """
+    n = mass.shape[0]
+    Minv = np.linalg.inv(mass)
+    aug = np.zeros((3 * n, 3 * n))
+    aug[:n, n : 2 * n] = np.eye(n)
+    aug[n : 2 * n, :n] = -Minv @ stiffness
+    aug[n : 2 * n, n : 2 * n] = -Minv @ damping
+    aug[n : 2 * n, 2 * n :] = Minv
+    E = scipy.linalg.expm(aug * T)
+    return E[: 2 * n, : 2 * n], E[: 2 * n, 2 * n :]
+
+
+@dataclass(frozen=True)
+class ZeroWeightLoop:
+    """The linearized zero-weight discrete closed loop of a scenario.
+
+    Attributes:
+        scenario: Scenario name.
+        controller: ``"nn"``, ``"pd"`` or ``"none"``.
+        contact: ``"free"``, ``"attached"`` (mass-spring-damper) or ``"wall"``.
+        period: Control period ``T`` [s].
+        A: Discrete transition ``X_{k+1} = A X_k``, (N, N).
+        blocks: State blocks in order, name → slice of ``X``
+            (``x``, ``xdot``, ``u_prev``, and ``e_filter``, ``e_filter_dot``,
+            ``f_hat`` when present).
+        mass: Plant task inertia ``M̄ + M_e`` used, (n, n).
+        env_damping: ``B_e`` used, (n, n).
+        env_stiffness: ``K_e`` used, (n, n).
+        eigenvalues: Eigenvalues of ``A``, (N,).
+        spectral_radius: ``max |eig(A)|``.
+        learning: Whether the first-order weight update is included.
+    """
+
+    scenario: str
+    controller: str
+    contact: str
+    period: float
+    A: FloatArray
+    blocks: dict[str, slice]
+    mass: FloatArray
+    env_damping: FloatArray
+    env_stiffness: FloatArray
+    eigenvalues: FloatArray
+    spectral_radius: float
+    learning: bool = False
+
+    @property
+    def stable(self) -> bool:
+        """``spectral_radius < 1`` (asymptotically stable)."""
+        return self.spectral_radius < 1.0
+
+    def initial_state(self, dx: FloatArray, dxdot: FloatArray | None = None) -> FloatArray:
+        """State vector for a pose/velocity perturbation with everything else at rest, (N,)."""
+        X = np.zeros(self.A.shape[0])
+        X[self.blocks["x"]] = dx
+        if dxdot is not None:
+            X[self.blocks["xdot"]] = dxdot
+        return X
+
+    def simulate(self, X0: FloatArray, steps: int) -> FloatArray:
+        """``X_0 … X_steps`` of the linear loop, (steps + 1, N)."""
+        out = np.empty((steps + 1, X0.shape[0]))
+        out[0] = X0
+        for k in range(steps):
+            out[k + 1] = self.A @ out[k]
+        return out
+
+    def summary(self) -> str:
+        if abs(self.spectral_radius - 1.0) <= 1e-9:
+            verdict = "marginal"
+        else:
+            verdict = "stable" if self.stable else "UNSTABLE"
+        return (
+            f"{self.scenario}: {self.controller} controller, {self.contact}, T = {self.period:g} s: "
+            f"spectral radius {self.spectral_radius:.6f} ({verdict})"
+        )
+
+
+def closed_loop_matrix(
+    *,
+    mass: FloatArray,
+    env_mass: FloatArray,
+    env_damping: FloatArray,
+    env_stiffness: FloatArray,
+    T: float,
+    K_pos: FloatArray,
+    K_vel: FloatArray,
+    K_acc: FloatArray,
+    K_force: FloatArray,
+    filter_matrices: tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]
+    | None = None,
+    force_gain: FloatArray | None = None,
+    learning: tuple[FloatArray, FloatArray, FloatArray] | None = None,
+) -> tuple[FloatArray, dict[str, slice]]:
+    """Discrete closed loop of a linear task-space controller (module docstring).
+
+    The controller is ``u = K_pos e + K_vel ė + K_acc ẍ_c + K_force F + K_f f̂``
+    with ``e = x_c − x`` and ``x_c`` the (perturbed) filter output.
+
+    Args:
+        mass: Robot task inertia ``M̄`` (n, n).
+        env_mass, env_damping, env_stiffness: ``M_e, B_e, K_e`` (n, n).
+        T: Control period [s].
+        K_pos, K_vel, K_acc, K_force: Controller gains (n, n).
+        filter_matrices: ``(M_d, B_d, K_d, Φ_f, Γ_f)`` of the impedance filter, or ``None``.
+        force_gain: ``G`` (n, n), filter forcing ``−G F`` (default ``I``).
+        learning: ``(K_f, L, R)``: ``u += K_f f̂`` and ``f̂_{k+1} = f̂_k + L R_x [e; ė]``
+            where ``R = [R_e, R_ė]`` (n, 2n) gives the learning signal
+            ``r' = R_e e + R_ė ė``; ``None`` freezes the weights.
+
+    Returns:
+        ``(A, blocks)``.
+    """
+    n = mass.shape[0]
+    I = np.eye(n)
+    Mt = mass + env_mass
+    blocks: dict[str, slice] = {}
+    names = ["x", "xdot", "u_prev"]
+    if filter_matrices is not None:
+        names += ["e_filter", "e_filter_dot"]
+    if learning is not None:
+        names.append("f_hat")
+    for i, name in enumerate(names):
+        blocks[name] = slice(i * n, (i + 1) * n)
+    N = n * len(names)
+
+    def sel(name: str) -> FloatArray:
+        C = np.zeros((n, N))
+        C[:, blocks[name]] = I
+        return C
+
+    Cx, Cv, Cu = sel("x"), sel("xdot"), sel("u_prev")
+    # measured force at t_k with the torque of the previous period (plant.contact_force)
+    MeMt = env_mass @ np.linalg.inv(Mt)
+    CF = (
+        (env_stiffness - MeMt @ env_stiffness) @ Cx
+        + (env_damping - MeMt @ env_damping) @ Cv
+        + MeMt @ Cu
+    )
+    if filter_matrices is not None:
+        Md, Bd, Kd, Phi_f, Gamma_f = filter_matrices
+        G = I if force_gain is None else force_gain
+        Ce, Ced = sel("e_filter"), sel("e_filter_dot")
+        Cw = -G @ CF
+        Cxc, Cxc_dot = Ce, Ced
+        Cxc_ddot = np.linalg.solve(Md, Cw - Bd @ Ced - Kd @ Ce)
+    else:
+        Cxc = Cxc_dot = Cxc_ddot = np.zeros((n, N))
+    Ce_track = Cxc - Cx
+    Ced_track = Cxc_dot - Cv
+    Cctrl = K_pos @ Ce_track + K_vel @ Ced_track + K_acc @ Cxc_ddot + K_force @ CF
+    if learning is not None:
+        K_f, L, R = learning
+        Cctrl = Cctrl + K_f @ sel("f_hat")
+    Phi_p, Gamma_p = plant_discretization(Mt, env_damping, env_stiffness, T)
+    A = np.zeros((N, N))
+    pv = slice(0, 2 * n)
+    A[pv] = Phi_p @ np.vstack([Cx, Cv]) + Gamma_p @ Cctrl
+    A[blocks["u_prev"]] = Cctrl
+    if filter_matrices is not None:
+        ef = slice(blocks["e_filter"].start, blocks["e_filter_dot"].stop)
+        A[ef] = Phi_f @ np.vstack([Ce, Ced]) + Gamma_f @ Cw
+    if learning is not None:
+        A[blocks["f_hat"]] = sel("f_hat") + L @ (R[:, :n] @ Ce_track + R[:, n:] @ Ced_track)
+    return A, blocks
+
+
+def _environment(
+    cfg: ScenarioConfig, robot: Any, contact: bool | None
+) -> tuple[str, FloatArray, FloatArray, FloatArray]:
+    from ccrobot.experiments.config import matrix, vector
+
+    n = robot.n_task
+    Z = np.zeros((n, n))
+    kind = cfg["environment.kind"]
+    if kind == "mass_spring_damper" and cfg["environment.attached"]:
+        return (
+            "attached",
+            matrix(cfg["environment.Me"], n, "environment.Me", "psd"),
+            matrix(cfg["environment.Be"], n, "environment.Be", "psd"),
+            matrix(cfg["environment.Ke"], n, "environment.Ke", "psd"),
+        )
+    if kind == "wall":
+        normal = vector(cfg["environment.wall_normal"], 2, "environment.wall_normal")
+        normal = normal / np.linalg.norm(normal)
+        if contact is None:
+            p = robot.home_pose[[robot.task_coordinates.index(c) for c in ("x", "y")]]
+            contact = float(normal @ p) < float(cfg["environment.wall_offset"])
+        if contact:
+            nn_ = np.zeros(n)
+            for j, c in enumerate(("x", "y")):
+                nn_[robot.task_coordinates.index(c)] = normal[j]
+            P = np.outer(nn_, nn_)
+            return (
+                "wall",
+                Z,
+                float(cfg["environment.wall_damping"]) * P,
+                float(cfg["environment.wall_stiffness"]) * P,
+            )
+    return "free", Z, Z.copy(), Z.copy()
+
+
+def zero_weight_loop(
+    cfg: ScenarioConfig, *, contact: bool | None = None, learning: bool = False
+) -> ZeroWeightLoop:
+    """The linearized zero-weight discrete closed loop of a scenario at the home pose.
+
+    Args:
+        cfg: Resolved scenario.
+        contact: Wall scenarios only: linearize in contact (``True``) or in
+            free space (``False``); default: whichever holds at the home pose.
+        learning: Include the first-order weight update (39) (NN only).
+
+    Returns:
+        The :class:`ZeroWeightLoop` (matrix, eigenvalues, spectral radius).
+
+    Raises:
+        ConfigError: what building the scenario's controller raises.
+    """
+    # The scenario → controller translation lives in ccrobot.experiments.build;
+    # importing it lazily keeps ccrobot.control free of the experiment layer
+    # (and of ccrobot.sim, which build only imports inside its plant functions).
+    from ccrobot.control.flpd import FLPDController
+    from ccrobot.control.nn import input_size
+    from ccrobot.control.nn_impedance import NNImpedanceController
+    from ccrobot.experiments.build import controller_from_config, robots_for, trajectory_from_config
+
+    robot = robots_for(cfg)
+    n = robot.n_task
+    T = cfg.control_period
+    traj = trajectory_from_config(cfg, n)
+    ctrl = controller_from_config(cfg, robot, traj)
+    s = float(cfg["plant.mass_scale"])
+    plant_robot = robot if s == 1.0 else robot.with_mass_scale(s)
+    Mbar = plant_robot.task_dynamics(plant_robot.q_home, np.zeros(n))[0]
+    Mbar = 0.5 * (Mbar + Mbar.T)
+    where, Me, Be, Ke = _environment(cfg, robot, contact)
+    Z = np.zeros((n, n))
+    kind = cfg["controller.type"]
+    filt = None
+    G = None
+    learn = None
+    if isinstance(ctrl, NNImpedanceController):
+        S = np.diag(ctrl.scale)
+        D = np.diag(ctrl.Kv + ctrl.rho * ctrl.config.nn.ZM)
+        Lam = np.diag(ctrl.Lambda)
+        K_vel = S @ D @ S
+        K_pos = K_vel @ Lam
+        K_acc, K_force = Z, Z
+        if learning:
+            nncfg = ctrl.config.nn
+            y = np.zeros(input_size(n, nncfg.input_mode, nncfg.angular_coordinates))
+            L = np.zeros((n, n))
+            eps = 1e-9
+            for i in range(n):
+                ctrl.net.reset()
+                r = np.zeros(n)
+                r[i] = eps
+                ctrl.net.update(y, r, T, nncfg.eta1, nncfg.eta2, nncfg.k)
+                L[:, i] = ctrl.net.forward(y) / eps
+            ctrl.net.reset()
+            # eta2 = 0 freezes W exactly: no learning state (it would be a spurious eigenvalue 1)
+            learn = (S, L, np.hstack([S @ Lam, S])) if np.any(L) else None
+        command = ctrl.command
+    elif isinstance(ctrl, FLPDController):
+        Mn = robot.task_dynamics(robot.q_home, np.zeros(n))[0]
+        Mn = 0.5 * (Mn + Mn.T)
+        K_pos, K_vel, K_acc = Mn @ np.diag(ctrl.kp), Mn @ np.diag(ctrl.kv), Mn
+        K_force = np.eye(n) if ctrl.config.force_feedforward else Z
+        command = ctrl.command
+    else:
+        K_pos = K_vel = K_acc = K_force = Z
+        command = None
+    if command is not None and command.filter is not None:
+        f = command.filter
+        Md, Bd, Kd = f.matrices
+        Phi_f, Gamma_f = f.discrete_matrices
+        filt = (Md, Bd, Kd, Phi_f, Gamma_f)
+        g = np.where(command.force_mask, f.config.force_error_gain, 1.0)
+        G = np.diag(g)
+    A, blocks = closed_loop_matrix(
+        mass=Mbar, env_mass=Me, env_damping=Be, env_stiffness=Ke, T=T,
+        K_pos=K_pos, K_vel=K_vel, K_acc=K_acc, K_force=K_force,
+        filter_matrices=filt, force_gain=G, learning=learn,
+    )  # fmt: skip
+    eig = np.linalg.eigvals(A)
+    if not np.all(np.isfinite(eig)):  # pragma: no cover - defensive
+        raise ConfigError(f"{cfg.name}: the linearized closed loop is not finite")
+    return ZeroWeightLoop(
+        scenario=cfg.name,
+        controller=kind,
+        contact=where,
+        period=T,
+        A=A,
+        blocks=blocks,
+        mass=Mbar + Me,
+        env_damping=Be,
+        env_stiffness=Ke,
+        eigenvalues=eig,
+        spectral_radius=float(np.max(np.abs(eig))),
+        learning=learning,
+    )
+
+
+def zero_weight_spectral_radius(cfg: ScenarioConfig, *, contact: bool | None = None) -> float:
+    """Spectral radius of the linearized zero-weight discrete closed loop (:func:`zero_weight_loop`).
+
+    ``< 1``: the sampled loop is asymptotically stable about rest at home;
+    ``> 1``: it is unstable (the run grows until saturation or divergence);
+    exactly 1 for ``controller.type = "none"`` (free rigid body).
+    """
+    return zero_weight_loop(cfg, contact=contact).spectral_radius
