@@ -40,15 +40,23 @@ projection ``v ← v − M⁻¹J_cᵀ(J_c M⁻¹ J_cᵀ)⁻¹ J_c v`` (it never 
 kinetic energy). The loop residual therefore stays ≤ 1e-12 m, far below the
 required 1e-9 m.
 
-Explicit integration is stable only for ``h ρ`` small, where ``ρ`` is the
-spectral radius of the linearized task-space system (friction slopes
-``F_c/ω_s + b``, environment damping and stiffness; RK4's stability region
-contains the left half-disc of radius 2.6). The plant estimates ``ρ`` at the
-home pose and at every reset pose and uses the sub-step
-``substep = min(dt, STABILITY_LIMIT / ρ)`` (:data:`STABILITY_LIMIT` = 1):
-with the shipped 4RRR and the paper environment this is ``dt`` itself
-(``ρ ≈ 600 1/s`` from friction); a massless damper ``Be = 100`` against the
-0.0054 kg m² platform rotation needs ~55 µs sub-steps and gets them.
+Explicit integration needs ``h ρ`` small, where ``ρ`` is the spectral radius
+of the linearized task-space system. The plant estimates it at the home pose
+and at every reset pose and uses the sub-step
+
+.. math:: h = \\min(dt,\\; 1.0/\\rho_{all},\\; 0.3/\\rho_{lin})
+
+(:data:`STABILITY_LIMIT`, :data:`ACCURACY_LIMIT`): ``ρ_all`` includes the
+Coulomb slopes ``F_c/ω_s``, which act only transiently near zero joint speed,
+so only stability matters (RK4's stability region contains the left
+half-disc of radius 2.6, and its amplification factor stays positive on the
+negative real axis: no chatter); ``ρ_lin`` has the persistent linear terms
+(viscous friction, environment stiffness and damping) whose decay must also
+be accurate (RK4 decay error 3e-5 per step at ``h ρ = 0.3``). With the
+shipped 4RRR, friction and the paper environment ``h = dt`` (``ρ_all ≈ 600
+1/s``, ``dt ρ_all ≈ 0.6``); a massless damper ``Be = 100`` against the
+0.0054 kg m² platform rotation (``ρ ≈ 2e4 1/s``) gets ~16 µs sub-steps,
+and is correspondingly slow.
 
 Torques, time and accounting
 ----------------------------
@@ -99,7 +107,6 @@ from ccrobot.sim.environment import BoundEnvironment, MassSpringDamper, Wall
 from ccrobot.sim.friction import (
     FRICTION_VELOCITY_SCALE,
     check_velocity_scale,
-    friction_slope,
 )
 from ccrobot.sim.sensors import SensorConfig, Sensors
 from ccrobot.types import Measurement, TaskState
@@ -118,6 +125,8 @@ DIVERGENCE_RESIDUAL = 1e-6
 MAX_JOINT_SPEED = 1e3
 #: Largest ``substep · ρ`` (RK4 is stable up to ≈ 2.6 in every left-half-plane direction).
 STABILITY_LIMIT = 1.0
+#: Largest ``substep · ρ`` for the persistent linear terms (RK4 decay error 3e-5 per step at 0.3).
+ACCURACY_LIMIT = 0.3
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 _dgesv = get_lapack_funcs("gesv", dtype=np.float64)
@@ -419,30 +428,45 @@ class Plant:
         return out
 
     def _stable_step(self, q: FloatArray) -> float:
-        """``STABILITY_LIMIT / ρ`` of the linearized task-space dynamics at ``q`` [s]."""
+        """Largest stable and accurate RK4 step of the linearized task-space dynamics at ``q`` [s].
+
+        ``min(STABILITY_LIMIT / ρ_all, ACCURACY_LIMIT / ρ_lin)``: ``ρ_all``
+        includes the Coulomb slopes ``F_c/ω_s`` (only felt transiently, near
+        zero joint speed, so only stability matters); ``ρ_lin`` has the
+        persistent linear terms (viscous friction, environment stiffness and
+        damping), whose decay RK4 must also resolve accurately for the energy
+        balance.
+        """
         r = self.robot
+        n = self.n_task
         S = r.velocity_map_tree_from_task(q)
-        Mbar, _ = r.task_dynamics(q, np.zeros(self.n_task))
-        D = np.zeros((self.n_task, self.n_task))
-        K = np.zeros((self.n_task, self.n_task))
+        Mbar, _ = r.task_dynamics(q, np.zeros(n))
+        D_lin = np.zeros((n, n))
+        D_coul = np.zeros((n, n))
+        K = np.zeros((n, n))
+        GS = r.loop_joint_rate_jacobian(q) @ S if self.n_loops else np.zeros((0, n))
         if self.friction:
-            D += S.T @ (friction_slope(self._fc_tree, self._b_tree, self._ws)[:, None] * S)
-            if self.n_loops:
-                GS = r.loop_joint_rate_jacobian(q) @ S
-                D += GS.T @ (friction_slope(self._fc_loop, self._b_loop, self._ws)[:, None] * GS)
+            D_lin += S.T @ (self._b_tree[:, None] * S) + GS.T @ (self._b_loop[:, None] * GS)
+            D_coul += S.T @ ((self._fc_tree / self._ws)[:, None] * S)
+            D_coul += GS.T @ ((self._fc_loop / self._ws)[:, None] * GS)
         if self._env is not None:
             Ke, De = self._env.linearization()
             K += Ke
-            D += De
+            D_lin += De
             if self._Me is not None:
                 Mbar = Mbar + self._Me
-        n = self.n_task
-        A = np.zeros((2 * n, 2 * n))
-        A[:n, n:] = np.eye(n)
-        A[n:, :n] = -np.linalg.solve(Mbar, K)
-        A[n:, n:] = -np.linalg.solve(Mbar, D)
-        rho = float(np.max(np.abs(np.linalg.eigvals(A))))
-        return STABILITY_LIMIT / rho if rho > 0 else math.inf
+
+        def rho(D: FloatArray) -> float:
+            A = np.zeros((2 * n, 2 * n))
+            A[:n, n:] = np.eye(n)
+            A[n:, :n] = -np.linalg.solve(Mbar, K)
+            A[n:, n:] = -np.linalg.solve(Mbar, D)
+            return float(np.max(np.abs(np.linalg.eigvals(A))))
+
+        r_all, r_lin = rho(D_lin + D_coul), rho(D_lin)
+        h_all = STABILITY_LIMIT / r_all if r_all > 0 else math.inf
+        h_lin = ACCURACY_LIMIT / r_lin if r_lin > 0 else math.inf
+        return min(h_all, h_lin)
 
     # ------------------------------------------------------------------ dynamics
     def _disturbance(self, t: float) -> FloatArray | None:
