@@ -129,7 +129,7 @@ STABILITY_LIMIT = 1.0
 ACCURACY_LIMIT = 0.3
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-_dgesv = get_lapack_funcs("gesv", dtype=np.float64)
+_getrf, _getrs = get_lapack_funcs(("getrf", "getrs"), dtype=np.float64)
 _posv = get_lapack_funcs("posv", dtype=np.float64)
 
 
@@ -172,6 +172,28 @@ class PlantState:
     ledger: FloatArray
     rng_state: dict[str, Any]
     substep: float
+
+
+class _Stage:
+    """The torque-independent part of one dynamics evaluation (see :meth:`Plant._stage`)."""
+
+    __slots__ = ("lu", "piv", "rhs", "P", "va", "Jt", "dtt", "Fr", "x", "xdot")
+
+    def __init__(
+        self,
+        lu: FloatArray,
+        piv: NDArray[np.int32],
+        rhs: FloatArray,
+        P: FloatArray,
+        va: FloatArray,
+        Jt: FloatArray,
+        dtt: FloatArray,
+        Fr: FloatArray,
+        x: FloatArray | None,
+        xdot: FloatArray | None,
+    ):
+        self.lu, self.piv, self.rhs, self.P, self.va = lu, piv, rhs, P, va
+        self.Jt, self.dtt, self.Fr, self.x, self.xdot = Jt, dtt, Fr, x, xdot
 
 
 def _float(value: Any, name: str) -> float:
@@ -310,7 +332,7 @@ class Plant:
         self._tau = np.zeros(self.n_act)
         self._ledger = np.zeros(4)
         self._version = 0
-        self._force_cache: tuple[int, FloatArray] | None = None
+        self._stage_cache: tuple[int, _Stage] | None = None
         self.reset()
 
     # ------------------------------------------------------------------ setup
@@ -474,16 +496,12 @@ class Plant:
             return None
         return self._dist.torque(t, self._dist_amp)
 
-    def _evaluate(
-        self, t: float, q: FloatArray, v: FloatArray, tau: FloatArray
-    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
-        """Tree acceleration and powers at one state (the hot path).
+    def _stage(self, t: float, q: FloatArray, v: FloatArray, want_pose: bool = False) -> _Stage:
+        """Everything of one dynamics evaluation that does not depend on ``τ_a`` (the hot path).
 
-        Returns:
-            ``(qdd, powers, Jt, J̇_t v, F_r)``: ``powers`` = (actuator,
-            disturbance, friction dissipation, environment dissipation) [W];
-            ``F_r`` the environment wrench without its mass term (zeros
-            without environment).
+        The KKT matrix is LU-factored here; the torque enters only the
+        right-hand side (:meth:`_solve`). Every evaluation takes this same
+        path, so a stage reused from a measurement is bit-identical to a fresh one.
         """
         n, nc, nt = self.n_tree, self._nc, self.n_task
         m, d = self._model, self._data
@@ -498,13 +516,12 @@ class Plant:
         Jt = JJ[nc : nc + nt]
         va = v[self._act]
         P = np.zeros(4)
-        P[0] = tau @ va
+        rhs = np.empty(n + nc)
         taud = self._disturbance(t)
-        rhs = self._rhs
         if taud is None:
-            Q = self._Bt @ tau
+            Q = -d.nle
         else:
-            Q = self._Bt @ (tau - taud)
+            Q = -(self._Bt @ taud) - d.nle
             P[1] = -(taud @ va)
         if self.friction:
             # Joint rates: tree joints, then loop joints (ω_loop = G v).
@@ -517,9 +534,11 @@ class Plant:
         K[:n, :n] = d.M
         if not self._M_full:
             K[self._il] = K[self._iu]
-        if self._env is not None:
+        x = xdot = None
+        if self._env is not None or want_pose:
             x = self._task_pose_data()
             xdot = Jt @ v
+        if self._env is not None:
             Fr, P[3] = self._env.evaluate(x, xdot)
             if self._Me is not None:
                 K[:n, :n] += Jt.T @ self._Me @ Jt
@@ -530,16 +549,34 @@ class Plant:
             Fr = self._zeros_task
         K[:n, n:] = Jc.T
         K[n:, :n] = Jc
-        rhs[:n] = Q - d.nle
+        rhs[:n] = Q
         rhs[n:] = -drift[:nc]
-        _, _, sol, info = _dgesv(K, rhs)
+        lu, piv, info = _getrf(K)
         if info != 0:
             raise SimulationDiverged(
                 f"singular KKT matrix at t={t:.6g} s: the loop constraints lost rank",
                 t=t,
                 state=self.get_state(),
             )
-        return sol[:n], P, Jt, drift[nc:], Fr
+        return _Stage(lu, piv, rhs, P, va, Jt, drift[nc:], Fr, x, xdot)
+
+    def _solve(self, st: _Stage, tau: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Tree acceleration and powers (actuator, disturbance, friction, environment) [W] for ``tau``."""
+        rhs = st.rhs.copy()
+        rhs[self._act] += tau
+        sol, _ = _getrs(st.lu, st.piv, rhs)
+        P = st.P.copy()
+        P[0] = tau @ st.va
+        return sol[: self.n_tree], P
+
+    def _current_stage(self) -> _Stage:
+        """The stage at the current state (cached until the state changes; reused by the next step)."""
+        c = self._stage_cache
+        if c is not None and c[0] == self._version:
+            return c[1]
+        st = self._stage(self.t, self._q, self._v, want_pose=True)
+        self._stage_cache = (self._version, st)
+        return st
 
     def _project(
         self, q: FloatArray, v: FloatArray, t: float
@@ -582,17 +619,23 @@ class Plant:
         return q, v - X @ y, res
 
     def _rk4(
-        self, t: float, q: FloatArray, v: FloatArray, tau: FloatArray, h: float
+        self,
+        t: float,
+        q: FloatArray,
+        v: FloatArray,
+        tau: FloatArray,
+        h: float,
+        st1: _Stage | None = None,
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
-        ev = self._evaluate
+        stage, solve = self._stage, self._solve
         hh = 0.5 * h
-        a1, p1, *_ = ev(t, q, v, tau)
+        a1, p1 = solve(st1 if st1 is not None else stage(t, q, v), tau)
         v2 = v + hh * a1
-        a2, p2, *_ = ev(t + hh, q + hh * v, v2, tau)
+        a2, p2 = solve(stage(t + hh, q + hh * v, v2), tau)
         v3 = v + hh * a2
-        a3, p3, *_ = ev(t + hh, q + hh * v2, v3, tau)
+        a3, p3 = solve(stage(t + hh, q + hh * v2, v3), tau)
         v4 = v + h * a3
-        a4, p4, *_ = ev(t + h, q + h * v3, v4, tau)
+        a4, p4 = solve(stage(t + h, q + h * v3, v4), tau)
         h6 = h / 6.0
         qn = q + h6 * (v + 2.0 * (v2 + v3) + v4)
         vn = v + h6 * (a1 + 2.0 * (a2 + a3) + a4)
@@ -674,13 +717,15 @@ class Plant:
         if clipped:
             self.saturation_events += 1
         self._tau = tau
-        self._version += 1
         n_sub = max(1, math.ceil(dur / self.substep - 1e-9))
         h = dur / n_sub
         t0 = self.t
+        c = self._stage_cache
+        st1 = c[1] if c is not None and c[0] == self._version else None
         for i in range(n_sub):
             t = t0 + i * h
-            qn, vn, dW = self._rk4(t, self._q, self._v, tau, h)
+            qn, vn, dW = self._rk4(t, self._q, self._v, tau, h, st1)
+            st1 = None
             t_end = t0 + (i + 1) * h if i + 1 < n_sub else t0 + dur
             if not (np.all(np.isfinite(qn)) and np.all(np.isfinite(vn))):
                 raise SimulationDiverged(
@@ -697,11 +742,12 @@ class Plant:
             self._q, self._v = qn, vn
             self._ledger = self._ledger + dW
             self.t = t_end
+            self._version += 1
 
     def tree_acceleration(self, tau_a: ArrayLike) -> FloatArray:
         """Instantaneous tree acceleration ``q̈`` for ``tau_a`` (saturated, not counted), shape (n_tree,)."""
         tau, _ = self._saturate(self._check_tau(tau_a))
-        return self._evaluate(self.t, self._q, self._v, tau)[0].copy()
+        return self._solve(self._current_stage(), tau)[0]
 
     def task_acceleration(self, tau_a: ArrayLike) -> FloatArray:
         """Instantaneous task acceleration ``ẍ = J_t q̈ + J̇_t v`` at the current state, shape (n_task,).
@@ -710,8 +756,8 @@ class Plant:
         and saturation like :meth:`step`; no side effects.
         """
         tau, _ = self._saturate(self._check_tau(tau_a))
-        a, _, Jt, dtt, _ = self._evaluate(self.t, self._q, self._v, tau)
-        return Jt @ a + dtt
+        st = self._current_stage()
+        return st.Jt @ self._solve(st, tau)[0] + st.dtt
 
     def contact_force(self) -> FloatArray:
         """Wrench ``F`` the end-effector exerts on the environment now, shape (n_task,) [N, N m].
@@ -721,39 +767,32 @@ class Plant:
         """
         if self._env is None:
             return np.zeros(self.n_task)
-        if self._force_cache is not None and self._force_cache[0] == self._version:
-            return self._force_cache[1].copy()
-        a, _, Jt, dtt, Fr = self._evaluate(self.t, self._q, self._v, self._tau)
-        F = Fr.copy()
-        if self._Me is not None:
-            F = F + self._Me @ (Jt @ a + dtt)
-        self._force_cache = (self._version, F)
-        return F.copy()
-
-    def _pose_velocity(self) -> tuple[FloatArray, FloatArray]:
-        m, d = self._model, self._data
-        pin.computeJointJacobians(m, d, self._q)
-        pin.updateFramePlacements(m, d)
-        Jt = self._sel[self._nc : self._nc + self.n_task, -6:] @ pin.getFrameJacobian(
-            m, d, self.robot.task_frame_id, _LWA
-        )
-        return self._task_pose_data(), Jt @ self._v
+        st = self._current_stage()
+        if self._Me is None:
+            return st.Fr.copy()
+        xdd = st.Jt @ self._solve(st, self._tau)[0] + st.dtt
+        return st.Fr + self._Me @ xdd
 
     def task_state(self) -> TaskState:
         """Exact task pose and velocity (no sensor model)."""
-        x, xd = self._pose_velocity()
-        return TaskState(x=x, xdot=xd)
+        st = self._current_stage()
+        return TaskState(x=st.x.copy(), xdot=st.xdot.copy())
 
     def measure(self) -> Measurement:
-        """Sensor readings at the current time (noise and bias per :class:`SensorConfig`)."""
-        x, xd = self._pose_velocity()
+        """Sensor readings at the current time (noise and bias per :class:`SensorConfig`).
+
+        The dynamics evaluation it needs (for ``force``) is reused as the
+        first RK4 stage of the next :meth:`step`, so measuring is nearly free.
+        """
+        st = self._current_stage()
+        x = st.x
         F = self.contact_force()
         x_env = self._env.env_pose(x) if self._env is not None else self._x_env_default.copy()
         s = self._sensors
         return Measurement(
             t=self.t,
-            x=s.apply("x", x),
-            xdot=s.apply("xdot", xd),
+            x=s.apply("x", x.copy()),
+            xdot=s.apply("xdot", st.xdot.copy()),
             q_a=s.apply("q_a", self._q[self._act].copy()),
             qdot_a=s.apply("qdot_a", self._v[self._act].copy()),
             force=s.apply("force", F),
@@ -765,10 +804,10 @@ class Plant:
         M = self.robot.mass_matrix(self._q)
         E = 0.5 * float(self._v @ M @ self._v)
         if self._env is not None:
-            x, xd = self._pose_velocity()
+            st = self._current_stage()
             if self._Me is not None:
-                E += 0.5 * float(xd @ self._Me @ xd)
-            E += self._env.potential(x)
+                E += 0.5 * float(st.xdot @ self._Me @ st.xdot)
+            E += self._env.potential(st.x)
         return E
 
     def work(self) -> EnergyLedger:
