@@ -280,6 +280,7 @@ class Plant:
         self._nc = r.n_constraint_rows
         self._act = np.asarray(r.actuated_index, dtype=int)
         self._limit = np.asarray(r.effort_limit, dtype=float)
+        self._neg_limit = -self._limit
 
         self._env: BoundEnvironment | None = (
             environment.bind(r) if environment is not None else None
@@ -541,8 +542,9 @@ class Plant:
         if self._env is not None:
             Fr, P[3] = self._env.evaluate(x, xdot)
             if self._Me is not None:
-                K[:n, :n] += Jt.T @ self._Me @ Jt
-                Q = Q - Jt.T @ (Fr + self._Me @ drift[nc:])
+                JtMe = Jt.T @ self._Me
+                K[:n, :n] += JtMe @ Jt
+                Q = Q - Jt.T @ Fr - JtMe @ drift[nc:]
             else:
                 Q = Q - Jt.T @ Fr
         else:
@@ -581,26 +583,34 @@ class Plant:
     def _project(
         self, q: FloatArray, v: FloatArray, t: float
     ) -> tuple[FloatArray, FloatArray, float]:
-        """Newton onto ``c(q) = 0`` then the kinetic-metric velocity projection."""
+        """Newton onto ``c(q) = 0`` (to :data:`NEWTON_TOLERANCE`), then the velocity projection.
+
+        Newton uses minimum-norm steps ``Δq = −J_cᵀ(J_c J_cᵀ)⁻¹ c``; after a
+        step only ``c`` is re-evaluated (the Jacobian of the previous iterate
+        is kept: the corrections are ~1e-10 rad, so it is exact to that
+        order). The velocity is then projected in the kinetic-energy metric
+        with ``M(q)⁻¹`` at the final ``q``.
+        """
         if not self.n_loops:
             return q, v, 0.0
         m, d = self._model, self._data
         frames = self._loop_frames
-        res = math.inf
-        Jc = self._sel_c
-        for it in range(NEWTON_MAX_ITER + 1):
-            pin.computeJointJacobians(m, d, q)
-            pin.updateFramePlacements(m, d)
-            P = np.array([d.oMf[f].translation for f in frames])
-            c = ((P[0::2] - P[1::2]) @ self._E.T).ravel()
-            Jc = self._sel_c @ np.concatenate([pin.getFrameJacobian(m, d, f, _LWA) for f in frames])
-            res = float(np.max(np.abs(c)))
-            if res <= NEWTON_TOLERANCE or not math.isfinite(res) or it == NEWTON_MAX_ITER:
-                break
+        pin.computeJointJacobians(m, d, q)
+        pin.updateFramePlacements(m, d)
+        Jc = self._sel_c @ np.concatenate([pin.getFrameJacobian(m, d, f, _LWA) for f in frames])
+        c = self._loop_residual_data()
+        res = float(np.max(np.abs(c)))
+        it = 0
+        while res > NEWTON_TOLERANCE and math.isfinite(res) and it < NEWTON_MAX_ITER:
             q = q - Jc.T @ _posv(Jc @ Jc.T, c)[1]
+            pin.framesForwardKinematics(m, d, q)
+            c = self._loop_residual_data()
+            res = float(np.max(np.abs(c)))
+            it += 1
         if not math.isfinite(res) or res > DIVERGENCE_RESIDUAL:
             raise SimulationDiverged(
-                f"loop residual {res:.3g} m after projection at t={t:.6g} s (limit {DIVERGENCE_RESIDUAL:g} m)",
+                f"loop residual {res:.3g} m after projection at t={t:.6g} s "
+                f"(limit {DIVERGENCE_RESIDUAL:g} m)",
                 t=t,
                 state=self.get_state(),
             )
@@ -618,6 +628,12 @@ class Plant:
             )
         return q, v - X @ y, res
 
+    def _loop_residual_data(self) -> FloatArray:
+        """In-plane loop constraint ``c`` from the frame placements in the plant data [m]."""
+        d = self._data
+        P = np.array([d.oMf[f].translation for f in self._loop_frames])
+        return ((P[0::2] - P[1::2]) @ self._E.T).ravel()
+
     def _rk4(
         self,
         t: float,
@@ -627,19 +643,28 @@ class Plant:
         h: float,
         st1: _Stage | None = None,
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """One classical RK4 step of ``y = (q, v, W)`` with ``W`` the work ledger.
+
+        Returns ``(q_new, v_new, ΔW)``; ``st1`` is a cached first stage.
+        """
         stage, solve = self._stage, self._solve
+        n = self.n_tree
         hh = 0.5 * h
-        a1, p1 = solve(st1 if st1 is not None else stage(t, q, v), tau)
-        v2 = v + hh * a1
-        a2, p2 = solve(stage(t + hh, q + hh * v, v2), tau)
-        v3 = v + hh * a2
-        a3, p3 = solve(stage(t + hh, q + hh * v2, v3), tau)
-        v4 = v + h * a3
-        a4, p4 = solve(stage(t + h, q + h * v3, v4), tau)
-        h6 = h / 6.0
-        qn = q + h6 * (v + 2.0 * (v2 + v3) + v4)
-        vn = v + h6 * (a1 + 2.0 * (a2 + a3) + a4)
-        return qn, vn, h6 * (p1 + 2.0 * (p2 + p3) + p4)
+        y = np.concatenate([q, v, np.zeros(4)])
+
+        def k_of(st: _Stage, vi: FloatArray) -> FloatArray:
+            a, P = solve(st, tau)
+            return np.concatenate([vi, a, P])
+
+        k1 = k_of(st1 if st1 is not None else stage(t, q, v), v)
+        y2 = y + hh * k1
+        k2 = k_of(stage(t + hh, y2[:n], y2[n : 2 * n]), y2[n : 2 * n])
+        y3 = y + hh * k2
+        k3 = k_of(stage(t + hh, y3[:n], y3[n : 2 * n]), y3[n : 2 * n])
+        y4 = y + h * k3
+        k4 = k_of(stage(t + h, y4[:n], y4[n : 2 * n]), y4[n : 2 * n])
+        yn = y + (h / 6.0) * (k1 + 2.0 * (k2 + k3) + k4)
+        return yn[:n], yn[n : 2 * n], yn[2 * n :]
 
     # ------------------------------------------------------------------ inputs
     def _check_tau(self, tau_a: ArrayLike) -> FloatArray:
@@ -661,8 +686,8 @@ class Plant:
     def _saturate(self, tau: FloatArray) -> tuple[FloatArray, bool]:
         if not self.saturate:
             return tau, False
-        clipped = np.clip(tau, -self._limit, self._limit)
-        return clipped, bool(np.any(clipped != tau))
+        clipped = np.minimum(np.maximum(tau, self._neg_limit), self._limit)
+        return clipped, bool((clipped != tau).any())
 
     # ------------------------------------------------------------------ public API
     def reset(self, x: ArrayLike | None = None, xdot: ArrayLike | None = None) -> None:
@@ -727,13 +752,13 @@ class Plant:
             qn, vn, dW = self._rk4(t, self._q, self._v, tau, h, st1)
             st1 = None
             t_end = t0 + (i + 1) * h if i + 1 < n_sub else t0 + dur
-            if not (np.all(np.isfinite(qn)) and np.all(np.isfinite(vn))):
+            if not math.isfinite(float(qn.sum() + vn.sum())):  # NaN and inf propagate through sums
                 raise SimulationDiverged(
                     f"non-finite state at t={t_end:.6g} s", t=t_end, state=self.get_state()
                 )
             qn, vn, _ = self._project(qn, vn, t_end)
-            speed = float(np.max(np.abs(vn)))
-            if speed > MAX_JOINT_SPEED:
+            speed = float(np.abs(vn).max())
+            if not speed <= MAX_JOINT_SPEED:
                 raise SimulationDiverged(
                     f"joint speed {speed:.3g} rad/s exceeds {MAX_JOINT_SPEED:g} rad/s at t={t_end:.6g} s",
                     t=t_end,

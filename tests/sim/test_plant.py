@@ -380,3 +380,22 @@ def test_measure_and_task_state(robot4):
     assert np.array_equal(ts.x, m.x) and np.array_equal(ts.xdot, m.xdot)
     p.step(np.zeros(4), 0.0123)
     assert p.t == 0.0123
+
+
+@pytest.mark.parametrize("name", ["planar_3rrr", "five_bar"])
+def test_other_shipped_robots(robots, name):
+    r = robots[name]
+    p = Plant(r, friction=False)
+    xd = np.full(r.n_task, 0.1)
+    p.reset(r.home_pose, xd)
+    Mbar, hbar = r.task_dynamics(p.q, xd)
+    J = r.jacobian_actuated_from_task(p.q)
+    tau = np.linspace(0.1, 0.3, r.n_act)
+    assert (
+        np.max(np.abs(p.task_acceleration(tau) - np.linalg.solve(Mbar, J.T @ tau - hbar))) <= 1e-8
+    )
+    e0 = p.energy()
+    for _ in range(50):
+        p.step(np.zeros(r.n_act), 0.01)
+    assert abs(p.energy() - e0) <= 1e-6 * e0
+    assert p.constraint_residual() <= 1e-9
