@@ -27,18 +27,28 @@ work and has no potential-energy change.
 
 Integration
 -----------
-Classical fourth-order Runge–Kutta on ``(q, v)`` with a fixed step, default
-:data:`DEFAULT_DT` = 1 ms, the paper-scale 1 kHz control tick. RK4 was chosen
-by the accuracy requirement (task trajectory within 1e-6 m of a tight
-reference over 0.5 s): from rest under constant torques that move the
-4RRR's platform 0.16 m and 0.8 rad in 0.5 s, RK4 is 1.7e-9 m off at 1 ms and
-3e-8 m at 2 ms, RK3 1.7e-7 / 1.4e-6 m and Heun/midpoint 8e-6 / 3e-5 m. After
+Classical fourth-order Runge–Kutta on ``(q, v)`` (and the work ledger)
+with a fixed step, default :data:`DEFAULT_DT` = 1 ms, the 1 kHz control
+tick. RK4 was chosen by the accuracy requirement (task trajectory within
+1e-6 m of a tight reference over 0.5 s). In a harsh case (constant torques
+driving the 4RRR platform 0.16 m and 0.8 rad in 0.5 s, brushing a fully
+stretched leg), against a DOP853 (rtol 1e-12) solution of the same tree ODE,
+RK4 is 1.7e-9 m off at 1 ms and 3.4e-8 m at 2 ms; RK3 1.7e-7 / 1.4e-6 m and
+Heun/midpoint 8e-6 / 3e-5 m. In the test case (0.17 m, 0.22 rad, 0.55 m/s)
+RK4 at 1 ms agrees with an independent task-space reference to 9e-11 m, the
+reference's own tolerance. A default above 1 ms would not save work in closed
+loop (sub-steps never exceed a step's duration, here the control tick).
+Cost: four KKT evaluations and one projection per ms, ≈ 0.3 ms of CPU per
+simulated ms in this numpy/Pinocchio implementation
+(:func:`ccrobot.sim.bench.bench_plant`), five times the 60 µs goal; a
+:meth:`Plant.measure` between steps costs almost nothing because its
+evaluation is reused as the next step's first RK4 stage. After
 EVERY step the state is projected onto the constraint manifold: Newton
 (minimum-norm corrections ``Δq = −J_c⁺ c``) until ``max|c| ≤``
 :data:`NEWTON_TOLERANCE` (1e-12 m), then the kinetic-energy-metric velocity
 projection ``v ← v − M⁻¹J_cᵀ(J_c M⁻¹ J_cᵀ)⁻¹ J_c v`` (it never increases the
-kinetic energy). The loop residual therefore stays ≤ 1e-12 m, far below the
-required 1e-9 m.
+kinetic energy). The loop residual therefore stays at ~1e-12 m (measured
+≤ 1.4e-12 m over 10 s of excited motion), far below the required 1e-9 m.
 
 Explicit integration needs ``h ρ`` small, where ``ρ`` is the spectral radius
 of the linearized task-space system. The plant estimates it at the home pose
@@ -697,6 +707,9 @@ class Plant:
             x: Task pose, shape (n_task,) [m, rad]; default the home pose.
             xdot: Task velocity, shape (n_task,); default zero.
 
+        Also zeroes the counters and the work ledger, forgets the held
+        torque and restarts the sensor noise stream from its seed.
+
         Raises:
             ConfigError: bad shapes or non-finite values.
             UnreachablePose: no loop-closing configuration reaches ``x``.
@@ -806,8 +819,12 @@ class Plant:
     def measure(self) -> Measurement:
         """Sensor readings at the current time (noise and bias per :class:`SensorConfig`).
 
-        The dynamics evaluation it needs (for ``force``) is reused as the
-        first RK4 stage of the next :meth:`step`, so measuring is nearly free.
+        ``force`` is :meth:`contact_force`; ``x_env`` is the rest pose of a
+        :class:`~ccrobot.sim.MassSpringDamper`, the contact pose of a
+        :class:`~ccrobot.sim.Wall` (task pose projected onto its surface) or
+        the robot's home pose in free space. The dynamics evaluation it needs
+        is reused as the first RK4 stage of the next :meth:`step`, so
+        measuring is nearly free.
         """
         st = self._current_stage()
         x = st.x

@@ -283,6 +283,11 @@ def test_get_set_state_replays_bit_for_bit(robot4):
     B, nb, wb = run()
     assert np.array_equal(A, B) and na == nb and wa == wb
     assert na > s.saturation_events
+    # measuring (whose evaluation the next step reuses) does not change the trajectory
+    p.set_state(s)
+    for k in range(50):
+        p.step(200 * _sine_torque(robot4, 0.1 + 0.002 * k), 0.002)
+    assert np.array_equal(p.q, A[-1, 10:19]) and np.array_equal(p.v, A[-1, 19:28])
 
 
 # ---------------------------------------------------------------- disturbance
