@@ -8,6 +8,7 @@ tick with the default plant step. Speed goals live here, not in tests.
 
 from __future__ import annotations
 
+import math
 import time
 
 import numpy as np
@@ -70,7 +71,7 @@ def bench_plant(n_ms: int = 1000, robot: str = "planar_4rrr") -> dict[str, float
         plant._solve(plant._stage(0.0, q, v), tau0)  # the benchmark measures the private hot path
     cpu_eval = time.process_time() - t0
 
-    sub_per_ms = max(1, round(tick / plant.substep)) if plant.substep < tick else 1
+    sub_per_ms = max(1, math.ceil(tick / plant.substep - 1e-9))
     return {
         "robot": robot,
         "environment": "MassSpringDamper.paper() attached, friction on",
