@@ -33,7 +33,7 @@ from pathlib import Path
 from typing import Any
 
 from ccrobot.errors import CcrobotError, ConfigError, OutputError
-from ccrobot.viz.scene import RunScene, SceneOptions
+from ccrobot.viz.scene import RunScene, SceneOptions, meshcat_module
 
 #: The only address the live viewer listens on.
 LOOPBACK = "127.0.0.1"
@@ -145,16 +145,17 @@ for (var i = 0; i < ccrobotCommands.length; i++) {{
 
 
 def _viewer_root() -> Path:
-    from meshcat.servers import zmqserver
+    """meshcat's bundled viewer (``meshcat/viewer/dist``, what its server serves as ``/static``)."""
+    meshcat = meshcat_module()
 
-    return Path(zmqserver.VIEWER_ROOT).resolve()
+    return (Path(meshcat.__file__).resolve().parent / "viewer" / "dist").resolve()
 
 
 def recording_visualizer(
     title: str = "ccrobot", caption: str = "", summary: dict[str, Any] | None = None
 ) -> Any:
     """A ``meshcat.Visualizer`` backed by a :class:`RecordingWindow` (no server)."""
-    import meshcat
+    meshcat = meshcat_module()
 
     return meshcat.Visualizer(window=RecordingWindow(title, caption, summary))
 
@@ -162,8 +163,13 @@ def recording_visualizer(
 # --------------------------------------------------------------------------- live server
 def _bridge_class() -> type:
     """meshcat's ZMQ/WebSocket bridge with its HTTP server pinned to :data:`LOOPBACK`."""
+    import warnings
+
     import tornado.web
-    from meshcat.servers import zmqserver as zs
+
+    with warnings.catch_warnings():  # meshcat imports pyzmq's deprecated zmq.eventloop.ioloop
+        warnings.simplefilter("ignore", DeprecationWarning)
+        from meshcat.servers import zmqserver as zs
 
     class _LoopbackApplication(tornado.web.Application):
         def __init__(self, handlers: list, address: str):
@@ -269,7 +275,7 @@ class LocalMeshcatServer:
 
     def visualizer(self) -> Any:
         """A ``meshcat.Visualizer`` connected to this server."""
-        import meshcat
+        meshcat = meshcat_module()
 
         with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints the URL; we print our own
             vis = meshcat.Visualizer(zmq_url=self.zmq_url)
@@ -337,7 +343,7 @@ def draw_animation(vis: Any, scene: RunScene, fps: float, *, loop: bool = False)
     Returns:
         The number of frames.
     """
-    from meshcat.animation import Animation
+    Animation = meshcat_module().animation.Animation
 
     scene.draw(vis)
     rows = scene.sample_indices(fps)
@@ -352,7 +358,7 @@ def draw_animation(vis: Any, scene: RunScene, fps: float, *, loop: bool = False)
 def _caption(scene: RunScene) -> str:
     return (
         f"{scene.run.config.name} · {scene.robot.name} · environment {scene.env_kind} · "
-        f"green x_d, red x_c, black x · arrow F on the environment ({scene.options.force_scale:g} m/N) · "
+        f"green x_d, red x_c, black x · arrow F on the environment ({scene.force_scale:g} m/N) · "
         "Open Controls → Animations to replay"
     )
 

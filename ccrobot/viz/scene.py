@@ -47,6 +47,8 @@ FloatArray = NDArray[np.float64]
 ROOT = "ccrobot"
 #: Scale of the force arrow [m/N].
 DEFAULT_FORCE_SCALE = 0.05
+#: Longest arrow the automatic force scale allows for the 99th-percentile force [m].
+MAX_TYPICAL_ARROW = 0.25
 #: Height of trajectories, task point and arrow above the plane [m] (above 1 cm thick links).
 OVERLAY_HEIGHT = 0.012
 #: Forces below this magnitude draw no arrow [N].
@@ -104,6 +106,21 @@ class VisualShape:
         if self.mesh_file is not None:
             d["mesh_file"] = str(self.mesh_file)
         return d
+
+
+def meshcat_module() -> Any:
+    """``import meshcat`` without its import-time DeprecationWarning.
+
+    meshcat 0.3.2 imports pyzmq's deprecated ``zmq.eventloop.ioloop`` when
+    the package loads; the warning is about meshcat, not about ccrobot's use.
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        import meshcat
+        import meshcat.animation
+        import meshcat.geometry
+
+    return meshcat
 
 
 def _mesh_path(filename: str, urdf_dir: Path) -> Path:
@@ -202,14 +219,14 @@ def _hex(rgba: Sequence[float]) -> int:
 
 
 def _material(rgba: Sequence[float]) -> Any:
-    import meshcat.geometry as mg
+    mg = meshcat_module().geometry
 
     return mg.MeshLambertMaterial(color=_hex(rgba), opacity=float(rgba[3]))
 
 
 def _geometry(shape: VisualShape) -> tuple[Any, FloatArray] | None:
     """meshcat geometry of a shape and the extra transform it needs (None: not drawable)."""
-    import meshcat.geometry as mg
+    mg = meshcat_module().geometry
 
     if shape.kind == "box":
         return mg.Box(list(shape.size)), np.eye(4)
@@ -250,9 +267,7 @@ def _translation(p: Sequence[float]) -> FloatArray:
 
 def _is_frame(target: Any) -> bool:
     """Whether ``target`` is one frame of a meshcat animation (not a live visualizer)."""
-    from meshcat.animation import AnimationFrameVisualizer
-
-    return isinstance(target, AnimationFrameVisualizer)
+    return isinstance(target, meshcat_module().animation.AnimationFrameVisualizer)
 
 
 def set_pose(target: Any, matrix: FloatArray, scale: Sequence[float] | None = None) -> None:
@@ -324,7 +339,7 @@ class RobotScene:
 
     def draw(self, vis: Any) -> None:
         """Create the link nodes under ``vis`` (e.g. ``viewer["ccrobot/robot"]``)."""
-        import meshcat.geometry as mg
+        mg = meshcat_module().geometry
 
         for shape in self.shapes:
             made = _geometry(shape)
@@ -359,19 +374,24 @@ class SceneOptions:
     """Appearance of a run scene.
 
     Attributes:
-        force_scale: Arrow length per unit force [m/N].
+        force_scale: Arrow length per unit force [m/N]; ``None`` picks
+            :data:`DEFAULT_FORCE_SCALE` unless the 99th percentile of ``|F|``
+            would then be longer than :data:`MAX_TYPICAL_ARROW`, in which
+            case the largest 1-2-5 step keeping it shorter.
         show_actual: Draw the measured path ``x`` as well as ``x_d``, ``x_c``.
         max_polyline_points: Polylines are decimated to at most this many vertices.
         wall_length: Length of the wall box along the surface [m] (0: from the robot's size).
     """
 
-    force_scale: float = DEFAULT_FORCE_SCALE
+    force_scale: float | None = None
     show_actual: bool = True
     max_polyline_points: int = 2000
     wall_length: float = 0.0
 
     def __post_init__(self) -> None:
-        if not (math.isfinite(self.force_scale) and self.force_scale > 0):
+        if self.force_scale is not None and not (
+            math.isfinite(self.force_scale) and self.force_scale > 0
+        ):
             raise ConfigError(f"force_scale={self.force_scale}: must be a finite number > 0 [m/N]")
         if self.max_polyline_points < 2:
             raise ConfigError(f"max_polyline_points={self.max_polyline_points}: must be >= 2")
@@ -380,7 +400,7 @@ class SceneOptions:
 
 
 def _polyline(points_xy: FloatArray, color: int, max_points: int) -> Any:
-    import meshcat.geometry as mg
+    mg = meshcat_module().geometry
 
     n = len(points_xy)
     idx = (
@@ -432,6 +452,8 @@ class RunScene:
         self.env_kind = str(run.config["environment.kind"])
         coords = self.robot.task_coordinates
         self._fxy = [coords.index(c) for c in ("x", "y") if c in coords]
+        #: Arrow length per unit force [m/N].
+        self.force_scale = self.options.force_scale or auto_force_scale(self.F[:, self._fxy])
 
     @property
     def n_samples(self) -> int:
@@ -486,7 +508,7 @@ class RunScene:
 
     def draw(self, vis: Any) -> None:
         """Create every node under ``vis`` and pose it at the first sample."""
-        import meshcat.geometry as mg
+        mg = meshcat_module().geometry
 
         root = vis[ROOT]
         self.robot_scene.draw(root["robot"])
@@ -563,7 +585,7 @@ class RunScene:
         f = np.zeros(2)
         f[: len(self._fxy)] = F[self._fxy]
         mag = float(np.hypot(*f))
-        length = self.options.force_scale * mag if mag > FORCE_THRESHOLD else 0.0
+        length = self.force_scale * mag if mag > FORCE_THRESHOLD else 0.0
         head_len = ARROW_HEAD_LENGTH
         head = min(1.0, length / head_len) if length > 0 else _TINY
         shaft = max(length - head_len, _TINY)
@@ -583,8 +605,28 @@ class RunScene:
             "visuals": [s.describe() for s in self.robot_scene.shapes],
             "environment": self.env_kind,
             "duration_s": float(self.t[-1] - self.t[0]) if self.n_samples else 0.0,
-            "force_scale_m_per_N": self.options.force_scale,
+            "force_scale_m_per_N": self.force_scale,
         }
+
+
+def auto_force_scale(forces: FloatArray) -> float:
+    """Arrow scale for in-plane forces ``forces`` (N, 2) [N]: see :class:`SceneOptions` [m/N]."""
+    f = np.asarray(forces, dtype=float).reshape(len(forces), -1)
+    mags = (
+        np.hypot(f[:, 0], f[:, 1])
+        if f.shape[1] >= 2
+        else np.abs(f[:, 0])
+        if f.shape[1]
+        else np.zeros(0)
+    )
+    mags = mags[np.isfinite(mags)]
+    typical = float(np.percentile(mags, 99)) if mags.size else 0.0
+    if typical * DEFAULT_FORCE_SCALE <= MAX_TYPICAL_ARROW:
+        return DEFAULT_FORCE_SCALE
+    limit = MAX_TYPICAL_ARROW / typical
+    exp = math.floor(math.log10(limit))
+    step = max(m for m in (1.0, 2.0, 5.0) if m * 10.0**exp <= limit * (1 + 1e-12))
+    return step * 10.0**exp
 
 
 def set_camera(vis: Any, extent: float) -> None:
@@ -607,6 +649,8 @@ __all__ = [
     "RunScene",
     "SceneOptions",
     "VisualShape",
+    "auto_force_scale",
+    "meshcat_module",
     "read_visuals",
     "set_camera",
     "set_pose",

@@ -261,7 +261,8 @@ def workspace_figure(
         interpolation="nearest",
     )
     cb = fig.colorbar(img, ax=ax, shrink=0.85, extend="max" if np.isinf(cond).any() else "neither")
-    cb.set_label("actuation condition number κ (yaw column / L)")
+    scaled = " (yaw column / L)" if psi is not None else ""
+    cb.set_label(f"actuation condition number κ{scaled}")
     piv = base_pivots(robot)
     ax.plot(piv[:, 0], piv[:, 1], "^", color="black", ms=9, label="base pivots (actuators)")
     home = robot.home_pose
