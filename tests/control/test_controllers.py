@@ -1,0 +1,285 @@
+"""Controllers of issue 5: NN impedance at zero weights, FL-PD, layering, wrench mapping.
+
+Tests ccrobot/control/{base,flpd,nn_impedance}.py against hand-written laws,
+the symbolic FL-PD function and the perfect-model closed loop.
+"""
+
+from __future__ import annotations
+
+import ast
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import ccrobot
+from ccrobot.control.base import CommandConfig, CommandGenerator
+from ccrobot.control.flpd import FLPDConfig, FLPDController
+from ccrobot.control.nn import NNConfig
+from ccrobot.control.nn_impedance import NNImpedanceConfig, NNImpedanceController
+from ccrobot.experiments.build import controller_from_config, robots_for
+from ccrobot.experiments.config import load_scenario
+from ccrobot.experiments.runner import run_scenario
+from ccrobot.experiments.trajectory import SineTrajectory, trajectory_from_config
+from ccrobot.symbolic.flpd import flpd_function, flpd_numeric
+from ccrobot.types import Measurement
+
+T = 1e-3
+CONTROL_DIR = Path(ccrobot.__file__).parent / "control"
+
+
+def paper_trajectory(robot) -> SineTrajectory:
+    n = robot.n_task
+    return SineTrajectory(
+        center=robot.home_pose.copy(),
+        amplitude=np.array([0.1, 0.1, np.pi / 20])[:n],
+        frequency_hz=np.ones(n),
+        phase=np.zeros(n),
+    )
+
+
+def random_measurement(robot, rng, t: float, traj: SineTrajectory, force=None) -> Measurement:
+    """A measurement near the desired pose at ``t`` (a few mm / mrad off, random velocity)."""
+    xd, xd_dot, _ = traj(t)
+    n = robot.n_task
+    x = xd + rng.normal(scale=[3e-3, 3e-3, 2e-2][:n])
+    xdot = xd_dot + rng.normal(scale=0.05, size=n)
+    q = robot.inverse_kinematics(x)
+    qa_dot = robot.jacobian_actuated_from_task(q) @ xdot
+    return Measurement(
+        t=t,
+        x=x,
+        xdot=xdot,
+        q_a=robot.actuated_positions(q),
+        qdot_a=qa_dot,
+        force=np.zeros(n) if force is None else np.asarray(force, dtype=float),
+        x_env=robot.home_pose.copy(),
+    )
+
+
+# ------------------------------------------------------------------ NN at zero weights
+@pytest.mark.parametrize("mode", ["paper", "preprocessed", "partitioned"])
+def test_zero_weights_give_exactly_the_robust_pd_torque(robot4, mode):
+    """F = s ⊙ (Kv + ρ ZM) r', r' = s ⊙ (ė + Λ e), then the minimum-norm torque (paper: 'a robust PD')."""
+    rng = np.random.default_rng(5)
+    robot, n = robot4, robot4.n_task
+    traj = paper_trajectory(robot)
+    Lam, Kv, rho, ZM = (
+        np.array([100.0, 80.0, 120.0]),
+        np.array([10.0, 12.0, 8.0]),
+        np.array([1.0, 0.5, 2.0]),
+        10.0,
+    )
+    scale = np.array([1.0, 1.0, 0.06])
+    nn = NNConfig(
+        Lambda=tuple(Lam),
+        Kv=tuple(Kv),
+        rho=1.0,
+        ZM=ZM,
+        eta1=50.0,
+        eta2=10.0,
+        k=0.1,
+        input_mode=mode,
+    )
+    cfg = NNImpedanceConfig(nn, rho=tuple(rho), task_scale=tuple(scale))
+    ctrl = NNImpedanceController(robot, cfg, CommandGenerator(n, T, traj, CommandConfig()), T)
+    t = 0.123
+    m = random_measurement(robot, rng, t, traj)
+    ctrl.reset(t, m)
+    tau = ctrl.step(t, m)
+    xd, xd_dot, _ = traj(t)
+    e, e_dot = xd - m.x, xd_dot - m.xdot
+    r_scaled = scale * (e_dot + Lam * e)
+    F = scale * ((Kv + rho * ZM) * r_scaled)
+    q = robot.inverse_kinematics(m.x)
+    np.testing.assert_allclose(ctrl.signals()["F_task"], F, rtol=1e-13, atol=1e-13)
+    np.testing.assert_allclose(tau, robot.resolve_redundancy(q, F), rtol=1e-9, atol=1e-11)
+    assert np.all(ctrl.signals()["f_hat"] == 0.0)
+    # learning is on: the next tick is no longer the robust PD
+    m2 = random_measurement(robot, rng, t + T, traj)
+    ctrl.step(t + T, m2)
+    assert np.any(ctrl.signals()["f_hat"] != 0.0)
+
+
+def test_frozen_weights_stay_the_robust_pd(robot4):
+    cfg = load_scenario(
+        "nn_position_frozen", {"environment.kind": "none", "impedance.enabled": False}
+    )
+    robot = robot4
+    traj = trajectory_from_config(cfg, robot.n_task)
+    ctrl = controller_from_config(cfg, robot, traj)
+    rng = np.random.default_rng(2)
+    m = random_measurement(robot, rng, 0.0, traj)
+    ctrl.reset(0.0, m)
+    for k in range(5):
+        t = k * T
+        m = random_measurement(robot, rng, t, traj)
+        ctrl.step(t, m)
+        xd, xd_dot, _ = traj(t)
+        r = (xd_dot - m.xdot) + 100.0 * (xd - m.x)
+        np.testing.assert_allclose(ctrl.signals()["F_task"], 20.0 * r, rtol=1e-13, atol=1e-12)
+        assert ctrl.signals()["z_norm"] == 0.0
+
+
+# ------------------------------------------------------------------ FL-PD
+@pytest.mark.parametrize("force_feedforward", [False, True])
+def test_flpd_torque_equals_the_symbolic_law(robot4, force_feedforward):
+    """Same law as ccrobot.symbolic.flpd: its numpy reference and its CasADi function, to 1e-10."""
+    rng = np.random.default_rng(11)
+    robot, n = robot4, robot4.n_task
+    traj = paper_trajectory(robot)
+    kp, kv = rng.uniform(100, 800, n), rng.uniform(5, 40, n)
+    weights = rng.uniform(0.5, 2.0, robot.n_act)
+    ctrl = FLPDController(
+        robot,
+        FLPDConfig(tuple(kp), tuple(kv), force_feedforward, tuple(weights)),
+        CommandGenerator(n, T, traj, CommandConfig()),
+    )
+    t = 0.37
+    F_meas = rng.normal(size=n)
+    m = random_measurement(robot, rng, t, traj, force=F_meas)
+    ctrl.reset(t, m)
+    tau = ctrl.step(t, m)
+    q = robot.inverse_kinematics(m.x)
+    xd, xd_dot, xd_ddot = traj(t)
+    F_ff = F_meas if force_feedforward else np.zeros(n)
+    args = (q, m.x, m.xdot, xd, xd_dot, xd_ddot, kp, kv, F_ff, weights)
+    tau_ref, F_ref = flpd_numeric(robot, *args)
+    np.testing.assert_allclose(tau, tau_ref, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(ctrl.signals()["F_task"], F_ref, rtol=0, atol=1e-10)
+    tau_sym, F_sym = (np.asarray(v).ravel() for v in flpd_function(robot)(*args))
+    np.testing.assert_allclose(tau, tau_sym, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(ctrl.signals()["F_task"], F_sym, rtol=0, atol=1e-10)
+
+
+def _perfect_model_run(rate_hz: float):
+    """FL-PD Kp = 400, Kv = 40 (critically damped, 20 rad/s) on a perfect model, 1.5 s.
+
+    Plant friction off, free space, mass_scale 1, sensors exact, started at
+    rest on the moving paper trajectory (initial velocity error 0.63 m/s).
+    """
+    cfg = load_scenario(
+        "pd",
+        {
+            "plant.friction": False,
+            "controller.kp": 400.0,
+            "controller.kv": 40.0,
+            "plant.initial": "rest",
+            "duration": 1.5,
+            "control.rate_hz": rate_hz,
+            "plant.dt": 1.0 / rate_hz,
+        },
+    )
+    return run_scenario(cfg)
+
+
+@pytest.fixture(scope="module")
+def perfect_model_run():
+    return _perfect_model_run(1000.0)
+
+
+def test_flpd_perfect_model_tracks_the_error_ode(perfect_model_run):
+    """Early on the error is ë + Kv ė + Kp e = 0 from e(0) = 0, ė(0) = ẋd(0): e(t) = ẋd(0) t e^{-20 t}."""
+    log = perfect_model_run.log
+    t, x, xd = log["t"], log["x"], log["xd"]
+    xd_dot0 = 0.1 * 2 * np.pi
+    e_ode = xd_dot0 * t * np.exp(-20.0 * t)
+    w = t <= 0.3
+    err = (xd - x)[w, 0]
+    # sampled-data deviation from the continuous ODE, O(T): measured 1.9 % of the 11.6 mm peak
+    assert np.max(np.abs(err - e_ode[w])) < 0.04 * np.max(e_ode)
+    assert np.max(np.abs(err)) == pytest.approx(xd_dot0 / (20.0 * np.e), rel=0.03)
+
+
+def _residual(run) -> float:
+    log = run.log
+    w = log["t"] >= 1.0
+    return float(np.max(np.linalg.norm((log["x"] - log["xd"])[w, :2], axis=1)))
+
+
+def test_flpd_perfect_model_error_vanishes_to_the_sampled_data_residual(perfect_model_run):
+    """After 1 s the transient is e^{-20}-small; what is left is the ZOH residual, O(T).
+
+    The torque is held over T while ẍd keeps changing: an acceleration error
+    of about x⃛d T/2 = 0.1 (2π)³ 1e-3 / 2 = 0.012 m/s² per axis, which the PD
+    loop attenuates by |−ω² + j Kv ω + Kp| = |360 + 251 j| = 439 at 1 Hz:
+    2.8e-5 m per axis, 4e-5 m in (x, y). Measured: 4.1e-5 m over [1, 1.5] s
+    (the shipped ``pd_kp400``, friction on, Kv = 10, has 1.3 mm RMS),
+    and 2.1e-5 m at 2 kHz: halving T halves it.
+    """
+    r1 = _residual(perfect_model_run)
+    assert r1 < 6e-5
+    assert perfect_model_run.metrics["saturation_events"] == 0
+    r2 = _residual(_perfect_model_run(2000.0))
+    assert 0.4 < r2 / r1 < 0.6
+
+
+# ------------------------------------------------------------------ layering
+CONTROL_MODULES = sorted(p.stem for p in CONTROL_DIR.glob("*.py") if p.stem != "__init__")
+
+
+def test_controllers_never_import_the_plant_at_import_time():
+    code = (
+        "import importlib, json, sys\n"
+        f"for m in {CONTROL_MODULES!r}:\n"
+        "    importlib.import_module('ccrobot.control.' + m)\n"
+        "print(json.dumps(sorted(k for k in sys.modules if k.startswith(('ccrobot.sim', 'ccrobot.experiments')))))\n"
+    )
+    root = Path(ccrobot.__file__).parent.parent
+    out = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        cwd=root,
+        timeout=120,
+        check=True,
+    )
+    assert json.loads(out.stdout.strip().splitlines()[-1]) == []
+
+
+@pytest.mark.parametrize("module", CONTROL_MODULES)
+def test_no_control_module_mentions_ccrobot_sim_in_any_import(module):
+    """Also the lazy imports inside functions (ast walk of the whole module)."""
+    tree = ast.parse((CONTROL_DIR / f"{module}.py").read_text())
+    names = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names += [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            names.append(node.module)
+            if node.module == "ccrobot":
+                names += [f"ccrobot.{a.name}" for a in node.names]
+    assert not [n for n in names if n == "ccrobot.sim" or n.startswith("ccrobot.sim.")]
+
+
+# ------------------------------------------------------------------ wrench mapping
+@pytest.mark.parametrize(
+    ("scenario", "overrides"),
+    [
+        ("pd", {}),
+        ("pd", {"redundancy.weights": [1.0, 2.0, 0.5, 1.5], "redundancy.preload": 0.3}),
+        ("nn_position", {}),
+        ("nn_force", {}),
+        ("free_to_contact", {"redundancy.weights": [1.0, 2.0, 0.5, 1.5]}),
+    ],
+)
+def test_actuator_torques_produce_the_task_wrench(robot4, scenario, overrides):
+    """Jᵀτ = F_task for every controller output (J at the measured pose)."""
+    cfg = load_scenario(scenario, overrides)
+    robot = robots_for(cfg)
+    traj = trajectory_from_config(cfg, robot.n_task)
+    ctrl = controller_from_config(cfg, robot, traj)
+    rng = np.random.default_rng(3)
+    m = random_measurement(robot, rng, 0.0, traj, force=rng.normal(size=3))
+    ctrl.reset(0.0, m)
+    for k in range(4):
+        m = random_measurement(robot, rng, k * T, traj, force=rng.normal(size=3))
+        tau = ctrl.step(k * T, m)
+        J = robot.jacobian_actuated_from_task(robot.inverse_kinematics(m.x))
+        F = ctrl.signals()["F_task"]
+        np.testing.assert_allclose(
+            J.T @ tau, F, rtol=1e-9, atol=1e-10 * max(1.0, np.max(np.abs(F)))
+        )
