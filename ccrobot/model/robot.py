@@ -679,6 +679,62 @@ class RobotModel:
             tau += preload * nvec
         return tau
 
+    def resolve_redundancy_bounded(
+        self,
+        q: ArrayLike,
+        F_task: ArrayLike,
+        limits: ArrayLike | None = None,
+        weights: ArrayLike | None = None,
+        active: ArrayLike | None = None,
+        J: FloatArray | None = None,
+    ) -> tuple[FloatArray, bool]:
+        """Torque-limit-aware redundancy resolution (load sharing).
+
+        .. math:: \min_\tau \tfrac12 \tau^T W \tau \;\text{s.t.}\;
+                  J^T \tau = F,\; |\tau_i| \le \bar\tau_i,\; \tau_i = 0 \text{ for failed } i
+
+        solved with ``quadprog`` (Goldfarb–Idnani dual active set). When no
+        torque within the limits produces ``F`` exactly, the closest wrench is
+        produced instead (bounded least squares ``min ‖Jᵀτ − F‖`` with
+        :func:`scipy.optimize.lsq_linear`) and ``exact`` is False.
+
+        Args:
+            q: Closed configuration (ignored when ``J`` is given).
+            F_task: Task wrench, (n_task,).
+            limits: Torque limits (n_act,) [N m]; default the URDF effort limits.
+            weights: Diagonal of ``W`` (n_act,), default ones.
+            active: Boolean mask of working actuators.
+            J: Precomputed ``jacobian_actuated_from_task(q)``.
+
+        Returns:
+            ``(tau_actuated, exact)``.
+        """
+        import quadprog
+        from scipy.optimize import lsq_linear
+
+        F = self._check_task(F_task, "F_task")
+        J = self.jacobian_actuated_from_task(q) if J is None else J
+        mask = self._active_mask(active)
+        lim = self.effort_limit if limits is None else np.asarray(limits, dtype=float)
+        if lim.shape != (self.n_act,) or not np.all(lim > 0):
+            raise ConfigError(f"limits must be {self.n_act} numbers > 0, got {np.asarray(lim).tolist()}")
+        w = np.ones(self.n_act) if weights is None else np.asarray(weights, dtype=float)
+        if w.shape != (self.n_act,) or np.any(w <= 0) or not np.all(np.isfinite(w)):
+            raise ConfigError(f"weights must be {self.n_act} finite numbers > 0")
+        Ja, la, wa = J[mask], lim[mask], w[mask]
+        na = Ja.shape[0]
+        C = np.hstack([Ja, np.eye(na), -np.eye(na)])
+        b = np.concatenate([F, -la, -la])
+        tau = np.zeros(self.n_act)
+        try:
+            sol = quadprog.solve_qp(np.diag(wa), np.zeros(na), C, b, meq=self.n_task)[0]
+            tau[mask] = sol
+            return tau, True
+        except ValueError:
+            res = lsq_linear(Ja.T, F, bounds=(-la, la), method="bvls")
+            tau[mask] = res.x
+            return tau, False
+
     # ---------------------------------------------------------------- singularity
     def singularity_measure(self, q: ArrayLike) -> float:
         """Condition number of the actuation map with the yaw column scaled.

@@ -274,3 +274,43 @@ def test_load_robot_by_path_and_unknown_name(tmp_path):
     assert robot.n_act == 2
     with pytest.raises(ccrobot.CcrobotError, match="shipped robots"):
         ccrobot.load_robot("no_such_robot")
+
+
+def test_bounded_redundancy_matches_min_norm_when_inside_limits(robot4):
+    q = robot4.inverse_kinematics(robot4.home_pose + [0.01, 0.0, 0.05])
+    F = np.array([2.0, -1.0, 0.02])
+    tau_qp, exact = robot4.resolve_redundancy_bounded(q, F)
+    assert exact
+    np.testing.assert_allclose(tau_qp, robot4.resolve_redundancy(q, F), atol=1e-10)
+
+
+def test_bounded_redundancy_shares_load_within_limits(robot4):
+    """A wrench whose min-norm solution exceeds a limit is still produced exactly within the limits."""
+    q = robot4.inverse_kinematics(robot4.home_pose)
+    J = robot4.jacobian_actuated_from_task(q)
+    F = np.array([6.0, 0.0, 0.0])
+    tau_mn = robot4.resolve_redundancy(q, F)
+    i = int(np.argmax(np.abs(tau_mn)))
+    limits = np.full(4, 10.0)
+    limits[i] = 0.8 * abs(tau_mn[i])  # min-norm violates this actuator's limit
+    tau, exact = robot4.resolve_redundancy_bounded(q, F, limits=limits)
+    assert exact
+    np.testing.assert_allclose(J.T @ tau, F, atol=1e-9)
+    assert np.all(np.abs(tau) <= limits + 1e-9)
+    # optimality against an independent solver: scipy SLSQP on the same QP
+    from scipy.optimize import minimize
+
+    res = minimize(lambda t: 0.5 * t @ t, tau_mn, jac=lambda t: t, method="SLSQP",
+                   constraints=[{"type": "eq", "fun": lambda t: J.T @ t - F, "jac": lambda t: J.T}],
+                   bounds=[(-lim, lim) for lim in limits], options={"ftol": 1e-14, "maxiter": 200})
+    assert res.success
+    np.testing.assert_allclose(tau, res.x, atol=1e-6)
+
+
+def test_bounded_redundancy_infeasible_gives_closest_wrench(robot4):
+    q = robot4.q_home
+    tau, exact = robot4.resolve_redundancy_bounded(q, np.array([500.0, 0.0, 0.0]))
+    assert not exact
+    assert np.all(np.abs(tau) <= robot4.effort_limit + 1e-9)
+    J = robot4.jacobian_actuated_from_task(q)
+    assert (J.T @ tau)[0] > 50.0  # pushes as hard as the limits allow in the right direction
