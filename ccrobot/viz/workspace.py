@@ -248,9 +248,7 @@ def workspace_figure(
     vmax = max(vmax, 1.0 + 1e-6)
     import matplotlib
 
-    cmap = matplotlib.colormaps["viridis"].copy()
-    cmap.set_bad(alpha=0.0)
-    cmap.set_over("red")
+    cmap = matplotlib.colormaps["viridis"].with_extremes(bad=(0.0, 0.0, 0.0, 0.0), over="red")
     shown = np.where(np.isinf(cond), vmax * 10.0, cond)  # singular cells: the "over" colour
     img = ax.imshow(
         np.ma.masked_invalid(shown),
