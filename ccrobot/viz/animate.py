@@ -230,6 +230,12 @@ class LocalMeshcatServer:
         self.zmq_url: str = self._bridge.zmq_url
         self.web_url: str = self._bridge.web_url
         self.port: int = int(self._bridge.fileserver_port)
+        exposed = [a for a in self.listening_addresses() if a[0] != LOOPBACK]
+        if exposed:  # defence in depth: never leave a non-loopback listener running
+            self.close()
+            raise OutputError(
+                f"the meshcat server listened on {exposed}; only {LOOPBACK} is allowed"
+            )
 
     def _serve(self) -> None:
         import asyncio

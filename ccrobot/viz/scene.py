@@ -353,9 +353,8 @@ class RobotScene:
         vis["task_point"].set_object(
             mg.Sphere(radius), mg.MeshLambertMaterial(color=_COLORS["task_point"])
         )
-        vis["task_point"]["axes"].set_object(
-            mg.triad(0.05)
-        )  # shows the platform yaw (x red, y green)
+        # the task-frame axes (x red, y green) show the platform yaw
+        vis["task_point"]["axes"].set_object(mg.triad(0.05))
 
     def pose(self, vis: Any, q: FloatArray, *, moving_only: bool = False) -> FloatArray:
         """Place the link nodes for configuration ``q``; returns the task-frame placement (4, 4)."""
@@ -454,6 +453,12 @@ class RunScene:
         self._fxy = [coords.index(c) for c in ("x", "y") if c in coords]
         #: Arrow length per unit force [m/N].
         self.force_scale = self.options.force_scale or auto_force_scale(self.F[:, self._fxy])
+        #: Environment rest pose x_env (mass-spring-damper) [m, rad].
+        self.rest_pose = self._rest_pose()
+        # a detached mass-spring-damper is inert (sim/environment): no spring to draw
+        self._spring = self.env_kind == "mass_spring_damper" and bool(
+            run.config["environment.attached"]
+        )
 
     @property
     def n_samples(self) -> int:
@@ -520,7 +525,7 @@ class RunScene:
             )
             env["wall"].set_transform(T)
         elif self.env_kind == "mass_spring_damper":
-            rest = self._rest_pose()
+            rest = self.rest_pose
             radius = 0.04
             env["rest"].set_object(
                 mg.Cylinder(0.004, radius),
@@ -534,6 +539,7 @@ class RunScene:
             env["rest"].set_transform(
                 _translation([rest[0], rest[1], OVERLAY_HEIGHT]) @ _rot_z(yaw) @ _Y_TO_Z
             )
+        if self._spring:
             unit = np.array([[0.0, 1.0], [0.0, 0.0], [0.0, 0.0]], dtype=np.float32)
             env["spring"].set_object(
                 mg.Line(
@@ -571,8 +577,8 @@ class RunScene:
         root = vis[ROOT]
         task = self.robot_scene.pose(root["robot"], self.q[k], moving_only=moving_only)
         p = np.array([task[0, 3], task[1, 3], OVERLAY_HEIGHT])
-        if self.env_kind == "mass_spring_damper":
-            rest = self._rest_pose()
+        if self._spring:
+            rest = self.rest_pose
             d = p[:2] - rest[:2]
             length = float(np.hypot(*d))
             T = _translation([rest[0], rest[1], OVERLAY_HEIGHT]) @ _rot_z(
