@@ -1,0 +1,392 @@
+"""The content of ``report.html`` / ``report.md``: sections, tables, figures, captions.
+
+Captions state what the paper reported and what we measured; numbers come
+from the runs (:class:`~ccrobot.report.results.Results`) and the claims.
+Optional parts written by other modules are used when importable:
+``ccrobot.symbolic.omega_delta.fixed_point_demo`` (fixed-point vn
+demonstration), ``ccrobot.viz.workspace.workspace_figure`` (workspace map;
+otherwise :func:`ccrobot.report.figures.workspace_map`).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from ccrobot.report import figures as F
+from ccrobot.report.claims import impedance_achievable
+from ccrobot.report.html import Code, Document, Fig, Link, Para, Section, Table
+from ccrobot.report.results import Results
+from ccrobot.report.runset import GROUPS, RunSpec
+
+
+@dataclass
+class SessionInfo:
+    """What the report says about how it was produced."""
+
+    quick: bool
+    executor: str
+    engine: str
+    engine_note: str
+    runs_wall_s: float
+    executed: int
+    resumed: int
+    ccrobot_version: str
+    git: str | None
+    animations: dict[str, str]  # run name → relative path of its animation HTML
+    animation_note: str | None = None
+
+
+def fmt(v: Any, digits: int = 3) -> str:
+    """Compact number formatting; ``None`` → ``—``."""
+    if v is None:
+        return "—"
+    if isinstance(v, bool):
+        return str(v)
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if isinstance(v, (float, np.floating)):
+        if not math.isfinite(float(v)):
+            return str(v)
+        return f"{float(v):.{digits}g}"
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(fmt(x, digits) for x in v) + "]"
+    return str(v)
+
+
+def _mm(R: Results, name: str, key: str) -> str:
+    v = R.metric(name, key)
+    return fmt(None if v is None else 1e3 * v)
+
+
+def _fig(name: str, fig: Figure | None, caption: str, missing: str) -> list:
+    if fig is None:
+        return [Para(f"{name}: no figure ({missing}).")]
+    return [Fig(name, caption, F.png_bytes(fig))]
+
+
+def _claim_cells(c: dict[str, Any]) -> tuple[str, str]:
+    m, t, o, pv = c["measured"], c["threshold"], c["op"], c.get("part_verdicts", {})
+    if len(m) <= 6:
+        meas = "; ".join(f"{k} = {fmt(v)}" for k, v in m.items()) or "nothing measured"
+        thr = "; ".join(f"{k} {o[k]} {fmt(t[k])}" for k in m)
+        return meas, thr
+    n_pass = sum(1 for v in pv.values() if v == "PASS")
+    failing = [k for k, v in pv.items() if v != "PASS"]
+    meas = f"{n_pass}/{len(m)} parts pass" + (f"; failing: {', '.join(failing[:6])}" + (" …" if len(failing) > 6 else "") if failing else "")
+    rules = sorted({f"{k.split('.')[-1]} {o[k]} {fmt(t[k])}" for k in m})
+    return meas, "; ".join(rules)
+
+
+def claims_table(claims: list[dict[str, Any]]) -> Table:
+    rows = []
+    for c in claims:
+        meas, thr = _claim_cells(c)
+        rows.append([c["id"], c["claim"], c["paper_says"], meas, thr, c["verdict"]])
+    return Table(["id", "claim (rule)", "paper says", "measured", "threshold", "verdict"], rows, verdict_column=5)
+
+
+def _window_text(R: Results, name: str) -> str:
+    o = R[name]
+    w = (o.metrics or {}).get("eval_window_s") if o is not None else None
+    return f"window [{fmt(w[0])}, {fmt(w[1])}] s" if w else "no window"
+
+
+def _claim(claims: list[dict[str, Any]], cid: str) -> dict[str, Any]:
+    return next(c for c in claims if c["id"] == cid)
+
+
+def _durations_table(specs: list[RunSpec], R: Results) -> Table:
+    rows = []
+    for g in GROUPS:
+        runs = [s for s in specs if s.group == g]
+        if not runs:
+            continue
+        durs = sorted({float(R[s.name].config["duration"]) for s in runs})
+        evs = sorted({float(R[s.name].config["metrics.eval_start"]) for s in runs})
+        notes = sorted({s.note for s in runs if s.note})
+        rows.append([g, str(len(runs)), ", ".join(f"{d:g}" for d in durs), ", ".join(f"{e:g}" for e in evs), "; ".join(notes) or ""])
+    return Table(["group", "runs", "duration [s]", "eval window start [s]", "note"], rows)
+
+
+def _section2(quick: bool, n_instances: int) -> list:
+    from ccrobot.symbolic.section2 import CONVENTIONS, EQUATIONS, HOLD_TOLERANCE, verify_section2
+
+    rep = verify_section2(n_instances=n_instances, seed=0)
+    rows = []
+    for conv in CONVENTIONS:
+        for eq in EQUATIONS:
+            v = rep.verdict(eq, conv)
+            rows.append([f"({eq})", conv, "holds" if v.holds_as_printed else "FAILS", f"{v.max_residual:.2e}", v.corrected or "—", f"{v.corrected_max_residual:.2e}"])
+    blocks: list = [
+        Para(
+            f"Paper Section 2 (eqs. 12–21) checked with CasADi against the exact coupled robot–environment dynamics on "
+            f"{n_instances} random instances per sign convention (seed 0); an equation holds as printed when its relative "
+            f"residual is ≤ {HOLD_TOLERANCE:g} on every instance. 'paper': τf = +Jhᵀ F as printed; 'reaction': F is the "
+            f"force on the environment (ccrobot's convention)."
+        ),
+        Table(["eq.", "convention", "as printed", "max residual", "corrected form", "corrected residual"], rows),
+        Para(
+            f"PD law (16), free motion, SPD gains: stable as printed: {rep.pd_law_16.stable_as_printed} "
+            f"(max Re λ = {rep.pd_law_16.max_real_eig_printed:.3g} 1/s); stable form: {rep.pd_law_16.stable_form} "
+            f"(max Re λ = {rep.pd_law_16.max_real_eig_stable:.3g} 1/s)."
+        ),
+    ]
+    blocks += [Para("Ω: " + n) for n in rep.omega_notes]
+    blocks.append(Code(json.dumps(rep.to_json_dict(), indent=1)))
+    return blocks
+
+
+def _fixed_point(quick: bool) -> list:
+    try:
+        from ccrobot.symbolic.omega_delta import fixed_point_demo
+    except ImportError:
+        return [Para("Fixed-point vn force-tracking demonstration: not available in this build (ccrobot.symbolic.omega_delta is not installed).")]
+    try:
+        demo = fixed_point_demo(quick)
+        summary = demo.get("summary", {})
+        draw: Callable[[Figure], Any] = demo["figure"]
+        fig = Figure(figsize=(7.5, 4.5))
+        draw(fig)
+        png = F.png_bytes(fig)
+    except Exception as exc:  # another module's failure is reported, not fatal
+        return [Para(f"Fixed-point vn demonstration failed: {type(exc).__name__}: {exc}")]
+    rows = [[str(k), fmt(v) if not isinstance(v, str) else v] for k, v in summary.items()]
+    verdict = next((v for v in summary.values() if isinstance(v, str)), "")
+    return [
+        Table(["quantity", "value"], rows),
+        Fig(
+            "fixed_point_vn",
+            "Paper Sec. 2, eq. (17): an appropriate vn approaching Δ forces F → Fd. Measured (fixed-point iteration on "
+            f"the corrected Δ): {verdict}",
+            png,
+        ),
+    ]
+
+
+def _workspace(specs: list[RunSpec], R: Results, n_grid: int) -> list:
+    from ccrobot.experiments.trajectory import trajectory_from_config
+    from ccrobot.model import load_robot
+
+    ref = R["fig3_nn_position"] or next(iter(R.outcomes.values()), None)
+    if ref is None:
+        return [Para("no runs: no workspace map")]
+    robot = load_robot(str(ref.config["robot"]))
+    trajs: dict[str, np.ndarray] = {}
+    for name, label in (("fig3_nn_position", "x_d, eqs. (41)–(43) (Fig. 2, 3)"), ("fig4_nn_force", "Fig. 4: X, Ψ tracked, y at the force set-point")):
+        o = R[name]
+        if o is None:
+            continue
+        tr = trajectory_from_config(o.config, robot.n_task)
+        trajs[label] = np.array([tr(float(t))[0] for t in np.linspace(0.0, 1.0, 101)])
+    pts = next(iter(trajs.values()), np.array([robot.home_pose]))
+    worst = F.trajectory_condition(robot, pts)
+    note = ""
+    fig = None
+    try:
+        from ccrobot.viz.workspace import workspace_figure
+
+        fig = workspace_figure(robot, pts)
+        summary = None
+    except ImportError:
+        pass
+    except Exception as exc:
+        note = f" (ccrobot.viz.workspace failed: {type(exc).__name__}: {exc}; our own map instead)"
+    if fig is None:
+        fig, summary = F.workspace_map(robot, trajs, n_grid)
+    cap = (
+        f"Workspace and actuation conditioning of {robot.name} (the paper gives no geometry; ours is in the URDF). "
+        f"The paper's trajectory (41)–(43) has a largest actuation condition number of {worst:.3g} along it (yaw "
+        f"column scaled by L = {robot.characteristic_length:.3g} m)."
+    )
+    if summary:
+        cap += f" Grid {summary['grid_points']} points at ψ = π/2: {100 * summary['reachable_fraction']:.0f} % reachable, median condition number {summary['median_condition_number']:.3g}."
+    return [Fig("workspace", cap + note, F.png_bytes(fig))]
+
+
+def build_document(specs: list[RunSpec], R: Results, claims: list[dict[str, Any]], info: SessionInfo, section2_instances: int, workspace_grid: int) -> Document:
+    """The whole report."""
+    doc = Document("ccrobot reproduce: Mesbah-Nejad & Moallem (IFAC 2005), NN impedance control of a redundantly actuated closed-chain robot")
+    n_status: dict[str, int] = {}
+    for o in R.outcomes.values():
+        n_status[o.status] = n_status.get(o.status, 0) + 1
+    verdicts = {v: sum(1 for c in claims if c["verdict"] == v) for v in ("PASS", "PARTIAL", "FAIL")}
+    doc.sections.append(
+        Section(
+            "Summary",
+            [
+                Para(
+                    f"ccrobot {info.ccrobot_version} (git {info.git or 'unknown'}), {'QUICK (reduced test set)' if info.quick else 'full'} run set, "
+                    f"generated {time.strftime('%Y-%m-%d %H:%M:%S %Z')}. {len(specs)} runs: "
+                    + ", ".join(f"{k} {v}" for k, v in sorted(n_status.items()))
+                    + f"; this session computed {info.executed} and resumed {info.resumed}. Executor: {info.executor}; "
+                    f"{info.engine_note}. Wall time of this session's runs: {info.runs_wall_s:.1f} s (the command prints the total)."
+                ),
+                Para(f"Claims: {verdicts['PASS']} PASS, {verdicts['PARTIAL']} PARTIAL, {verdicts['FAIL']} FAIL. Thresholds are fixed in ccrobot/report/claims.py and stated in every claim; verdicts follow mechanically."),
+                Para("Durations: the paper does not state simulation lengths. Headline runs and sweeps are budgeted for about 5 minutes on 2 cores with the numpy engine (≈ 1× real time):"),
+                _durations_table(specs, R),
+            ],
+        )
+    )
+    doc.sections.append(Section("Claims", [claims_table(claims), Para("Details and evidence of every claim: claims.json.")]))
+
+    c1 = _claim(claims, "C1")
+    doc.sections.append(
+        Section(
+            "Fig. 2: feedback-linearized PD",
+            _fig(
+                "fig2_pd",
+                F.fig2_pd(R),
+                f"Paper Fig. 2: FL-PD with Kp = 200, Kv = 10 on trajectory (41)–(43); the paper says the error decreases with Kp and "
+                f"< 1 mm needs Kp ≥ 400. Measured (Kp = 200): RMS position error {_mm(R, 'fig2_pd', 'rms_position_error_m')} mm, "
+                f"orientation {_mm(R, 'fig2_pd', 'rms_orientation_error_rad')} mrad ({_window_text(R, 'fig2_pd')}).",
+                "run fig2_pd has no result",
+            )
+            + _fig(
+                "fig2_kp_sweep",
+                F.kp_sweep(R),
+                f"Paper: Kp ≥ 400 for an error below 1 mm. Measured: smallest Kp from which the RMS error stays below 1 mm: "
+                f"{fmt(c1['measured'].get('smallest_kp_below_1mm'))} (RMS error per Kp [mm]: "
+                + ", ".join(f"{k}: {fmt(v)}" for k, v in c1["evidence"].get("rms_position_error_mm_by_kp", {}).items())
+                + f"); verdict {c1['verdict']}.",
+                "no Kp sweep result",
+            ),
+        )
+    )
+    c2, c8 = _claim(claims, "C2"), _claim(claims, "C8")
+    doc.sections.append(
+        Section(
+            "Fig. 3: NN impedance position control",
+            _fig(
+                "fig3_nn_position",
+                F.fig3_nn(R),
+                "Paper Fig. 3: the NN impedance position controller (10 hidden neurons, Λ = 100, Kv = 10, ρ = 1, ZM = 10, η1 = 50, "
+                "η2 = 10, k = 0.1, impedance (45), environment (44)) tracks better than PD and needs no offline training. "
+                f"Measured: RMS position error {_mm(R, 'fig3_nn_position', 'rms_position_error_m')} mm against x_c "
+                f"(frozen twin {_mm(R, 'fig3_nn_position_frozen', 'rms_position_error_m')} mm, PD {_mm(R, 'fig2_pd', 'rms_position_error_m')} mm; "
+                f"{_window_text(R, 'fig3_nn_position')}); C2 {c2['verdict']}. Learning: first/last window RMS "
+                f"{fmt(c8['evidence'].get('nn_first_window_rms_mm'))} / {fmt(c8['evidence'].get('nn_last_window_rms_mm'))} mm; C8 {c8['verdict']}.",
+                "run fig3_nn_position has no result",
+            ),
+        )
+    )
+    c6 = _claim(claims, "C6")
+    doc.sections.append(
+        Section(
+            "Fig. 4: NN impedance position/force control",
+            _fig(
+                "fig4_nn_force",
+                F.fig4_force(R),
+                "Paper Fig. 4: force in Y (FY = 1 N) with X and Ψ tracking (41), (43), desired force divided by the online stiffness "
+                f"estimate. Measured: mean F_y = {fmt(c6['evidence'].get('mean_force_N'))} N (RMS force error "
+                f"{fmt(c6['evidence'].get('rms_force_error_N'))} N), RMS x error {fmt(c6['measured'].get('x_rms_error_mm'))} mm, "
+                f"ψ error {fmt(c6['measured'].get('psi_rms_error_mrad'))} mrad ({_window_text(R, 'fig4_nn_force')}); C6 {c6['verdict']}.",
+                "run fig4_nn_force has no result",
+            ),
+        )
+    )
+    from ccrobot.report.runset import ROBUSTNESS
+
+    c3, c4 = _claim(claims, "C3"), _claim(claims, "C4")
+    rob_rows = []
+    for ctrl in ("pd", "nn"):
+        for v in ROBUSTNESS:
+            n = f"robust_{ctrl}_{v}"
+            o = R[n]
+            if o is None:
+                continue
+            rob_rows.append([n, o.status, _mm(R, n, "rms_position_error_m"), _mm(R, n, "rms_orientation_error_rad"), fmt((o.metrics or {}).get("saturation_events"))])
+    doc.sections.append(
+        Section(
+            "Robustness: disturbances and mass scaling",
+            _fig(
+                "robustness",
+                F.robustness(R),
+                "Paper Sec. 4: with τd = 0.2 N m and 0.2 sin(20πt) N m the NN controller is 'robust to unknown but bounded "
+                "disturbances'; with M and N 'reduced by 80 %' the response is 'almost identical'; the PD 'is not able to track "
+                f"the inputs very well'. Measured: C3 {c3['verdict']} (NN ratios "
+                + ", ".join(f"{k} {fmt(v)}" for k, v in c3["measured"].items())
+                + f"); C4 {c4['verdict']} (NN ratios "
+                + ", ".join(f"{k} {fmt(v)}" for k, v in c4["measured"].items())
+                + "). PD ratios are in claims.json.",
+                "no robustness result",
+            )
+            + [Table(["run", "status", "RMS position [mm]", "RMS orientation [mrad]", "saturation events"], rob_rows)],
+        )
+    )
+    c5 = _claim(claims, "C5")
+    env = R.group("environment")
+    achievable = {o.spec.name: impedance_achievable(o.config) for o in env}
+    env_rows = [
+        [
+            o.spec.name, fmt(o.spec.params["Me"]), fmt(o.spec.params["Be"]), fmt(o.spec.params["Ke"]),
+            "yes" if achievable[o.spec.name][0] else "no", fmt(achievable[o.spec.name][1]), o.status,
+            _mm(R, o.spec.name, "rms_position_error_m"), _mm(R, o.spec.name, "rms_orientation_error_rad"),
+            fmt((o.metrics or {}).get("saturation_events")), o.spec.note,
+        ]
+        for o in env
+    ]
+    doc.sections.append(
+        Section(
+            "Environment sweep",
+            _fig(
+                "environment_sweep",
+                F.environment(R, {k: v[0] for k, v in achievable.items()}),
+                "Paper Sec. 4: Me, Be, Ke varied from 0 to 0.9, 0 to 100 and 0 to 18: 'as long as the desired impedance is "
+                "achievable, the controller is able to control the system'. Achievable here: the minimum-norm actuator torque for "
+                "the desired motion against the environment stays within the effort limit. "
+                f"Measured: C5 {c5['verdict']} ({sum(1 for v in c5['part_verdicts'].values() if v == 'PASS')}/{len(c5['measured'])} parts pass "
+                f"over {sum(1 for v in achievable.values() if v[0])} achievable of {len(env)} grid points).",
+                "no environment result",
+            )
+            + [Table(["run", "Me", "Be", "Ke", "achievable", "peak τ / limit", "status", "RMS position [mm]", "RMS orientation [mrad]", "saturation events", "note"], env_rows)],
+        )
+    )
+    c7 = _claim(claims, "C7")
+    doc.sections.append(
+        Section(
+            "Free space → contact",
+            _fig(
+                "free_to_contact",
+                F.free_to_contact(R),
+                "Paper Sec. 3: in free space the impedance filter is bypassed (no force), in contact it comes into service, so "
+                "'there is no need to design two separate algorithms ... and no need to switch between them'. Measured: first "
+                f"contact at {fmt(c7['evidence'].get('first_contact_s'))} s, in contact {fmt(100 * (c7['measured'].get('contact_fraction') or 0))} % of the window, "
+                f"max error free {fmt(c7['measured'].get('free_max_error_mm'))} mm / in contact {fmt(c7['measured'].get('contact_max_error_mm'))} mm, "
+                f"peak force {fmt(c7['evidence'].get('peak_contact_force_N'))} N; C7 {c7['verdict']}.",
+                "run free_to_contact has no result",
+            ),
+        )
+    )
+    doc.sections.append(Section("Section 2: the derivation, checked", _section2(info.quick, section2_instances) + _fixed_point(info.quick)))
+    doc.sections.append(Section("Workspace and singularity map", _workspace(specs, R, workspace_grid)))
+
+    run_rows = []
+    for s in specs:
+        o = R[s.name]
+        m = o.metrics or {}
+        anim: str | Link = Link("animation", info.animations[s.name]) if s.name in info.animations else ""
+        ov = ", ".join(f"{k}={v}" for k, v in s.overrides if k != "duration")
+        run_rows.append(
+            [s.name, s.group, s.scenario, ov, fmt(float(o.config["duration"])), o.status + (f": {o.error}" if o.error else ""),
+             _mm(R, s.name, "rms_position_error_m"), _mm(R, s.name, "rms_orientation_error_rad"), fmt(m.get("wall_time_s")),
+             o.config.config_hash()[:12], anim, s.note]
+        )
+    blocks: list = [
+        Table(["run", "group", "scenario", "overrides", "duration [s]", "status", "RMS pos. [mm]", "RMS orient. [mrad]", "wall [s]", "config hash", "animation", "note"], run_rows)
+    ]
+    if info.animation_note:
+        blocks.append(Para(info.animation_note))
+    blocks.append(
+        Para("Every run directory runs/<name>/ holds config.toml, log.npz, metrics.json, provenance.json and COMPLETE; re-run one with ccrobot run runs/<name>/config.toml.")
+    )
+    blocks.append(Code("ccrobot reproduce --out DIR" + (" --quick" if info.quick else "") + "   # resumes; --force recomputes"))
+    doc.sections.append(Section("Runs", blocks))
+    return doc

@@ -1,0 +1,319 @@
+"""Report figures (matplotlib, Agg; no pyplot, no global state).
+
+Every function takes the run :class:`~ccrobot.report.results.Results` (or a
+robot) and returns a :class:`matplotlib.figure.Figure`, or ``None`` when its
+runs have no result. :func:`png_bytes` renders a figure.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+
+import numpy as np
+from matplotlib.colors import LogNorm
+from matplotlib.figure import Figure
+
+from ccrobot.report.results import Results
+
+_LABELS = ("x [m]", "y [m]", "ψ [rad]")
+DPI = 100
+
+
+def png_bytes(fig: Figure) -> bytes:
+    """The figure as PNG bytes (Agg)."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=DPI, bbox_inches="tight")
+    return buf.getvalue()
+
+
+def windowed_rms(t: np.ndarray, e: np.ndarray, window: float) -> tuple[np.ndarray, np.ndarray]:
+    """RMS of ``e`` over consecutive windows of ``window`` seconds; returns (window centres, RMS)."""
+    if t.size == 0 or window <= 0:
+        return np.zeros(0), np.zeros(0)
+    idx = np.floor((t - t[0]) / window + 1e-9).astype(int)
+    n = int(idx.max()) + 1
+    sums = np.bincount(idx, weights=e**2, minlength=n)
+    counts = np.bincount(idx, minlength=n)
+    ok = counts > 0
+    centres = t[0] + (np.arange(n) + 0.5) * window
+    return centres[ok], np.sqrt(sums[ok] / counts[ok])
+
+
+def _pos_err_mm(log) -> np.ndarray:
+    return 1e3 * np.linalg.norm(log["x"][:, :2] - log["xc"][:, :2], axis=1)
+
+
+def _tracking_axes(fig: Figure, axes, log, t_show: float, title: str) -> None:
+    t = log["t"]
+    m = t <= t_show
+    for i, ax in enumerate(axes):
+        ax.plot(t[m], log["xd"][m, i], "k--", lw=1.0, label="desired $x_d$")
+        if not np.allclose(log["xc"][m, i], log["xd"][m, i]):
+            ax.plot(t[m], log["xc"][m, i], color="tab:orange", lw=1.0, label="commanded $x_c$")
+        ax.plot(t[m], log["x"][m, i], color="tab:blue", lw=1.0, label="actual $x$")
+        ax.set_ylabel(_LABELS[i])
+        ax.grid(alpha=0.3)
+    axes[0].set_title(title)
+    axes[0].legend(loc="upper right", fontsize=7)
+
+
+def _window(R: Results, name: str) -> float:
+    o = R[name]
+    T = float(o.config["duration"]) if o is not None else 1.0
+    f = np.asarray(o.config["trajectory.frequency_hz"], dtype=float) if o is not None else np.ones(1)
+    period = 1.0 / float(np.max(f)) if np.max(f) > 0 else T
+    return min(period, T / 4)
+
+
+def fig2_pd(R: Results) -> Figure | None:
+    log = R.log("fig2_pd")
+    if log is None:
+        return None
+    fig = Figure(figsize=(7.5, 8))
+    axes = fig.subplots(4, 1, sharex=False)
+    t = log["t"]
+    _tracking_axes(fig, axes[:3], log, min(2.0, float(t[-1])), "FL-PD, Kp = 200, Kv = 10 (first 2 s)")
+    axes[3].plot(t, _pos_err_mm(log), lw=0.8)
+    axes[3].axhline(1.0, color="r", ls=":", lw=1, label="1 mm")
+    axes[3].set_ylabel("‖e_xy‖ [mm]")
+    axes[3].set_xlabel("t [s]")
+    axes[3].legend(fontsize=7)
+    axes[3].grid(alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def kp_sweep(R: Results) -> Figure | None:
+    runs = sorted(R.group("kp_sweep"), key=lambda o: float(o.spec.params["kp"]))
+    pts = [(float(o.spec.params["kp"]), o.metric("rms_position_error_m")) for o in runs]
+    pts = [(k, 1e3 * e) for k, e in pts if e is not None]
+    if not pts:
+        return None
+    fig = Figure(figsize=(6, 3.8))
+    ax = fig.subplots()
+    k, e = zip(*pts)
+    ax.semilogy(k, e, "o-", label="measured RMS error")
+    ax.axhline(1.0, color="r", ls=":", label="1 mm")
+    ax.axvline(400.0, color="gray", ls="--", label="paper: Kp ≥ 400")
+    ax.set_xlabel("Kp [1/s²]")
+    ax.set_ylabel("RMS position error [mm]")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    ax.set_title("FL-PD Kp sweep (Kv = 10)")
+    fig.tight_layout()
+    return fig
+
+
+def fig3_nn(R: Results) -> Figure | None:
+    log = R.log("fig3_nn_position")
+    if log is None:
+        return None
+    fig = Figure(figsize=(7.5, 10))
+    axes = fig.subplots(5, 1)
+    t = log["t"]
+    _tracking_axes(fig, axes[:3], log, min(2.0, float(t[-1])), "NN impedance position control (first 2 s)")
+    w = _window(R, "fig3_nn_position")
+    for name, label, style in (
+        ("fig3_nn_position", "NN (learning)", "-"),
+        ("fig3_nn_position_frozen", "NN frozen (robust PD)", "--"),
+        ("fig2_pd", "FL-PD Kp = 200", ":"),
+    ):
+        lg = R.log(name)
+        if lg is None:
+            continue
+        c, r = windowed_rms(lg["t"], _pos_err_mm(lg), w)
+        axes[3].plot(c, r, style, marker="o", ms=3, label=label)
+    axes[3].set_ylabel(f"RMS ‖e‖ per {w:g} s [mm]")
+    axes[3].legend(fontsize=7)
+    axes[3].grid(alpha=0.3)
+    if "signal.z_norm" in log:
+        axes[4].plot(t, log["signal.z_norm"], lw=1)
+    axes[4].set_ylabel("‖Ẑ‖_F")
+    axes[4].set_xlabel("t [s]")
+    axes[4].grid(alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def fig4_force(R: Results) -> Figure | None:
+    log = R.log("fig4_nn_force")
+    if log is None:
+        return None
+    fig = Figure(figsize=(7.5, 7))
+    axes = fig.subplots(3, 1)
+    t = log["t"]
+    axes[0].plot(t, log["F"][:, 1], lw=1, label="$F_y$ (true)")
+    axes[0].plot(t, log["Fd"][:, 1], "k--", lw=1, label="$F_d$")
+    axes[0].set_ylabel("F_y [N]")
+    axes[0].legend(fontsize=7)
+    axes[0].set_title("NN impedance position/force control, FY = 1 N")
+    lo, hi = np.percentile(log["F"][:, 1], [1, 99]) if t.size else (0, 2)
+    axes[0].set_ylim(min(lo, 0.5) - 0.1, max(hi, 1.5) + 0.1)
+    m = t <= min(2.0, float(t[-1]))
+    for ax, i in ((axes[1], 0), (axes[2], 2)):
+        ax.plot(t[m], log["xd"][m, i], "k--", lw=1, label="$x_d$")
+        ax.plot(t[m], log["xc"][m, i], color="tab:orange", lw=1, label="$x_c$")
+        ax.plot(t[m], log["x"][m, i], color="tab:blue", lw=1, label="$x$")
+        ax.set_ylabel(_LABELS[i])
+        ax.legend(fontsize=7, loc="upper right")
+    axes[2].set_xlabel("t [s]")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def robustness(R: Results) -> Figure | None:
+    from ccrobot.report.runset import ROBUSTNESS
+
+    variants = list(ROBUSTNESS)
+    if not any(R[f"robust_{c}_{v}"] is not None for c in ("pd", "nn") for v in variants):
+        return None
+    fig = Figure(figsize=(8, 3.8))
+    axes = fig.subplots(1, 2)
+    x = np.arange(len(variants))
+    for ax, key, scale, unit in (
+        (axes[0], "rms_position_error_m", 1e3, "RMS position error [mm]"),
+        (axes[1], "rms_orientation_error_rad", 1e3, "RMS orientation error [mrad]"),
+    ):
+        for j, (ctrl, label) in enumerate((("pd", "FL-PD Kp = 200"), ("nn", "NN impedance"))):
+            vals = [R.metric(f"robust_{ctrl}_{v}", key) for v in variants]
+            h = [scale * v if v is not None else np.nan for v in vals]
+            ax.bar(x + (j - 0.5) * 0.38, h, width=0.38, label=label)
+        ax.set_xticks(x, [v.replace("_", " ") for v in variants], rotation=30, fontsize=8)
+        ax.set_yscale("log")
+        ax.set_ylabel(unit)
+        ax.grid(alpha=0.3, axis="y", which="both")
+    axes[0].legend(fontsize=7)
+    fig.suptitle("Robustness: disturbances and plant mass scaling")
+    fig.tight_layout()
+    return fig
+
+
+def environment(R: Results, achievable: dict[str, bool]) -> Figure | None:
+    runs = R.group("environment")
+    if not runs:
+        return None
+    Mes = sorted({float(o.spec.params["Me"]) for o in runs})
+    Bes = sorted({float(o.spec.params["Be"]) for o in runs})
+    Kes = sorted({float(o.spec.params["Ke"]) for o in runs})
+    vals = [1e3 * v for o in runs if (v := o.metric("rms_position_error_m")) is not None]
+    norm = LogNorm(vmin=max(min(vals), 1e-3), vmax=max(max(vals), 1e-2)) if vals else None
+    fig = Figure(figsize=(3.2 * len(Kes) + 1.2, 3.4))
+    axes = np.atleast_1d(fig.subplots(1, len(Kes)))
+    im = None
+    for ax, ke in zip(axes, Kes):
+        grid = np.full((len(Mes), len(Bes)), np.nan)
+        for o in runs:
+            if float(o.spec.params["Ke"]) != ke:
+                continue
+            i, j = Mes.index(float(o.spec.params["Me"])), Bes.index(float(o.spec.params["Be"]))
+            v = o.metric("rms_position_error_m")
+            if v is not None:
+                grid[i, j] = 1e3 * v
+            txt = "div." if v is None else f"{1e3 * v:.3g}"
+            if not achievable.get(o.spec.name, True):
+                txt += "\n(n/a)"
+            ax.text(j, i, txt, ha="center", va="center", fontsize=7, color="k")
+        im = ax.imshow(grid, origin="lower", cmap="viridis_r", norm=norm, aspect="auto")
+        ax.set_xticks(range(len(Bes)), [f"{b:g}" for b in Bes])
+        ax.set_yticks(range(len(Mes)), [f"{m:g}" for m in Mes])
+        ax.set_xlabel("Be [N s/m]")
+        ax.set_title(f"Ke = {ke:g} N/m", fontsize=9)
+    axes[0].set_ylabel("Me [kg]")
+    if im is not None and norm is not None:
+        fig.colorbar(im, ax=list(axes), label="RMS position error [mm]")
+    fig.suptitle("Environment sweep, NN impedance position control ((n/a): impedance not achievable)", fontsize=9)
+    return fig
+
+
+def free_to_contact(R: Results) -> Figure | None:
+    log = R.log("free_to_contact")
+    o = R["free_to_contact"]
+    if log is None or o is None:
+        return None
+    fig = Figure(figsize=(7.5, 7))
+    axes = fig.subplots(3, 1, sharex=True)
+    t = log["t"]
+    contact = np.linalg.norm(log["F"], axis=1) > 0
+    wall_y = -float(o.config["environment.wall_offset"]) if o.config["environment.kind"] == "wall" else None
+    axes[0].plot(t, log["xd"][:, 1], "k--", lw=1, label="$y_d$")
+    axes[0].plot(t, log["xc"][:, 1], color="tab:orange", lw=1, label="$y_c$")
+    axes[0].plot(t, log["x"][:, 1], color="tab:blue", lw=1, label="$y$")
+    if wall_y is not None and list(o.config["environment.wall_normal"]) == [0.0, -1.0]:
+        axes[0].axhline(wall_y, color="brown", lw=1.5, label="wall")
+    axes[0].set_ylabel("y [m]")
+    axes[0].legend(fontsize=7, loc="upper right")
+    axes[1].plot(t, np.linalg.norm(log["F"], axis=1), lw=1)
+    axes[1].set_ylabel("‖F‖ [N]")
+    axes[2].plot(t, _pos_err_mm(log), lw=0.8)
+    axes[2].set_ylabel("‖x − x_c‖ [mm]")
+    axes[2].set_xlabel("t [s]")
+    for ax in axes:
+        ax.fill_between(t, 0, 1, where=contact, color="tab:red", alpha=0.08, transform=ax.get_xaxis_transform(), label=None)
+        ax.grid(alpha=0.3)
+    axes[0].set_title("Free space → wall contact, one NN impedance controller (shaded: in contact)")
+    fig.tight_layout()
+    return fig
+
+
+def workspace_map(robot, trajectories: dict[str, np.ndarray], n_grid: int, yaw: float = math.pi / 2) -> tuple[Figure, dict[str, float]]:
+    """Actuation condition number over an (x, y) grid at fixed ``yaw`` with trajectories drawn on it.
+
+    Unreachable poses (no loop-closing configuration in the working mode)
+    stay blank. Returns the figure and summary numbers.
+    """
+    from ccrobot.errors import CcrobotError
+
+    home = np.asarray(robot.home_pose, dtype=float)
+    half = 0.3
+    xs = np.linspace(home[0] - half, home[0] + half, n_grid)
+    ys = np.linspace(home[1] - half, home[1] + half, n_grid)
+    cond = np.full((n_grid, n_grid), np.nan)
+    for i, y in enumerate(ys):
+        q_guess = None
+        for j, x in enumerate(xs):
+            pose = home.copy()
+            pose[0], pose[1] = x, y
+            if pose.size > 2:
+                pose[2] = yaw
+            try:
+                q = robot.inverse_kinematics(pose, q_guess=q_guess)
+                c = robot.singularity_measure(q)
+                q_guess = q
+            except CcrobotError:
+                q_guess = None
+                continue
+            if math.isfinite(c):
+                cond[i, j] = c
+    fig = Figure(figsize=(6.5, 5.5))
+    ax = fig.subplots()
+    finite = cond[np.isfinite(cond)]
+    norm = LogNorm(vmin=max(1.0, float(finite.min())), vmax=max(10.0, float(np.percentile(finite, 99)))) if finite.size else None
+    im = ax.pcolormesh(xs, ys, cond, cmap="magma_r", norm=norm, shading="nearest")
+    fig.colorbar(im, ax=ax, label="actuation condition number (yaw column / L)")
+    for (label, pts), color in zip(trajectories.items(), ("cyan", "lime", "white", "yellow")):
+        ax.plot(pts[:, 0], pts[:, 1], color=color, lw=2, label=label)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_aspect("equal")
+    ax.set_title(f"{robot.name}: workspace at ψ = {yaw:.4g} rad (blank: unreachable)", fontsize=9)
+    ax.legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    summary = {
+        "grid_points": int(n_grid * n_grid),
+        "reachable_fraction": float(np.mean(np.isfinite(cond))),
+        "min_condition_number": float(finite.min()) if finite.size else float("nan"),
+        "median_condition_number": float(np.median(finite)) if finite.size else float("nan"),
+    }
+    return fig, summary
+
+
+def trajectory_condition(robot, pts: np.ndarray) -> float:
+    """Largest actuation condition number along poses ``pts`` (shape (N, n_task))."""
+    worst, q = 0.0, None
+    for p in pts:
+        q = robot.inverse_kinematics(p, q_guess=q)
+        worst = max(worst, robot.singularity_measure(q))
+    return worst

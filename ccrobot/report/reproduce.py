@@ -1,0 +1,233 @@
+"""``reproduce``: run the paper's experiment set and write the report.
+
+Steps: open (or refuse) the output directory's manifest → resolve the run set
+→ skip runs with verified results (resume) → execute the rest as independent
+tasks (local processes or a Dask cluster), writing each returned result once
+and the manifest after each → claims, figures, ``report.html``,
+``report.md``, ``claims.json``.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ccrobot.report.claims import evaluate_claims, validate_claims
+from ccrobot.report.document import SessionInfo, build_document
+from ccrobot.report.html import to_html, to_markdown
+from ccrobot.report.manifest import Manifest, RunSink, atomic_write_bytes, atomic_write_text
+from ccrobot.report.results import Results
+from ccrobot.report.runset import RunSpec, check_unique, durations_for, estimated_cost, paper_run_set
+from ccrobot.report.tasks import ENGINE_NOTES, Executor, check_engine, execute_task, make_executor, make_task
+
+#: Runs whose animation is linked from the report (when ccrobot.viz.animate exists).
+ANIMATED = ("fig2_pd", "fig3_nn_position", "fig4_nn_force", "free_to_contact")
+
+
+@dataclass
+class ReproduceSummary:
+    """What one ``reproduce`` call did.
+
+    Attributes:
+        out: Output directory.
+        n_runs: Runs in the set.
+        executed: Task results received this session (a duplicate execution counts).
+        written: Run records written this session.
+        resumed: Runs skipped because their verified result was already there.
+        duplicates: Results dropped because their run was already recorded.
+        failed: Runs whose task failed (no result).
+        diverged: Runs that diverged (a result; claims judge it).
+        wall_time_s: Total wall time of the call [s].
+        runs_wall_s: Wall time of the run phase [s].
+        engine_note: e.g. "numpy engine, no compilation".
+        executor: Description of the executor.
+        claims: The claims.json entries.
+        files: Report files written.
+    """
+
+    out: Path
+    n_runs: int
+    executed: int
+    written: int
+    resumed: int
+    duplicates: int
+    failed: list[str]
+    diverged: list[str]
+    wall_time_s: float
+    runs_wall_s: float
+    engine_note: str
+    executor: str
+    claims: list[dict[str, Any]] = field(default_factory=list)
+    files: list[Path] = field(default_factory=list)
+
+
+def _animations(out: Path, R: Results) -> tuple[dict[str, str], str | None]:
+    try:
+        from ccrobot.viz.animate import write_html
+    except ImportError:
+        return {}, "Animations: ccrobot.viz.animate is not available in this build (ccrobot animate RUN_DIR --html FILE makes one later)."
+    links: dict[str, str] = {}
+    errors = []
+    for name in ANIMATED:
+        o = R[name]
+        if o is None or o.metrics is None:
+            continue
+        target = out / "animations" / f"{name}.html"
+        try:
+            if not target.is_file() or target.stat().st_mtime < (o.directory / "COMPLETE").stat().st_mtime:
+                target.parent.mkdir(parents=True, exist_ok=True)
+                write_html(o.directory, target)
+            links[name] = f"animations/{name}.html"
+        except Exception as exc:  # another module's failure is reported, not fatal
+            errors.append(f"{name}: {type(exc).__name__}: {exc}")
+    return links, ("Animation errors: " + "; ".join(errors)) if errors else None
+
+
+def reproduce(
+    out: str | Path = "results",
+    *,
+    quick: bool = False,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    force: bool = False,
+    progress: bool = True,
+    engine: str = "numpy",
+    specs: list[RunSpec] | None = None,
+    executor: Executor | None = None,
+) -> ReproduceSummary:
+    """Run the paper's experiment set into ``out`` and write the report.
+
+    Args:
+        out: Output directory (created; an existing one must be empty or a reproduce directory).
+        quick: The reduced test set (:data:`ccrobot.report.runset.QUICK`).
+        workers: Local processes (default ``os.cpu_count()``; 1 = this process).
+        scheduler: Address of an existing Dask scheduler (exclusive with ``workers``).
+        force: Recompute every run, even with a verified result.
+        progress: tqdm bar over runs on stderr.
+        engine: Simulation engine (:data:`ccrobot.report.tasks.ENGINES`).
+        specs: Run set to use instead of :func:`paper_run_set` (tests, subsets).
+        executor: Executor to use instead of the one ``workers``/``scheduler`` select.
+
+    Raises:
+        OutputError: ``out`` is unusable (non-empty without a manifest, a file, not writable).
+        ConfigError: invalid options or run set.
+        SchedulerUnavailable: the Dask scheduler cannot be reached.
+    """
+    from ccrobot import __version__
+    from ccrobot.experiments.runner import _git_hash
+
+    t_start = time.perf_counter()
+    out = Path(out)
+    manifest = Manifest.open(out, quick)  # refuses before anything is written
+    check_engine(engine)
+    d = durations_for(quick)
+    specs = list(specs) if specs is not None else paper_run_set(quick)
+    check_unique(specs)
+    configs = {s.name: s.config() for s in specs}
+    ex = executor if executor is not None else make_executor(workers, scheduler)
+
+    todo = [s for s in specs if force or not manifest.is_complete(s.name, configs[s.name].config_hash(), engine)]
+    todo.sort(key=lambda s: estimated_cost(s, configs[s.name]), reverse=True)
+    resumed = len(specs) - len(todo)
+
+    out.mkdir(parents=True, exist_ok=True)
+    session: dict[str, Any] = {
+        "started_unix": time.time(),
+        "executor": ex.description,
+        "engine": engine,
+        "force": force,
+        "planned": [s.name for s in todo],
+        "resumed": resumed,
+    }
+    manifest.data["sessions"].append(session)
+    manifest.save()
+
+    sink = RunSink(manifest, configs, {s.name: s.scenario for s in specs})
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(specs), initial=resumed, desc="reproduce", unit="run", file=sys.stderr, mininterval=0.5)
+    t_runs = time.perf_counter()
+    try:
+        for payload in ex.run(execute_task, [make_task(s.name, configs[s.name], engine) for s in todo]):
+            status = sink.accept(payload)
+            if bar is not None and status in ("written", "failed"):
+                bar.set_postfix_str(f"{payload.get('name')}: {payload.get('status')}", refresh=False)
+                bar.update(1)
+    finally:
+        if bar is not None:
+            bar.close()
+    runs_wall = time.perf_counter() - t_runs
+
+    R = Results.from_directory(out, specs, configs, manifest.runs)
+    claims = evaluate_claims(R)
+    validate_claims(claims)
+    links, anim_note = _animations(out, R)
+    info = SessionInfo(
+        quick=quick,
+        executor=ex.description,
+        engine=engine,
+        engine_note=ENGINE_NOTES.get(engine, engine),
+        runs_wall_s=runs_wall,
+        executed=sink.received,
+        resumed=resumed,
+        ccrobot_version=__version__,
+        git=_git_hash(),
+        animations=links,
+        animation_note=anim_note,
+    )
+    doc = build_document(specs, R, claims, info, d.section2_instances, d.workspace_grid)
+
+    files: list[Path] = []
+    for fig in doc.figures():
+        p = out / "figures" / f"{fig.name}.png"
+        atomic_write_bytes(p, fig.png)
+        files.append(p)
+    for name, text in (
+        ("claims.json", json.dumps(claims, indent=2) + "\n"),
+        ("report.md", to_markdown(doc)),
+        ("report.html", to_html(doc)),
+    ):
+        p = out / name
+        atomic_write_text(p, text)
+        files.append(p)
+    for rel in links.values():
+        files.append(out / rel)
+
+    wall = time.perf_counter() - t_start
+    failed = sorted(o.spec.name for o in R.outcomes.values() if o.status in ("failed", "missing"))
+    diverged = sorted(o.spec.name for o in R.outcomes.values() if o.status == "diverged")
+    session.update(
+        {
+            "finished_unix": time.time(),
+            "executed": sink.received,
+            "written": sink.written,
+            "duplicates": sink.duplicates,
+            "failed": failed,
+            "runs_wall_s": runs_wall,
+            "wall_time_s": wall,
+        }
+    )
+    manifest.record_outputs(files)
+    manifest.save()
+    return ReproduceSummary(
+        out=out,
+        n_runs=len(specs),
+        executed=sink.received,
+        written=sink.written,
+        resumed=resumed,
+        duplicates=sink.duplicates,
+        failed=failed,
+        diverged=diverged,
+        wall_time_s=wall,
+        runs_wall_s=runs_wall,
+        engine_note=info.engine_note,
+        executor=ex.description,
+        claims=claims,
+        files=files,
+    )

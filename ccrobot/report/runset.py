@@ -1,0 +1,253 @@
+"""The paper's experiment set as independent runs.
+
+:func:`paper_run_set` lists every run of ``ccrobot reproduce`` as a
+:class:`RunSpec` (a shipped scenario plus dotted-key overrides). The full set
+(durations in :data:`FULL`) is budgeted for about 5 minutes on 2 cores with the
+numpy engine (≈ 1× real time); ``quick`` (:data:`QUICK`) is a reduced set for
+tests.
+
+Groups (paper section in brackets):
+
+* ``fig2`` – FL-PD with Kp = 200 (Fig. 2);
+* ``kp_sweep`` – FL-PD Kp sweep: where the RMS error drops below 1 mm (Sec. 4);
+* ``fig3`` – NN impedance position control and its frozen-weight twin (Fig. 3);
+* ``fig4`` – NN impedance position/force control, FY = 1 N (Fig. 4);
+* ``robustness`` – constant and sine disturbances, ``plant.mass_scale`` 0.2
+  and 0.8 (both readings of "reduced by 80 %"), for PD and NN, each with a
+  nominal twin of the same duration;
+* ``environment`` – grid over Me, Be, Ke on ``nn_position``;
+* ``free_to_contact`` – free motion into a wall with the same controller.
+
+Budget rule: a sweep run whose plant needs more than
+:data:`STIFF_SUBSTEPS` RK4 sub-steps per control period (a stiff
+environment, e.g. a massless damper ``Me = 0, Be > 0`` against the light
+platform rotation) costs that many times more CPU; it is shortened to
+``short_s`` seconds (evaluated from ``short_eval_start_s``) and flagged.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+from ccrobot.errors import ConfigError
+from ccrobot.experiments.config import ScenarioConfig, load_scenario
+
+#: Sub-steps per control period above which a sweep run counts as stiff (budget rule).
+STIFF_SUBSTEPS = 4.0
+
+
+@dataclass(frozen=True)
+class Durations:
+    """Simulated durations of a run set.
+
+    Attributes:
+        headline_s: Fig. 2–4 and free-to-contact runs [s].
+        sweep_s: Kp sweep, robustness and environment runs [s].
+        short_s: Stiff sweep runs (budget rule) [s].
+        eval_start_s: ``metrics.eval_start`` of every run; ``None`` keeps the
+            scenario's value [s].
+        short_eval_start_s: ``metrics.eval_start`` of shortened runs [s].
+        free_to_contact_s: Duration of ``free_to_contact`` [s].
+        kp_values: Kp of the FL-PD sweep [1/s²].
+        env_Me / env_Be / env_Ke: Environment grid (isotropic, paper eq. 44 form).
+        section2_instances: Random instances of the Section-2 verification.
+        workspace_grid: Points per side of the workspace map.
+    """
+
+    headline_s: float
+    sweep_s: float
+    short_s: float
+    eval_start_s: float | None
+    short_eval_start_s: float
+    free_to_contact_s: float
+    kp_values: tuple[float, ...]
+    env_Me: tuple[float, ...]  # noqa: N815 - paper symbol
+    env_Be: tuple[float, ...]  # noqa: N815 - paper symbol
+    env_Ke: tuple[float, ...]  # noqa: N815 - paper symbol
+    section2_instances: int
+    workspace_grid: int
+
+
+FULL = Durations(
+    headline_s=10.0,
+    sweep_s=5.0,
+    short_s=1.0,
+    eval_start_s=None,
+    short_eval_start_s=0.5,
+    free_to_contact_s=10.0,
+    kp_values=(100.0, 200.0, 300.0, 400.0, 500.0, 600.0, 800.0),
+    env_Me=(0.0, 0.45, 0.9),
+    env_Be=(0.0, 50.0, 100.0),
+    env_Ke=(0.0, 9.0, 18.0),
+    section2_instances=200,
+    workspace_grid=41,
+)
+
+QUICK = Durations(
+    headline_s=1.0,
+    sweep_s=1.0,
+    short_s=1.0,
+    eval_start_s=0.5,
+    short_eval_start_s=0.5,
+    free_to_contact_s=1.5,
+    kp_values=(200.0, 400.0, 800.0),
+    env_Me=(0.0, 0.9),
+    env_Be=(0.0,),
+    env_Ke=(0.0, 18.0),
+    section2_instances=20,
+    workspace_grid=21,
+)
+
+#: Robustness variants: name → overrides (paper Sec. 4).
+ROBUSTNESS: dict[str, dict[str, Any]] = {
+    "nominal": {},
+    "dist_constant": {"disturbance.kind": "constant", "disturbance.amplitude": 0.2},
+    "dist_sine": {"disturbance.kind": "sine", "disturbance.amplitude": 0.2, "disturbance.frequency_hz": 10.0},
+    "mass_0.2": {"plant.mass_scale": 0.2},
+    "mass_0.8": {"plant.mass_scale": 0.8},
+}
+
+#: Robustness controllers: short name → shipped scenario.
+ROBUST_CONTROLLERS: dict[str, str] = {"pd": "pd", "nn": "nn_position"}
+
+#: Headline runs: run name → shipped scenario.
+HEADLINE: dict[str, tuple[str, str]] = {
+    "fig2_pd": ("pd", "fig2"),
+    "fig3_nn_position": ("nn_position", "fig3"),
+    "fig3_nn_position_frozen": ("nn_position_frozen", "fig3"),
+    "fig4_nn_force": ("nn_force", "fig4"),
+    "free_to_contact": ("free_to_contact", "free_to_contact"),
+}
+
+GROUPS: tuple[str, ...] = ("fig2", "kp_sweep", "fig3", "fig4", "robustness", "environment", "free_to_contact")
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run of the set: a shipped scenario plus overrides.
+
+    Attributes:
+        name: Unique run name (directory ``runs/<name>``; also the config's ``name``).
+        scenario: Shipped scenario name.
+        overrides: Dotted-key overrides, applied in order.
+        group: One of :data:`GROUPS`.
+        headline: A headline run (full figures, animation).
+        params: Sweep parameters (e.g. ``{"kp": 400.0}``) for figures and claims.
+        note: Why the run deviates from its group (e.g. shortened by the budget rule).
+        substeps: Plant RK4 sub-steps per control period (cost factor; 1 unless measured).
+    """
+
+    name: str
+    scenario: str
+    overrides: tuple[tuple[str, Any], ...]
+    group: str
+    headline: bool = False
+    params: Mapping[str, Any] = field(default_factory=dict)
+    note: str = ""
+    substeps: float = 1.0
+
+    def __post_init__(self) -> None:
+        if self.group not in GROUPS:
+            raise ConfigError(f"run {self.name!r}: group {self.group!r} is not one of {', '.join(GROUPS)}")
+        if not self.name or any(c in self.name for c in "/\\") or self.name.startswith("."):
+            raise ConfigError(f"run name {self.name!r} must be a non-empty file name (no '/', no leading '.')")
+
+    def config(self) -> ScenarioConfig:
+        """The resolved scenario; its ``name`` is the run name."""
+        return load_scenario(self.scenario, {"name": self.name, **dict(self.overrides)})
+
+    def with_overrides(self, overrides: Mapping[str, Any], note: str = "") -> RunSpec:
+        """A copy with extra overrides (later keys win)."""
+        merged = dict(self.overrides)
+        merged.update(overrides)
+        return replace(self, overrides=tuple(merged.items()), note=note or self.note)
+
+
+def _eval(d: Durations) -> dict[str, Any]:
+    return {} if d.eval_start_s is None else {"metrics.eval_start": d.eval_start_s}
+
+
+def substeps_per_period(cfg: ScenarioConfig) -> float:
+    """RK4 sub-steps the plant takes per control period (cost factor ≈ CPU / real time)."""
+    from ccrobot.experiments.build import plant_from_config, robots_for, trajectory_from_config
+
+    robot = robots_for(cfg)
+    plant = plant_from_config(cfg, robot)
+    xd, xd_dot, _ = trajectory_from_config(cfg, robot.n_task)(0.0)
+    plant.reset(xd, xd_dot)
+    return float(cfg.control_period / plant.substep)
+
+
+def apply_budget(spec: RunSpec, d: Durations) -> RunSpec:
+    """Shorten a stiff sweep run (see the module docstring); other runs unchanged."""
+    if spec.headline:
+        return spec
+    cfg = spec.config()
+    n_sub = math.ceil(substeps_per_period(cfg) - 1e-9)
+    spec = replace(spec, substeps=float(n_sub))
+    if n_sub <= STIFF_SUBSTEPS or float(cfg["duration"]) <= d.short_s:
+        return spec
+    return spec.with_overrides(
+        {"duration": d.short_s, "metrics.eval_start": d.short_eval_start_s},
+        note=f"stiff plant ({n_sub} RK4 sub-steps per control period): shortened to {d.short_s:g} s by the budget rule",
+    )
+
+
+def paper_run_set(quick: bool = False, budget: bool = True) -> list[RunSpec]:
+    """Every run of ``ccrobot reproduce`` (``quick``: the reduced test set).
+
+    Args:
+        quick: Use :data:`QUICK` instead of :data:`FULL`.
+        budget: Apply the stiff-run budget rule (:func:`apply_budget`).
+    """
+    d = QUICK if quick else FULL
+    ev = _eval(d)
+    specs: list[RunSpec] = []
+    for name, (scenario, group) in HEADLINE.items():
+        dur = d.free_to_contact_s if name == "free_to_contact" else d.headline_s
+        specs.append(RunSpec(name, scenario, tuple({"duration": dur, **ev}.items()), group, headline=True))
+    for kp in d.kp_values:
+        specs.append(
+            RunSpec(f"kp_sweep_{kp:g}", "pd", tuple({"duration": d.sweep_s, "controller.kp": kp, **ev}.items()), "kp_sweep", params={"kp": kp})
+        )
+    for ctrl, scenario in ROBUST_CONTROLLERS.items():
+        for variant, ov in ROBUSTNESS.items():
+            specs.append(
+                RunSpec(
+                    f"robust_{ctrl}_{variant}",
+                    scenario,
+                    tuple({"duration": d.sweep_s, **ov, **ev}.items()),
+                    "robustness",
+                    params={"controller": ctrl, "variant": variant},
+                )
+            )
+    for me, be, ke in itertools.product(d.env_Me, d.env_Be, d.env_Ke):
+        ov = {"duration": d.sweep_s, "environment.Me": me, "environment.Be": be, "environment.Ke": ke, **ev}
+        specs.append(RunSpec(f"env_Me{me:g}_Be{be:g}_Ke{ke:g}", "nn_position", tuple(ov.items()), "environment", params={"Me": me, "Be": be, "Ke": ke}))
+    if budget:
+        specs = [apply_budget(s, d) for s in specs]
+    check_unique(specs)
+    return specs
+
+
+def check_unique(specs: list[RunSpec]) -> None:
+    """Raise :class:`ConfigError` if two specs share a name."""
+    seen: set[str] = set()
+    for s in specs:
+        if s.name in seen:
+            raise ConfigError(f"run set: duplicate run name {s.name!r}")
+        seen.add(s.name)
+
+
+def durations_for(quick: bool) -> Durations:
+    return QUICK if quick else FULL
+
+
+def estimated_cost(spec: RunSpec, cfg: ScenarioConfig) -> float:
+    """Rough CPU seconds of a run with the numpy engine (to schedule the longest first)."""
+    factor = 1.2 if cfg["controller.type"] == "nn" else 1.0
+    return float(cfg["duration"]) * factor * max(1.0, spec.substeps)

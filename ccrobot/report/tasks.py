@@ -1,0 +1,255 @@
+"""Runs as independent tasks: the worker function and the executors.
+
+A task is a plain dict ``{"name", "values", "config_hash", "engine"}``
+(``values`` = :attr:`ScenarioConfig.values`). :func:`execute_task` runs it
+wherever it lands (this process, a local worker process, a Dask worker) and
+**returns** the result as a payload dict — metrics, the log as a dict of
+numpy arrays, provenance — so workers need no shared filesystem; only the
+client writes files (:mod:`ccrobot.report.manifest`).
+
+Executors share one method, ``run(fn, tasks) -> Iterator[payload]``, yielding
+payloads as they complete:
+
+* :class:`InlineExecutor` – this process (``--workers 1``);
+* :class:`ProcessExecutor` – a ``ProcessPoolExecutor`` with the ``spawn``
+  context (``--workers N``);
+* :class:`DaskExecutor` – an existing Dask distributed cluster
+  (``--scheduler ADDRESS``), the only network address ccrobot talks to.
+
+An executor never raises for a failing task: the payload then has
+``status = "failed"`` and the error text.
+"""
+
+from __future__ import annotations
+
+import os
+import socket
+import time
+import uuid
+from collections.abc import Callable, Iterable, Iterator
+from typing import Any, Protocol
+
+from ccrobot.errors import CcrobotError, ConfigError
+from ccrobot.experiments.config import ScenarioConfig
+from ccrobot.experiments.runner import RunResult
+
+Task = dict[str, Any]
+Payload = dict[str, Any]
+
+
+def _run_numpy(cfg: ScenarioConfig) -> RunResult:
+    from ccrobot.experiments.runner import run_scenario
+
+    return run_scenario(cfg, progress=False, check=True, log=True)
+
+
+#: Simulation engines: name → function running one resolved scenario.
+ENGINES: dict[str, Callable[[ScenarioConfig], RunResult]] = {"numpy": _run_numpy}
+
+#: What each engine reports about compilation (printed with the wall time).
+ENGINE_NOTES: dict[str, str] = {"numpy": "numpy engine, no compilation"}
+
+
+def check_engine(engine: str) -> None:
+    """Raise :class:`ConfigError` unless ``engine`` is one of :data:`ENGINES`."""
+    if engine not in ENGINES:
+        raise ConfigError(f"engine {engine!r} is unknown; valid: {', '.join(sorted(ENGINES))}")
+
+
+def run_config(cfg: ScenarioConfig, engine: str = "numpy") -> RunResult:
+    """Run one scenario with ``engine`` (the single place reproduce calls the simulator)."""
+    check_engine(engine)
+    return ENGINES[engine](cfg)
+
+
+def make_task(name: str, cfg: ScenarioConfig, engine: str = "numpy") -> Task:
+    """The picklable task of one run."""
+    check_engine(engine)
+    return {"name": name, "values": dict(cfg.values), "config_hash": cfg.config_hash(), "engine": engine}
+
+
+def _base(task: Task) -> Payload:
+    return {
+        "name": task.get("name"),
+        "config_hash": task.get("config_hash"),
+        "engine": task.get("engine"),
+        "execution_id": uuid.uuid4().hex,
+        "worker": {"host": socket.gethostname(), "pid": os.getpid()},
+    }
+
+
+def failed_payload(task: Task, error: str) -> Payload:
+    """Payload of a task that produced no result."""
+    return {**_base(task), "status": "failed", "error": error, "metrics": None, "log": None, "provenance": None, "task_wall_s": None}
+
+
+def execute_task(task: Task) -> Payload:
+    """Run one task and return its payload (the worker side; never raises).
+
+    The worker recomputes the config hash (values + its own ccrobot version);
+    a mismatch with the client's hash (different ccrobot versions) fails the
+    task instead of producing a record under the wrong key.
+
+    Returns:
+        ``{"name", "config_hash", "engine", "execution_id", "worker", "status"
+        ("complete" | "diverged" | "failed"), "error", "metrics", "log" (dict
+        of numpy arrays), "provenance", "task_wall_s"}``.
+    """
+    t0 = time.perf_counter()
+    try:
+        cfg = ScenarioConfig(dict(task["values"]), source=f"reproduce task {task['name']}")
+        cfg.validate()
+        h = cfg.config_hash()
+        if h != task["config_hash"]:
+            from ccrobot import __version__
+
+            return failed_payload(
+                task,
+                f"config hash on the worker ({h[:12]}, ccrobot {__version__}) differs from the client's "
+                f"({str(task['config_hash'])[:12]}): install the same ccrobot version on the workers",
+            )
+        res = run_config(cfg, str(task["engine"]))
+    except Exception as exc:  # a task never takes the whole set down; the client reports it
+        return failed_payload(task, f"{type(exc).__name__}: {exc}")
+    return {
+        **_base(task),
+        "status": "diverged" if res.diverged else "complete",
+        "error": res.error,
+        "metrics": res.metrics,
+        "log": res.log,
+        "provenance": res.provenance,
+        "task_wall_s": time.perf_counter() - t0,
+    }
+
+
+class Executor(Protocol):
+    """Runs tasks; yields payloads as they complete."""
+
+    description: str
+
+    def run(self, fn: Callable[[Task], Payload], tasks: Iterable[Task]) -> Iterator[Payload]: ...
+
+
+class InlineExecutor:
+    """Runs every task in this process, in order."""
+
+    description = "in-process (1 worker)"
+
+    def run(self, fn: Callable[[Task], Payload], tasks: Iterable[Task]) -> Iterator[Payload]:
+        for t in tasks:
+            try:
+                yield fn(t)
+            except Exception as exc:
+                yield failed_payload(t, f"{type(exc).__name__}: {exc}")
+
+
+class ProcessExecutor:
+    """Local worker processes (``concurrent.futures``, ``spawn`` context).
+
+    Args:
+        workers: Number of processes (>= 1).
+    """
+
+    def __init__(self, workers: int):
+        if not isinstance(workers, int) or workers < 1:
+            raise ConfigError(f"--workers must be an integer >= 1; got {workers!r}")
+        self.workers = workers
+        self.description = f"{workers} local processes"
+
+    def run(self, fn: Callable[[Task], Payload], tasks: Iterable[Task]) -> Iterator[Payload]:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+
+        tasks = list(tasks)
+        if not tasks:
+            return
+        pool = ProcessPoolExecutor(max_workers=min(self.workers, len(tasks)), mp_context=multiprocessing.get_context("spawn"))
+        clean = False
+        try:
+            futures = {pool.submit(fn, t): t for t in tasks}
+            for fut in as_completed(futures):
+                try:
+                    yield fut.result()
+                except Exception as exc:  # e.g. BrokenProcessPool: a worker died
+                    yield failed_payload(futures[fut], f"{type(exc).__name__}: {exc}")
+            clean = True
+        finally:
+            pool.shutdown(wait=clean, cancel_futures=True)
+
+
+class DaskExecutor:
+    """Tasks on an existing Dask distributed cluster.
+
+    Every task is submitted with ``pure=False`` and a unique key, so a task
+    submitted twice really runs twice; deduplication is the client's job
+    (:class:`ccrobot.report.manifest.RunSink`), which also covers Dask's own
+    re-execution after a lost worker.
+
+    Args:
+        address: Scheduler address, e.g. ``tcp://127.0.0.1:8786``.
+        timeout_s: Connection timeout [s].
+    """
+
+    def __init__(self, address: str, timeout_s: float = 20.0):
+        try:
+            import distributed  # noqa: F401
+        except ImportError:
+            raise ConfigError(
+                "--scheduler needs Dask distributed: pip install 'ccrobot[distributed]'"
+            ) from None
+        if not isinstance(address, str) or not address.strip():
+            raise ConfigError(f"--scheduler needs an address such as tcp://127.0.0.1:8786; got {address!r}")
+        self.address = address.strip()
+        self.timeout_s = timeout_s
+        self.description = f"Dask cluster at {self.address}"
+
+    def _client(self):
+        from distributed import Client
+
+        try:
+            return Client(self.address, timeout=f"{self.timeout_s:g}s", set_as_default=False)
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise SchedulerUnavailable(f"cannot connect to the Dask scheduler at {self.address}: {exc}") from None
+
+    def run(self, fn: Callable[[Task], Payload], tasks: Iterable[Task]) -> Iterator[Payload]:
+        from distributed import as_completed
+
+        tasks = list(tasks)
+        if not tasks:
+            return
+        client = self._client()
+        futures: dict[Any, Task] = {}
+        try:
+            for t in tasks:
+                key = f"ccrobot-run-{t['name']}-{str(t['config_hash'])[:12]}-{uuid.uuid4().hex[:8]}"
+                futures[client.submit(fn, t, key=key, pure=False)] = t
+            for fut in as_completed(list(futures)):
+                try:
+                    yield fut.result()
+                except Exception as exc:  # worker-side import error, lost worker beyond retries, ...
+                    yield failed_payload(futures[fut], f"{type(exc).__name__}: {exc}")
+        finally:
+            try:
+                client.cancel(list(futures))
+            finally:
+                client.close()
+
+
+class SchedulerUnavailable(CcrobotError, ConnectionError):
+    """The Dask scheduler given with ``--scheduler`` cannot be reached (exit code 2)."""
+
+
+def make_executor(workers: int | None = None, scheduler: str | None = None) -> Executor:
+    """The executor for ``--workers N`` / ``--scheduler ADDRESS``.
+
+    ``workers`` defaults to ``os.cpu_count()``; ``workers = 1`` runs in this
+    process. ``scheduler`` and ``workers`` are exclusive.
+    """
+    if scheduler is not None:
+        if workers is not None:
+            raise ConfigError("--workers and --scheduler are exclusive (the cluster decides the workers)")
+        return DaskExecutor(scheduler)
+    n = (os.cpu_count() or 1) if workers is None else workers
+    if not isinstance(n, int) or isinstance(n, bool) or n < 1:
+        raise ConfigError(f"--workers must be an integer >= 1; got {workers!r}")
+    return InlineExecutor() if n == 1 else ProcessExecutor(n)
