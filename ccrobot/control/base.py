@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ccrobot.control.estimator import StiffnessEstimator, StiffnessEstimatorConfig
 from ccrobot.control.impedance import ImpedanceConfig, ImpedanceFilter
@@ -124,6 +125,56 @@ class CommandGenerator:
             xc, xc_dot, xc_ddot = self.filter.step(xd, xd_dot, xd_ddot, m.force)
         self.xc, self.xc_dot, self.xc_ddot = xc, xc_dot, xc_ddot
         return xc, xc_dot, xc_ddot
+
+
+@dataclass(frozen=True)
+class RedundancyConfig:
+    """How a task wrench becomes actuator torques (paper: augmented Jacobian).
+
+    Attributes:
+        method: ``min_norm`` (minimum weighted norm) or ``bounded_qp``
+            (minimum weighted norm within the torque limits: load sharing).
+        weights: Diagonal of ``W`` (default ones).
+        preload: Internal preload along the null space [N m] (min_norm only).
+        failed: Actuators (0-based) the controller knows to have failed ...
+        failed_from: ... from this time on [s]; they get no torque and the
+            wrench is redistributed over the others.
+    """
+
+    method: str = "min_norm"
+    weights: tuple[float, ...] | None = None
+    preload: float = 0.0
+    failed: tuple[int, ...] = ()
+    failed_from: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.method not in ("min_norm", "bounded_qp"):
+            raise ConfigError(f"redundancy.method = {self.method!r}: valid are 'min_norm', 'bounded_qp'")
+
+
+class TorqueDistributor:
+    """Applies a :class:`RedundancyConfig` (``J``-based, allocation-light)."""
+
+    def __init__(self, robot: RobotModel, config: RedundancyConfig | None = None):
+        self.robot = robot
+        self.config = config or RedundancyConfig()
+        self.weights = None if self.config.weights is None else np.asarray(self.config.weights, dtype=float)
+        mask = np.ones(robot.n_act, dtype=bool)
+        mask[list(self.config.failed)] = False
+        self._failed_mask = mask
+        self.qp_exact = True
+
+    def active(self, t: float) -> NDArray[np.bool_] | None:
+        if self.config.failed and t + 1e-12 >= self.config.failed_from:
+            return self._failed_mask
+        return None
+
+    def __call__(self, t: float, J: FloatArray, F: FloatArray) -> FloatArray:
+        active = self.active(t)
+        if self.config.method == "bounded_qp":
+            tau, self.qp_exact = self.robot.resolve_redundancy_bounded(None, F, weights=self.weights, active=active, J=J)
+            return tau
+        return self.robot.resolve_redundancy_with(J, F, self.weights, self.config.preload, active)
 
 
 class ConfigurationTracker:

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ccrobot.control.base import CommandGenerator, ConfigurationTracker
+from ccrobot.control.base import CommandGenerator, ConfigurationTracker, RedundancyConfig, TorqueDistributor
 from ccrobot.errors import ConfigError
 from ccrobot.model.robot import RobotModel
 from ccrobot.types import FloatArray, Measurement
@@ -37,8 +37,6 @@ class FLPDConfig:
     kp: tuple[float, ...] | float = 200.0
     kv: tuple[float, ...] | float = 10.0
     force_feedforward: bool = False
-    weights: tuple[float, ...] | None = None
-    preload: float = 0.0
 
     def __post_init__(self) -> None:
         for name in ("kp", "kv"):
@@ -54,7 +52,8 @@ class FLPDConfig:
 class FLPDController:
     """Feedback-linearized PD tracking ``x_c`` (see module docstring)."""
 
-    def __init__(self, robot: RobotModel, config: FLPDConfig, command: CommandGenerator):
+    def __init__(self, robot: RobotModel, config: FLPDConfig, command: CommandGenerator,
+                 redundancy: RedundancyConfig | None = None):
         self.robot = robot
         self.config = config
         self.command = command
@@ -63,7 +62,7 @@ class FLPDController:
         self.kv = config.vec("kv", n)
         if self.kp.shape != (n,) or self.kv.shape != (n,):
             raise ConfigError(f"controller.kp / controller.kv need 1 or {n} entries")
-        self.weights = None if config.weights is None else np.asarray(config.weights, dtype=float)
+        self.distribute = TorqueDistributor(robot, redundancy)
         self.tracker = ConfigurationTracker(robot)
         self._sig: dict[str, FloatArray | float] = {}
 
@@ -87,7 +86,7 @@ class FLPDController:
     def step(self, t: float, measurement: Measurement) -> FloatArray:
         F = self.task_wrench(t, measurement)
         J = self.tracker.jacobian
-        tau = self.robot.resolve_redundancy_with(J, F, self.weights, self.config.preload)
+        tau = self.distribute(t, J, F)
         self._sig["F_task"] = F
         return tau
 

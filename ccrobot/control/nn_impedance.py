@@ -35,7 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ccrobot.control.base import CommandGenerator, ConfigurationTracker
+from ccrobot.control.base import CommandGenerator, ConfigurationTracker, RedundancyConfig, TorqueDistributor
 from ccrobot.control.nn import NNConfig, build_input, input_size, make_network
 from ccrobot.errors import ConfigError
 from ccrobot.model.robot import RobotModel
@@ -49,8 +49,6 @@ class NNImpedanceConfig:
     nn: NNConfig
     rho: tuple[float, ...] | float = 1.0
     task_scale: tuple[float, ...] | float = 1.0
-    weights: tuple[float, ...] | None = None
-    preload: float = 0.0
 
     def rho_vector(self, n: int) -> FloatArray:
         v = np.atleast_1d(np.asarray(self.rho, dtype=float))
@@ -64,7 +62,8 @@ class NNImpedanceConfig:
 class NNImpedanceController:
     """Lewis NN position tracker of the impedance-filtered trajectory."""
 
-    def __init__(self, robot: RobotModel, config: NNImpedanceConfig, command: CommandGenerator, dt: float):
+    def __init__(self, robot: RobotModel, config: NNImpedanceConfig, command: CommandGenerator, dt: float,
+                 redundancy: RedundancyConfig | None = None):
         self.robot = robot
         self.config = config
         self.command = command
@@ -81,7 +80,7 @@ class NNImpedanceController:
             raise ConfigError(f"controller.task_scale = {s.tolist()}: needs 1 or {n} finite entries > 0")
         self.net = make_network(cfg, n)
         self._y = np.zeros(input_size(n, cfg.input_mode, cfg.angular_coordinates))
-        self.weights = None if config.weights is None else np.asarray(config.weights, dtype=float)
+        self.distribute = TorqueDistributor(robot, redundancy)
         self.tracker = ConfigurationTracker(robot)
         self._sig: dict[str, FloatArray | float] = {}
 
@@ -111,7 +110,7 @@ class NNImpedanceController:
         F = self.task_force(t, measurement)
         self.tracker.update(measurement.x)
         J = self.tracker.jacobian
-        return self.robot.resolve_redundancy_with(J, F, self.weights, self.config.preload)
+        return self.distribute(t, J, F)
 
     def signals(self) -> dict[str, FloatArray | float]:
         sig = dict(self._sig)

@@ -80,7 +80,11 @@ def plant_from_config(cfg: ScenarioConfig, robot: RobotModel):
     for ch, key in (("x", "sensors.position_noise_std"), ("xdot", "sensors.velocity_noise_std"), ("force", "sensors.force_noise_std")):
         if cfg[key] > 0:
             std[ch] = float(cfg[key])
-    sensors = SensorConfig(std=std, seed=int(cfg["seed"])) if std else None
+    bias = {}
+    offset = vector(cfg["sensors.force_offset"], robot.n_task, "sensors.force_offset")
+    if np.any(offset != 0):
+        bias["force"] = tuple(float(v) for v in offset)
+    sensors = SensorConfig(std=std, bias=bias, seed=int(cfg["seed"])) if (std or bias) else None
     return Plant(
         robot,
         environment=environment_from_config(cfg, robot),
@@ -89,7 +93,45 @@ def plant_from_config(cfg: ScenarioConfig, robot: RobotModel):
         disturbance=dist,
         sensors=sensors,
         dt=float(cfg["plant.dt"]),
+        faults=faults_from_config(cfg, robot),
     )
+
+
+def failed_actuators(cfg: ScenarioConfig, robot: RobotModel) -> list[int]:
+    """0-based indices of the actuators listed in ``faults.actuators`` (1-based)."""
+    out = []
+    for a in cfg["faults.actuators"] if isinstance(cfg["faults.actuators"], list) else [cfg["faults.actuators"]]:
+        if float(a) != int(a) or not 1 <= int(a) <= robot.n_act:
+            raise ConfigError(f"faults.actuators = {cfg['faults.actuators']}: entries must be integers 1..{robot.n_act} "
+                              f"(actuators {list(robot.actuated_joint_names)})")
+        out.append(int(a) - 1)
+    return out
+
+
+def faults_from_config(cfg: ScenarioConfig, robot: RobotModel):
+    from ccrobot.sim import ActuatorFault, FaultConfig, SensorDropout
+
+    kind = cfg["faults.kind"]
+    acts = tuple(ActuatorFault(i, kind, float(cfg["faults.time"]), float(cfg["faults.value"])) for i in failed_actuators(cfg, robot))
+    dropout = None
+    if cfg["sensors.dropout_duration"] > 0:
+        dropout = SensorDropout(float(cfg["sensors.dropout_time"]), float(cfg["sensors.dropout_duration"]))
+    if not acts and dropout is None:
+        return None
+    return FaultConfig(acts, dropout)
+
+
+def redundancy_from_config(cfg: ScenarioConfig, robot: RobotModel):
+    """The controllers' torque distribution: method, weights, preload, known failures."""
+    from ccrobot.control.base import RedundancyConfig
+
+    w = cfg["redundancy.weights"]
+    weights = None if w == [] else tuple(vector(w, robot.n_act, "redundancy.weights"))
+    preload = float(cfg["redundancy.preload"])
+    if preload and robot.n_act <= robot.n_task:
+        raise ConfigError(f"redundancy.preload = {preload} needs a redundantly actuated robot; {robot.name} has none")
+    failed = tuple(failed_actuators(cfg, robot)) if cfg["faults.controller_aware"] else ()
+    return RedundancyConfig(cfg["redundancy.method"], weights, preload, failed, float(cfg["faults.time"]))
 
 
 def command_from_config(cfg: ScenarioConfig, robot: RobotModel, trajectory: SineTrajectory, dt: float) -> CommandGenerator:
@@ -135,16 +177,12 @@ def controller_from_config(cfg: ScenarioConfig, robot: RobotModel, trajectory: S
     kind = cfg["controller.type"]
     if kind == "none":
         return ZeroController(robot.n_act)
-    w = cfg["redundancy.weights"]
-    weights = None if w == [] else tuple(vector(w, robot.n_act, "redundancy.weights"))
-    preload = float(cfg["redundancy.preload"])
-    if preload and robot.n_act <= robot.n_task:
-        raise ConfigError(f"redundancy.preload = {preload} needs a redundantly actuated robot; {robot.name} has none")
+    red = redundancy_from_config(cfg, robot)
     command = command_from_config(cfg, robot, trajectory, dt)
     n = robot.n_task
     if kind == "pd":
         kp, kv = vector(cfg["controller.kp"], n, "controller.kp"), vector(cfg["controller.kv"], n, "controller.kv")
-        return FLPDController(robot, FLPDConfig(tuple(kp), tuple(kv), bool(cfg["controller.force_feedforward"]), weights, preload), command)
+        return FLPDController(robot, FLPDConfig(tuple(kp), tuple(kv), bool(cfg["controller.force_feedforward"])), command, red)
     lam = vector(cfg["controller.lambda"], n, "controller.lambda")
     kv = vector(cfg["controller.kv"], n, "controller.kv")
     rho = vector(cfg["controller.rho"], n, "controller.rho")
@@ -156,7 +194,7 @@ def controller_from_config(cfg: ScenarioConfig, robot: RobotModel, trajectory: S
         k=float(cfg["controller.k"]), input_mode=mode, angular_coordinates=angular,
     )
     scale = vector(cfg["controller.task_scale"], n, "controller.task_scale")
-    return NNImpedanceController(robot, NNImpedanceConfig(nn, tuple(rho), tuple(scale), weights, preload), command, dt)
+    return NNImpedanceController(robot, NNImpedanceConfig(nn, tuple(rho), tuple(scale)), command, dt, red)
 
 
 def check_trajectory(cfg: ScenarioConfig, robot: RobotModel, trajectory: SineTrajectory, *, n_samples: int = 200,

@@ -13,11 +13,16 @@ Quick start::
 
 from ccrobot.sim.disturbance import DISTURBANCE_KINDS, DisturbanceConfig
 from ccrobot.sim.environment import BoundEnvironment, MassSpringDamper, Wall
+from ccrobot.sim.faults import ACTUATOR_FAULT_KINDS, ActuatorFault, FaultConfig, SensorDropout
 from ccrobot.sim.friction import FRICTION_VELOCITY_SCALE, friction_torque
 from ccrobot.sim.plant import DEFAULT_DT, EnergyLedger, Plant, PlantState
 from ccrobot.sim.sensors import CHANNELS, SensorConfig
 
 __all__ = [
+    "ACTUATOR_FAULT_KINDS",
+    "ActuatorFault",
+    "FaultConfig",
+    "SensorDropout",
     "CHANNELS",
     "DEFAULT_DT",
     "DISTURBANCE_KINDS",

@@ -114,6 +114,7 @@ from ccrobot.errors import CcrobotError, ConfigError, ModelProblem, SimulationDi
 from ccrobot.model.robot import RobotModel
 from ccrobot.sim.disturbance import DisturbanceConfig
 from ccrobot.sim.environment import BoundEnvironment, MassSpringDamper, Wall
+from ccrobot.sim.faults import FaultConfig
 from ccrobot.sim.friction import (
     FRICTION_VELOCITY_SCALE,
     check_velocity_scale,
@@ -182,6 +183,7 @@ class PlantState:
     ledger: FloatArray
     rng_state: dict[str, Any]
     substep: float
+    held_measurement: Measurement | None = None
 
 
 class _Stage:
@@ -247,6 +249,7 @@ class Plant:
         sensors: SensorConfig | None = None,
         dt: float = DEFAULT_DT,
         *,
+        faults: FaultConfig | None = None,
         saturate: bool = True,
         friction_velocity_scale: float = FRICTION_VELOCITY_SCALE,
     ):
@@ -275,6 +278,11 @@ class Plant:
         if robot.model.nq != robot.model.nv:
             raise ModelProblem(f"{robot.name}: the plant needs nq == nv (revolute trees)")
 
+        if faults is not None and not isinstance(faults, FaultConfig):
+            raise ConfigError(f"faults must be a FaultConfig or None, got {type(faults).__name__}")
+        self.faults = faults if faults is not None else FaultConfig()
+        self.faults.check(robot.n_act)
+        self._held: Measurement | None = None
         self.mass_scale = s
         self.robot = robot if s == 1.0 else robot.with_mass_scale(s)
         self.dt = dt
@@ -731,6 +739,7 @@ class Plant:
         self.saturation_events = 0
         self._tau = np.zeros(self.n_act)
         self._ledger = np.zeros(4)
+        self._held = None
         self._sensors.reseed()
         self._version += 1
 
@@ -751,7 +760,10 @@ class Plant:
         dur = _float(duration, "duration")
         if not (math.isfinite(dur) and dur > 0):
             raise ConfigError(f"duration={dur} must be a finite number > 0 [s]")
+        tau, fault_limit = self.faults.apply_torque(self.t, tau)
         tau, clipped = self._saturate(tau)
+        if fault_limit is not None:
+            tau = np.clip(tau, -fault_limit, fault_limit)
         if clipped:
             self.saturation_events += 1
         self._tau = tau
@@ -826,12 +838,16 @@ class Plant:
         is reused as the first RK4 stage of the next :meth:`step`, so
         measuring is nearly free.
         """
+        dropout = self.faults.dropout
+        if dropout is not None and dropout.active(self.t) and self._held is not None:
+            h = self._held
+            return Measurement(self.t, h.x, h.xdot, h.q_a, h.qdot_a, h.force, h.x_env)
         st = self._current_stage()
         x = st.x
         F = self.contact_force()
         x_env = self._env.env_pose(x) if self._env is not None else self._x_env_default.copy()
         s = self._sensors
-        return Measurement(
+        m = Measurement(
             t=self.t,
             x=s.apply("x", x.copy()),
             xdot=s.apply("xdot", st.xdot.copy()),
@@ -840,6 +856,8 @@ class Plant:
             force=s.apply("force", F),
             x_env=s.apply("x_env", x_env),
         )
+        self._held = m
+        return m
 
     def energy(self) -> float:
         """Kinetic energy of robot and attached environment mass + environment potential [J]."""
@@ -887,6 +905,7 @@ class Plant:
             ledger=self._ledger.copy(),
             rng_state=self._sensors.get_rng_state(),
             substep=self.substep,
+            held_measurement=self._held,
         )
 
     def set_state(self, state: PlantState) -> None:
@@ -909,6 +928,7 @@ class Plant:
         self._ledger = state.ledger.copy()
         self._sensors.set_rng_state(state.rng_state)
         self.substep = float(state.substep)
+        self._held = state.held_measurement
         self._version += 1
 
     def __repr__(self) -> str:
