@@ -1,0 +1,76 @@
+"""Fault injection: torque faults act from their onset, sensor dropout holds the last value."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ccrobot.errors import ConfigError
+from ccrobot.sim import ActuatorFault, FaultConfig, MassSpringDamper, Plant, SensorDropout
+
+T = 1e-3
+
+
+def _plant(robot, faults):
+    p = Plant(robot, environment=MassSpringDamper.paper(), friction=False, faults=faults)
+    p.reset()
+    return p
+
+
+@pytest.mark.parametrize(
+    ("kind", "value", "expected"),
+    [("free", 0.0, 0.0), ("stuck", 0.7, 0.7), ("limit", 0.3, 0.3)],
+)
+def test_actuator_fault_acts_from_onset(robot4, kind, value, expected):
+    plant = _plant(robot4, FaultConfig((ActuatorFault(1, kind, time=0.002, value=value),)))
+    tau = np.array([0.5, 0.5, -0.5, 0.5])
+    plant.step(tau, T)
+    plant.step(tau, T)
+    np.testing.assert_array_equal(plant.tau_applied, tau)  # before the onset
+    plant.step(tau, T)  # starts at t = 0.002
+    applied = plant.tau_applied
+    assert applied[1] == pytest.approx(expected, abs=1e-15)
+    np.testing.assert_array_equal(applied[[0, 2, 3]], tau[[0, 2, 3]])
+
+
+def test_free_fault_changes_the_motion_like_zero_torque(robot4):
+    tau = np.array([0.5, 0.5, -0.5, 0.5])
+    a = _plant(robot4, FaultConfig((ActuatorFault(1, "free", time=0.0),)))
+    b = _plant(robot4, None)
+    for _ in range(20):
+        a.step(tau, T)
+        b.step(tau * np.array([1, 0, 1, 1]), T)
+    np.testing.assert_array_equal(a.q, b.q)
+
+
+def test_sensor_dropout_holds_last_value_and_replays(robot4):
+    plant = _plant(robot4, FaultConfig(dropout=SensorDropout(time=0.003, duration=0.004)))
+    tau = np.array([0.5, 0.5, -0.5, 0.5])
+    seen = []
+    for _ in range(10):
+        seen.append(plant.measure())
+        plant.step(tau, T)
+    held = seen[2]  # last measurement before t = 0.003
+    for m in seen[3:7]:
+        np.testing.assert_array_equal(m.x, held.x)
+        np.testing.assert_array_equal(m.force, held.force)
+    assert not np.array_equal(seen[7].x, held.x)  # dropout over
+    # bit-for-bit replay including the held measurement
+    p2 = _plant(robot4, FaultConfig(dropout=SensorDropout(time=0.003, duration=0.004)))
+    for _ in range(4):
+        p2.measure()
+        p2.step(tau, T)
+    s = p2.get_state()
+    xs1 = [(p2.measure().x.copy(), p2.step(tau, T))[0] for _ in range(5)]
+    p2.set_state(s)
+    xs2 = [(p2.measure().x.copy(), p2.step(tau, T))[0] for _ in range(5)]
+    np.testing.assert_array_equal(np.array(xs1), np.array(xs2))
+
+
+def test_bad_faults_are_config_errors(robot4):
+    with pytest.raises(ConfigError):
+        ActuatorFault(0, "melted")
+    with pytest.raises(ConfigError):
+        ActuatorFault(0, "limit", value=0.0)
+    with pytest.raises(ConfigError):
+        Plant(robot4, faults=FaultConfig((ActuatorFault(7, "free"),)))
