@@ -690,8 +690,8 @@ class RobotModel:
     ) -> tuple[FloatArray, bool]:
         """Torque-limit-aware redundancy resolution (load sharing).
 
-        .. math:: \min_\tau \tfrac12 \tau^T W \tau \;\text{s.t.}\;
-                  J^T \tau = F,\; |\tau_i| \le \bar\tau_i,\; \tau_i = 0 \text{ for failed } i
+        .. math:: \\min_\\tau \\tfrac12 \\tau^T W \\tau \\;\\text{s.t.}\\;
+                  J^T \\tau = F,\\; |\\tau_i| \\le \\bar\\tau_i,\\; \\tau_i = 0 \\text{ for failed } i
 
         solved with ``quadprog`` (Goldfarb–Idnani dual active set). When no
         torque within the limits produces ``F`` exactly, the closest wrench is

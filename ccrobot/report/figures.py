@@ -215,7 +215,7 @@ def environment(R: Results, achievable: dict[str, bool]) -> Figure | None:
             txt = "div." if v is None else f"{1e3 * v:.3g}"
             if not achievable.get(o.spec.name, True):
                 txt += "\n(n/a)"
-            ax.text(j, i, txt, ha="center", va="center", fontsize=7, color="k")
+            ax.text(j, i, txt, ha="center", va="center", fontsize=7, color="k", bbox={"facecolor": "white", "alpha": 0.7, "lw": 0, "pad": 1.5})
         im = ax.imshow(grid, origin="lower", cmap="viridis_r", norm=norm, aspect="auto")
         ax.set_xticks(range(len(Bes)), [f"{b:g}" for b in Bes])
         ax.set_yticks(range(len(Mes)), [f"{m:g}" for m in Mes])
