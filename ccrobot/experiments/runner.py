@@ -306,11 +306,12 @@ def prepare_output_dir(out: Path, force: bool) -> None:
             raise OutputError(f"{out}: exists and is not a directory")
         if any(out.iterdir()) and not force:
             raise OutputError(f"{out}: directory is not empty (use --force to overwrite or choose another --out)")
-    parent = out.parent if not out.exists() else out
-    probe = parent
-    while not probe.exists():
+    probe = out.parent if not out.exists() else out
+    while not probe.exists() and probe != probe.parent:
         probe = probe.parent
-    if not os.access(probe, os.W_OK):
+    if not probe.is_dir():
+        raise OutputError(f"{out}: not writable ({probe} is a file, not a directory)")
+    if not os.access(probe, os.W_OK | os.X_OK):
         raise OutputError(f"{out}: not writable (no write permission on {probe})")
 
 

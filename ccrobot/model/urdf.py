@@ -93,6 +93,16 @@ class RobotDescription:
     task: TaskSpec
 
 
+def _name(elem: ET.Element, what: str, path: str) -> str:
+    """A link/joint name: present, non-empty, no whitespace (URDF parsers disagree on those)."""
+    name = elem.get("name")
+    if not name:
+        raise UrdfError(f"{path}: a <{what}> has no name attribute")
+    if name != name.strip() or any(ch.isspace() for ch in name):
+        raise UrdfError(f"{path}: <{what}> name {name!r} contains whitespace; use names without spaces")
+    return name
+
+
 def _origin(elem: ET.Element | None, where: str, path: str) -> np.ndarray:
     """4x4 homogeneous transform of an ``xyz``/``rpy`` pair (URDF convention)."""
     xyz = _floats(elem.get("xyz", "0 0 0") if elem is not None else "0 0 0", 3, f"{where} xyz", path)
@@ -167,9 +177,7 @@ def parse_robot_description(text: str, path: str = "<string>") -> RobotDescripti
 
     links: list[str] = []
     for link in root.findall("link"):
-        lname = link.get("name")
-        if not lname:
-            raise UrdfError(f"{path}: a <link> has no name attribute")
+        lname = _name(link, "link", path)
         if lname in links:
             raise UrdfError(f"{path}: duplicate link name {lname!r}; link names must be unique")
         links.append(lname)
@@ -180,9 +188,7 @@ def parse_robot_description(text: str, path: str = "<string>") -> RobotDescripti
     joints: dict[str, JointSpec] = {}
     children: set[str] = set()
     for j in root.findall("joint"):
-        jname = j.get("name")
-        if not jname:
-            raise UrdfError(f"{path}: a <joint> has no name attribute")
+        jname = _name(j, "joint", path)
         if jname in joints:
             raise UrdfError(f"{path}: duplicate joint name {jname!r}; joint names must be unique")
         jtype = j.get("type", "")
@@ -226,9 +232,7 @@ def parse_robot_description(text: str, path: str = "<string>") -> RobotDescripti
     loops: list[LoopJoint] = []
     loop_names: set[str] = set()
     for lj in root.findall("loop_joint"):
-        lname = lj.get("name")
-        if not lname:
-            raise UrdfError(f"{path}: a <loop_joint> has no name attribute")
+        lname = _name(lj, "loop_joint", path)
         if lname in loop_names or lname in joints:
             raise UrdfError(f"{path}: duplicate joint name {lname!r} (loop joint); joint names must be unique")
         loop_names.add(lname)
