@@ -12,7 +12,7 @@ from ccrobot.control.flpd import FLPDConfig, FLPDController
 from ccrobot.control.impedance import ImpedanceConfig
 from ccrobot.control.nn import NNConfig
 from ccrobot.control.nn_impedance import NNImpedanceConfig, NNImpedanceController
-from ccrobot.errors import ConfigError
+from ccrobot.errors import ConfigError, SingularConfiguration
 from ccrobot.experiments.config import ScenarioConfig, matrix, vector
 from ccrobot.experiments.trajectory import SineTrajectory, trajectory_from_config
 from ccrobot.model.robot import RobotModel, load_robot
@@ -226,7 +226,7 @@ def check_trajectory(cfg: ScenarioConfig, robot: RobotModel, trajectory: SineTra
         cond = robot.singularity_measure(q)
         worst_cond = max(worst_cond, cond)
         if not cond < max_condition:
-            raise ConfigError(
+            raise SingularConfiguration(
                 f"trajectory: at t = {t:.3f} s the robot is near a singularity (actuation condition {cond:.3g} > {max_condition:g}); "
                 "reduce trajectory.amplitude or move trajectory.center"
             )

@@ -49,6 +49,10 @@ from ccrobot.experiments.build import (
 from ccrobot.experiments.config import ScenarioConfig, load_scenario_text, vector
 
 LOG_FORMAT_VERSION = 1
+#: Actuation condition number above which a running simulation logs a singularity warning.
+SINGULARITY_WARNING_CONDITION = 100.0
+#: Ticks between singularity checks of the plant configuration.
+SINGULARITY_CHECK_EVERY = 20
 
 
 @dataclass
@@ -153,6 +157,8 @@ def run_scenario(cfg: ScenarioConfig, *, progress: bool = False, check: bool = T
     k = 0
     max_res = 0.0
     max_tau = 0.0
+    max_cond = 0.0
+    sing_warnings = 0
     try:
         for k in range(n_ticks):
             t = k * T
@@ -184,6 +190,17 @@ def run_scenario(cfg: ScenarioConfig, *, progress: bool = False, check: bool = T
                     if name in ("xc",):
                         continue
                     sig_rows.setdefault(name, []).append(np.asarray(val, dtype=float))
+            if k % SINGULARITY_CHECK_EVERY == 0:
+                cond = plant.robot.singularity_measure(plant.q)
+                max_cond = max(max_cond, cond)
+                if not cond < SINGULARITY_WARNING_CONDITION:
+                    if sing_warnings == 0:
+                        print(
+                            f"warning: {cfg.name}: near-singular configuration at t = {t:.3f} s "
+                            f"(actuation condition {cond:.3g} >= {SINGULARITY_WARNING_CONDITION:g}); results near it are unreliable",
+                            file=sys.stderr,
+                        )
+                    sing_warnings += 1
             plant.step(tau_cmd, T)
             if bar is not None and (k + 1) % 100 == 0:
                 bar.update(100)
@@ -206,6 +223,8 @@ def run_scenario(cfg: ScenarioConfig, *, progress: bool = False, check: bool = T
             "max_constraint_residual_m": max(max_res, plant.constraint_residual()) if err is None else max_res,
             "max_torque_Nm": max_tau,
             "saturation_events": int(plant.saturation_events),
+            "max_actuation_condition": max_cond,
+            "singularity_warnings": sing_warnings,
             "energy_drift_rel": (abs(plant.energy() - e0) / e0 if e0 > 0 else None) if cfg["controller.type"] == "none" and err is None else None,
             "wall_time_s": wall,
             "realtime_factor": t_end / wall if wall > 0 else None,
