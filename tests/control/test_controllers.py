@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import ccrobot
-from ccrobot.control.base import CommandConfig, CommandGenerator
+from ccrobot.control.base import CommandConfig, CommandGenerator, RedundancyConfig
 from ccrobot.control.flpd import FLPDConfig, FLPDController
 from ccrobot.control.nn import NNConfig
 from ccrobot.control.nn_impedance import NNImpedanceConfig, NNImpedanceController
@@ -41,12 +41,14 @@ def paper_trajectory(robot) -> SineTrajectory:
     )
 
 
-def random_measurement(robot, rng, t: float, traj: SineTrajectory, force=None) -> Measurement:
-    """A measurement near the desired pose at ``t`` (a few mm / mrad off, random velocity)."""
+def random_measurement(
+    robot, rng, t: float, traj: SineTrajectory, force=None, scale: float = 1.0
+) -> Measurement:
+    """A measurement near the desired pose at ``t`` (``scale`` x a few mm / mrad off, random velocity)."""
     xd, xd_dot, _ = traj(t)
     n = robot.n_task
-    x = xd + rng.normal(scale=[3e-3, 3e-3, 2e-2][:n])
-    xdot = xd_dot + rng.normal(scale=0.05, size=n)
+    x = xd + scale * rng.normal(scale=[3e-3, 3e-3, 2e-2][:n])
+    xdot = xd_dot + scale * rng.normal(scale=0.05, size=n)
     q = robot.inverse_kinematics(x)
     qa_dot = robot.jacobian_actuated_from_task(q) @ xdot
     return Measurement(
@@ -135,8 +137,9 @@ def test_flpd_torque_equals_the_symbolic_law(robot4, force_feedforward):
     weights = rng.uniform(0.5, 2.0, robot.n_act)
     ctrl = FLPDController(
         robot,
-        FLPDConfig(tuple(kp), tuple(kv), force_feedforward, tuple(weights)),
+        FLPDConfig(tuple(kp), tuple(kv), force_feedforward),
         CommandGenerator(n, T, traj, CommandConfig()),
+        RedundancyConfig(weights=tuple(weights)),
     )
     t = 0.37
     F_meas = rng.normal(size=n)
@@ -264,6 +267,8 @@ def test_no_control_module_mentions_ccrobot_sim_in_any_import(module):
         ("nn_position", {}),
         ("nn_force", {}),
         ("free_to_contact", {"redundancy.weights": [1.0, 2.0, 0.5, 1.5]}),
+        ("nn_position", {"redundancy.method": "bounded_qp"}),
+        ("pd", {"redundancy.method": "bounded_qp", "redundancy.weights": [1.0, 2.0, 0.5, 1.5]}),
     ],
 )
 def test_actuator_torques_produce_the_task_wrench(robot4, scenario, overrides):
@@ -272,14 +277,35 @@ def test_actuator_torques_produce_the_task_wrench(robot4, scenario, overrides):
     robot = robots_for(cfg)
     traj = trajectory_from_config(cfg, robot.n_task)
     ctrl = controller_from_config(cfg, robot, traj)
+    bounded = cfg["redundancy.method"] == "bounded_qp"
+    # the QP is exact only while the wrench is within the torque limits: small errors there
+    scale = 0.05 if bounded else 1.0
     rng = np.random.default_rng(3)
-    m = random_measurement(robot, rng, 0.0, traj, force=rng.normal(size=3))
+    m = random_measurement(robot, rng, 0.0, traj, force=rng.normal(size=3), scale=scale)
     ctrl.reset(0.0, m)
     for k in range(4):
-        m = random_measurement(robot, rng, k * T, traj, force=rng.normal(size=3))
+        m = random_measurement(robot, rng, k * T, traj, force=rng.normal(size=3), scale=scale)
         tau = ctrl.step(k * T, m)
         J = robot.jacobian_actuated_from_task(robot.inverse_kinematics(m.x))
         F = ctrl.signals()["F_task"]
         np.testing.assert_allclose(
             J.T @ tau, F, rtol=1e-9, atol=1e-10 * max(1.0, np.max(np.abs(F)))
         )
+        if bounded:
+            assert ctrl.distribute.qp_exact
+            assert np.all(np.abs(tau) <= robot.effort_limit + 1e-9)
+
+
+def test_bounded_distribution_respects_the_limits_when_the_wrench_is_infeasible(robot4):
+    cfg = load_scenario("nn_position", {"redundancy.method": "bounded_qp"})
+    traj = trajectory_from_config(cfg, robot4.n_task)
+    ctrl = controller_from_config(cfg, robot4, traj)
+    rng = np.random.default_rng(3)
+    m = random_measurement(robot4, rng, 0.0, traj, scale=3.0)
+    ctrl.reset(0.0, m)
+    tau = ctrl.step(0.0, m)
+    J = robot4.jacobian_actuated_from_task(robot4.inverse_kinematics(m.x))
+    F = ctrl.signals()["F_task"]
+    assert not ctrl.distribute.qp_exact
+    assert np.all(np.abs(tau) <= robot4.effort_limit + 1e-9)
+    assert np.linalg.norm(J.T @ tau - F) < np.linalg.norm(F)

@@ -204,7 +204,7 @@ def free_space_runs():
 def test_paper_free_space_run_saturates_and_tracks_badly(free_space_runs):
     paper, shipped = free_space_runs
     ticks = len(paper.log["t"])
-    # measured: 490/500 ticks saturated, 27 mm RMS against 4 mm with the shipped scaling
+    # measured: 486/500 ticks saturated, 17.5 mm RMS against 2.1 mm with the shipped scaling
     assert paper.diverged or paper.metrics["saturation_events"] > 0.8 * ticks
     assert shipped.metrics["saturation_events"] == 0 and not shipped.diverged
     assert paper.metrics["rms_position_error_m"] > 4 * shipped.metrics["rms_position_error_m"]
@@ -240,7 +240,7 @@ def test_wall_contact_verdict_decides_bouncing_or_settling(damping):
     """
     rho, contact_fraction, fy = _wall_push(damping)
     if rho > 1.0:
-        assert contact_fraction < 0.9 and np.max(fy) > 3.0  # measured: 0.5, 9 N
+        assert contact_fraction < 0.9 and np.max(fy) > 3.0  # measured: 0.36, 9.9 N
     else:
         assert contact_fraction == 1.0 and np.max(fy) < 2.0  # measured: 1.0, max 1.4 N
     if damping == 5.0:

@@ -294,8 +294,8 @@ def test_robustness_full(scenario, overrides):
 
     Measured (x, y) / ψ: Me = 0 21 mm (saturated chatter, unstable loop),
     Me = 0.9 48 mm, Be = 100 102 mm (torque-infeasible), Ke = 0 3.2 mm with
-    1549 saturated ticks (needs 9.9 of 10 N m); all others within 10 % of
-    nominal, nn_force keeps F_y within 0.002 N of 1 N.
+    1549 saturated ticks (needs 9.9 of 10 N m); none of the others is more
+    than 10 % worse than nominal, and nn_force keeps F_y within 0.002 N of 1 N.
     """
     nominal = measure(scenario)
     m = measure(scenario, **{k.replace(".", "__"): v for k, v in overrides.items()})
