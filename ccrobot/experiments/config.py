@@ -103,7 +103,7 @@ SCHEMA: dict[str, Key] = {
     "environment.wall_normal": Key([0.0, -1.0], "vector", "wall normal in the (x, y) plane pointing into free space (normalised)"),
     "environment.wall_offset": Key(-0.45, "float", "free space is normal·p >= offset [m] (default: wall at y = 0.45)"),
     "environment.wall_stiffness": Key(2000.0, "float", "wall stiffness [N/m]", lo=0.0),
-    "environment.wall_damping": Key(5.0, "float", "wall damping [N s/m]", lo=0.0),
+    "environment.wall_damping": Key(50.0, "float", "wall damping [N s/m]", lo=0.0),
     "disturbance.kind": Key("none", "str", "actuator-torque disturbance tau_d (paper eq. 5)", choices=("none", "constant", "sine")),
     "disturbance.amplitude": Key(0.2, "vector", "per-actuator amplitude [N m] (scalar broadcasts)"),
     "disturbance.frequency_hz": Key(10.0, "float", "sine frequency [Hz] (paper: 0.2 sin(20 pi t))", lo=0.0),

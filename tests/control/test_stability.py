@@ -230,7 +230,7 @@ def _wall_push(damping: float):
 
 @pytest.mark.parametrize("damping", [5.0, 50.0])
 def test_wall_contact_verdict_decides_bouncing_or_settling(damping):
-    """In wall contact the shipped free_to_contact wall (2000 N/m, 5 N s/m) is linearly unstable.
+    """In wall contact a 2000 N/m wall with 5 N s/m damping is linearly unstable (the shipped scenario uses 50 N s/m).
 
     The unstable pair s = +6.2 ± 47j 1/s is a continuous-time instability
     (the impedance filter's 50 rad/s contact mode with a ~35 rad/s tracker),
