@@ -12,7 +12,15 @@ from ccrobot.report.claims import CLAIMS, CLAIMS_SCHEMA, evaluate_claims, valida
 from ccrobot.report.manifest import Manifest, RunSink
 from ccrobot.report.reproduce import ReproduceSummary, reproduce
 from ccrobot.report.runset import RunSpec, paper_run_set
-from ccrobot.report.tasks import DaskExecutor, InlineExecutor, ProcessExecutor, execute_task, make_executor, make_task, run_config
+from ccrobot.report.tasks import (
+    DaskExecutor,
+    InlineExecutor,
+    ProcessExecutor,
+    execute_task,
+    make_executor,
+    make_task,
+    run_config,
+)
 
 __all__ = [
     "CLAIMS",

@@ -168,7 +168,7 @@ def measure_c1(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
             kp_min = float(o.spec.params["kp"])
             break
     ev = {
-        "rms_position_error_mm_by_kp": {f"{o.spec.params['kp']:g}": _mm(e) for o, e in zip(runs, errs)},
+        "rms_position_error_mm_by_kp": {f"{o.spec.params['kp']:g}": _mm(e) for o, e in zip(runs, errs, strict=True)},
         "eval_window_s": runs[0].metrics.get("eval_window_s") if runs and runs[0].metrics else None,
         "runs": _runs(R, [o.spec.name for o in runs]),
         "rule": "smallest Kp from which on every larger Kp of the sweep gives RMS error < 1 mm",

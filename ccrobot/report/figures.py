@@ -92,7 +92,7 @@ def kp_sweep(R: Results) -> Figure | None:
         return None
     fig = Figure(figsize=(6, 3.8))
     ax = fig.subplots()
-    k, e = zip(*pts)
+    k, e = zip(*pts, strict=True)
     ax.semilogy(k, e, "o-", label="measured RMS error")
     ax.axhline(1.0, color="r", ls=":", label="1 mm")
     ax.axvline(400.0, color="gray", ls="--", label="paper: Kp ≥ 400")
@@ -200,10 +200,10 @@ def environment(R: Results, achievable: dict[str, bool]) -> Figure | None:
     Kes = sorted({float(o.spec.params["Ke"]) for o in runs})
     vals = [1e3 * v for o in runs if (v := o.metric("rms_position_error_m")) is not None]
     norm = LogNorm(vmin=max(min(vals), 1e-3), vmax=max(max(vals), 1e-2)) if vals else None
-    fig = Figure(figsize=(3.2 * len(Kes) + 1.2, 3.4))
+    fig = Figure(figsize=(3.2 * len(Kes) + 1.2, 3.6), layout="constrained")
     axes = np.atleast_1d(fig.subplots(1, len(Kes)))
     im = None
-    for ax, ke in zip(axes, Kes):
+    for ax, ke in zip(axes, Kes, strict=True):
         grid = np.full((len(Mes), len(Bes)), np.nan)
         for o in runs:
             if float(o.spec.params["Ke"]) != ke:
@@ -293,7 +293,7 @@ def workspace_map(robot, trajectories: dict[str, np.ndarray], n_grid: int, yaw: 
     norm = LogNorm(vmin=max(1.0, float(finite.min())), vmax=max(10.0, float(np.percentile(finite, 99)))) if finite.size else None
     im = ax.pcolormesh(xs, ys, cond, cmap="magma_r", norm=norm, shading="nearest")
     fig.colorbar(im, ax=ax, label="actuation condition number (yaw column / L)")
-    for (label, pts), color in zip(trajectories.items(), ("cyan", "lime", "white", "yellow")):
+    for (label, pts), color in zip(trajectories.items(), ("cyan", "lime", "white", "yellow"), strict=False):
         ax.plot(pts[:, 0], pts[:, 1], color=color, lw=2, label=label)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")

@@ -21,8 +21,21 @@ from ccrobot.report.document import SessionInfo, build_document
 from ccrobot.report.html import to_html, to_markdown
 from ccrobot.report.manifest import Manifest, RunSink, atomic_write_bytes, atomic_write_text
 from ccrobot.report.results import Results
-from ccrobot.report.runset import RunSpec, check_unique, durations_for, estimated_cost, paper_run_set
-from ccrobot.report.tasks import ENGINE_NOTES, Executor, check_engine, execute_task, make_executor, make_task
+from ccrobot.report.runset import (
+    RunSpec,
+    check_unique,
+    durations_for,
+    estimated_cost,
+    paper_run_set,
+)
+from ccrobot.report.tasks import (
+    ENGINE_NOTES,
+    Executor,
+    check_engine,
+    execute_task,
+    make_executor,
+    make_task,
+)
 
 #: Runs whose animation is linked from the report (when ccrobot.viz.animate exists).
 ANIMATED = ("fig2_pd", "fig3_nn_position", "fig4_nn_force", "free_to_contact")
@@ -117,14 +130,10 @@ def reproduce(
         ConfigError: invalid options or run set.
         SchedulerUnavailable: the Dask scheduler cannot be reached.
     """
-    from ccrobot import __version__
-    from ccrobot.experiments.runner import _git_hash
-
     t_start = time.perf_counter()
     out = Path(out)
     manifest = Manifest.open(out, quick)  # refuses before anything is written
     check_engine(engine)
-    d = durations_for(quick)
     specs = list(specs) if specs is not None else paper_run_set(quick)
     check_unique(specs)
     configs = {s.name: s.config() for s in specs}
@@ -133,7 +142,33 @@ def reproduce(
     todo = [s for s in specs if force or not manifest.is_complete(s.name, configs[s.name].config_hash(), engine)]
     todo.sort(key=lambda s: estimated_cost(s, configs[s.name]), reverse=True)
     resumed = len(specs) - len(todo)
+    if todo:
+        ex.open()  # e.g. connect to the scheduler before anything is written
+    try:
+        return _session(out, manifest, specs, configs, todo, resumed, ex, engine, force, progress, quick, t_start)
+    finally:
+        ex.close()
 
+
+def _session(
+    out: Path,
+    manifest: Manifest,
+    specs: list[RunSpec],
+    configs: dict[str, Any],
+    todo: list[RunSpec],
+    resumed: int,
+    ex: Executor,
+    engine: str,
+    force: bool,
+    progress: bool,
+    quick: bool,
+    t_start: float,
+) -> ReproduceSummary:
+    """The part of :func:`reproduce` that writes (the executor is open)."""
+    from ccrobot import __version__
+    from ccrobot.experiments.runner import _git_hash
+
+    d = durations_for(quick)
     out.mkdir(parents=True, exist_ok=True)
     session: dict[str, Any] = {
         "started_unix": time.time(),

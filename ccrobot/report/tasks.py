@@ -123,14 +123,31 @@ def execute_task(task: Task) -> Payload:
 
 
 class Executor(Protocol):
-    """Runs tasks; yields payloads as they complete."""
+    """Runs tasks; yields payloads as they complete.
+
+    ``open()`` acquires what the executor needs (e.g. the scheduler
+    connection) so that failures show before anything is written;
+    ``close()`` releases it. ``run`` opens on demand.
+    """
 
     description: str
+
+    def open(self) -> None: ...
+
+    def close(self) -> None: ...
 
     def run(self, fn: Callable[[Task], Payload], tasks: Iterable[Task]) -> Iterator[Payload]: ...
 
 
-class InlineExecutor:
+class _NoResources:
+    def open(self) -> None:
+        pass
+
+    def close(self) -> None:
+        pass
+
+
+class InlineExecutor(_NoResources):
     """Runs every task in this process, in order."""
 
     description = "in-process (1 worker)"
@@ -143,7 +160,7 @@ class InlineExecutor:
                 yield failed_payload(t, f"{type(exc).__name__}: {exc}")
 
 
-class ProcessExecutor:
+class ProcessExecutor(_NoResources):
     """Local worker processes (``concurrent.futures``, ``spawn`` context).
 
     Args:
@@ -202,14 +219,23 @@ class DaskExecutor:
         self.address = address.strip()
         self.timeout_s = timeout_s
         self.description = f"Dask cluster at {self.address}"
+        self._client: Any = None
 
-    def _client(self):
+    def open(self) -> None:
+        """Connect to the scheduler (idempotent)."""
+        if self._client is not None:
+            return
         from distributed import Client
 
         try:
-            return Client(self.address, timeout=f"{self.timeout_s:g}s", set_as_default=False)
+            self._client = Client(self.address, timeout=f"{self.timeout_s:g}s", set_as_default=False)
         except (OSError, TimeoutError, ValueError) as exc:
             raise SchedulerUnavailable(f"cannot connect to the Dask scheduler at {self.address}: {exc}") from None
+
+    def close(self) -> None:
+        if self._client is not None:
+            client, self._client = self._client, None
+            client.close()
 
     def run(self, fn: Callable[[Task], Payload], tasks: Iterable[Task]) -> Iterator[Payload]:
         from distributed import as_completed
@@ -217,7 +243,8 @@ class DaskExecutor:
         tasks = list(tasks)
         if not tasks:
             return
-        client = self._client()
+        self.open()
+        client = self._client
         futures: dict[Any, Task] = {}
         try:
             for t in tasks:
@@ -229,10 +256,7 @@ class DaskExecutor:
                 except Exception as exc:  # worker-side import error, lost worker beyond retries, ...
                     yield failed_payload(futures[fut], f"{type(exc).__name__}: {exc}")
         finally:
-            try:
-                client.cancel(list(futures))
-            finally:
-                client.close()
+            client.cancel(list(futures))
 
 
 class SchedulerUnavailable(CcrobotError, ConnectionError):

@@ -1,0 +1,242 @@
+"""``ccrobot reproduce`` end to end (quick set), resume, refusal, claims, and the Dask path."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import re
+import shutil
+from pathlib import Path
+
+import pytest
+
+from ccrobot.cli import main
+from ccrobot.report import paper_run_set, reproduce
+from ccrobot.report.claims import CLAIMS, ClaimsError, compare, validate_claims, verdict
+from ccrobot.report.manifest import MANIFEST_NAME, RUN_FILES, Manifest, RunSink
+from ccrobot.report.tasks import execute_task, make_task
+
+QUICK_SPECS = paper_run_set(quick=True)
+FIGURES = ("fig2_pd", "fig2_kp_sweep", "fig3_nn_position", "fig4_nn_force", "robustness", "environment_sweep", "free_to_contact", "workspace")
+REMOTE = re.compile(r"""(?:\b(?:src|href)\s*=\s*["']?\s*|url\(\s*["']?\s*)(?:https?:|//)""", re.IGNORECASE)
+
+
+def _cli(*argv: str) -> tuple[int, str, str]:
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        rc = main(list(argv))
+    return rc, out.getvalue(), err.getvalue()
+
+
+@pytest.fixture(scope="module")
+def quick(tmp_path_factory):
+    """One `ccrobot reproduce --quick --workers 2` run shared by the tests below."""
+    out = tmp_path_factory.mktemp("reproduce") / "results"
+    rc, stdout, stderr = _cli("reproduce", "--out", str(out), "--quick", "--workers", "2", "--quiet")
+    return out, rc, stdout, stderr
+
+
+def _tree(d: Path) -> dict[str, float]:
+    return {str(p.relative_to(d)): p.stat().st_mtime_ns for p in d.rglob("*")}
+
+
+# ----------------------------------------------------------------------------- end to end
+def test_quick_run_writes_everything(quick):
+    out, rc, stdout, stderr = quick
+    assert rc == 0, stderr
+    for f in ("report.html", "report.md", "claims.json", MANIFEST_NAME):
+        assert (out / f).is_file(), f
+    for name in FIGURES:
+        assert (out / "figures" / f"{name}.png").stat().st_size > 1000, name
+    for spec in QUICK_SPECS:
+        for f in RUN_FILES:
+            assert (out / "runs" / spec.name / f).is_file(), (spec.name, f)
+    assert "wall time" in stdout and "numpy engine, no compilation" in stdout
+    manifest = json.loads((out / MANIFEST_NAME).read_text())
+    assert manifest["tool"] == "ccrobot reproduce"
+    assert set(manifest["runs"]) == {s.name for s in QUICK_SPECS}
+    for name, e in manifest["runs"].items():
+        assert e["status"] in ("complete", "diverged"), (name, e)
+        assert (out / "runs" / name / "COMPLETE").read_text().strip() == e["config_hash"]
+        assert set(e["files"]) == set(RUN_FILES)
+
+
+def test_html_is_self_contained_and_md_matches(quick):
+    out = quick[0]
+    html = (out / "report.html").read_text()
+    assert not REMOTE.search(html), REMOTE.search(html).group(0)
+    imgs = re.findall(r"<img [^>]*src=\"([^\"]*)\"", html)
+    assert len(imgs) >= len(FIGURES) and all(s.startswith("data:image/png;base64,") for s in imgs)
+    assert "<script" not in html.lower()
+    md = (out / "report.md").read_text()
+    refs = re.findall(r"!\[[^\]]*\]\((figures/[^)]+\.png)\)", md)
+    assert set(refs) == {f"figures/{p.name}" for p in (out / "figures").glob("*.png")}
+    for cid in (c.id for c in CLAIMS):
+        assert cid in html and cid in md
+    # captions say what the paper reported and what we measured
+    assert html.count("Measured") >= 6 and md.count("Measured") >= 6
+
+
+def test_claims_validate_and_verdicts_follow_from_numbers(quick):
+    out = quick[0]
+    claims = json.loads((out / "claims.json").read_text())
+    validate_claims(claims)
+    assert [c["id"] for c in claims] == [f"C{i}" for i in range(1, 9)]
+    for c in claims:
+        assert c["verdict"] == verdict(c["measured"], c["threshold"], c["op"]), c["id"]
+        for part, pv in c["part_verdicts"].items():
+            assert pv == ("PASS" if compare(c["measured"][part], c["threshold"][part], c["op"][part]) else "FAIL")
+    by_id = {c["id"]: c for c in claims}
+    # C1 recomputed from the run directories: smallest Kp from which on every Kp is < 1 mm
+    errs = {}
+    for s in QUICK_SPECS:
+        if s.group == "kp_sweep":
+            errs[s.params["kp"]] = json.loads((out / "runs" / s.name / "metrics.json").read_text())["rms_position_error_m"]
+    kps = sorted(errs)
+    expect = next((k for i, k in enumerate(kps) if all(errs[j] < 1e-3 for j in kps[i:])), None)
+    assert by_id["C1"]["measured"]["smallest_kp_below_1mm"] == expect
+    # C2 ratio from metrics.json
+    m = {n: json.loads((out / "runs" / n / "metrics.json").read_text()) for n in ("fig3_nn_position", "fig2_pd")}
+    ratio = m["fig3_nn_position"]["rms_position_error_m"] / m["fig2_pd"]["rms_position_error_m"]
+    assert by_id["C2"]["measured"]["nn_over_pd"] == pytest.approx(ratio, rel=1e-12)
+    # C6 force error from metrics.json
+    f = json.loads((out / "runs" / "fig4_nn_force" / "metrics.json").read_text())["mean_force_N"]
+    assert by_id["C6"]["measured"]["force_mean_error_N"] == pytest.approx(abs(f - 1.0), abs=1e-12)
+
+
+def test_validator_rejects_inconsistent_claims(quick):
+    claims = json.loads((quick[0] / "claims.json").read_text())
+    bad = json.loads(json.dumps(claims))
+    bad[0]["verdict"] = {"PASS": "FAIL", "FAIL": "PASS", "PARTIAL": "PASS"}[bad[0]["verdict"]]
+    with pytest.raises(ClaimsError, match="verdict"):
+        validate_claims(bad)
+    bad = json.loads(json.dumps(claims))
+    del bad[1]["paper_says"]
+    with pytest.raises(ClaimsError, match="paper_says"):
+        validate_claims(bad)
+    bad = json.loads(json.dumps(claims))
+    bad[2]["verdict"] = "MAYBE"
+    with pytest.raises(ClaimsError):
+        validate_claims(bad)
+
+
+def test_verdict_known_answers():
+    assert verdict(0.5, 1.0, "<") == "PASS"
+    assert verdict(1.0, 1.0, "<") == "FAIL"
+    assert verdict(None, 1.0, "<") == "FAIL"
+    assert verdict(400.0, [300.0, 500.0], "in") == "PASS"
+    assert verdict({"a": 1.0, "b": 3.0}, {"a": 2.0, "b": 2.0}, "<=") == "PARTIAL"
+    assert verdict({"a": 1.0, "b": None}, {"a": 2.0, "b": 2.0}, {"a": "<=", "b": ">="}) == "PARTIAL"
+    assert verdict({"a": 3.0}, {"a": 2.0}, "<=") == "FAIL"
+    assert verdict({}, {}, "<=") == "FAIL"
+    with pytest.raises(ClaimsError):
+        verdict({"a": 1.0}, {"b": 1.0}, "<")
+
+
+# ----------------------------------------------------------------------------- resume and refusal
+def test_resume_does_no_work(quick):
+    out = quick[0]
+    before = json.loads((out / MANIFEST_NAME).read_text())["runs"]
+    runs_before = _tree(out / "runs")
+    s = reproduce(out, quick=True, workers=2, progress=False)
+    assert (s.executed, s.written, s.resumed) == (0, 0, len(QUICK_SPECS))
+    assert _tree(out / "runs") == runs_before
+    after = json.loads((out / MANIFEST_NAME).read_text())["runs"]
+    assert {k: v["completed_unix"] for k, v in after.items()} == {k: v["completed_unix"] for k, v in before.items()}
+    validate_claims(json.loads((out / "claims.json").read_text()))
+
+
+def test_tampered_run_is_recomputed(quick, tmp_path):
+    out = tmp_path / "copy"
+    shutil.copytree(quick[0], out)
+    victim = "kp_sweep_400"
+    (out / "runs" / victim / "metrics.json").write_text("{}\n")
+    s = reproduce(out, quick=True, workers=1, progress=False)
+    assert (s.executed, s.written, s.resumed) == (1, 1, len(QUICK_SPECS) - 1)
+    m = Manifest.open(out, quick=True)
+    assert m.is_complete(victim, m.runs[victim]["config_hash"], "numpy")
+
+
+def test_refuses_non_empty_directory_without_manifest(tmp_path):
+    d = tmp_path / "foreign"
+    d.mkdir()
+    (d / "notes.txt").write_text("not ours\n")
+    before = _tree(d)
+    rc, stdout, stderr = _cli("reproduce", "--out", str(d), "--quick", "--workers", "1", "--quiet")
+    assert rc == 2
+    assert stderr.startswith("error:") and stderr.count("\n") == 1 and "manifest" in stderr
+    assert _tree(d) == before
+    rc, _, _ = _cli("reproduce", "--out", str(d), "--quick", "--force", "--quiet")
+    assert rc == 2 and _tree(d) == before
+
+
+@pytest.mark.parametrize("args", [("--workers", "0"), ("--workers", "2", "--scheduler", "tcp://127.0.0.1:1")])
+def test_bad_options_exit_2(tmp_path, args):
+    rc, _, stderr = _cli("reproduce", "--out", str(tmp_path / "o"), "--quick", "--quiet", *args)
+    assert rc == 2 and stderr.startswith("error:")
+    assert not (tmp_path / "o").exists()
+
+
+# ----------------------------------------------------------------------------- Dask
+@pytest.fixture(scope="module")
+def cluster():
+    pytest.importorskip("distributed", reason="dask[distributed] is not installed (pip install '.[dev]')")
+    from distributed import LocalCluster
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None) as c:
+        yield c
+
+
+def _tiny_specs():
+    by_name = {s.name: s for s in QUICK_SPECS}
+    return [
+        by_name[n].with_overrides({"duration": 0.2, "metrics.eval_start": 0.1})
+        for n in ("fig2_pd", "fig3_nn_position", "kp_sweep_400")
+    ]
+
+
+def test_dask_path(cluster, tmp_path):
+    out = tmp_path / "dask"
+    specs = _tiny_specs()
+    s = reproduce(out, quick=True, scheduler=cluster.scheduler_address, specs=specs, progress=False)
+    assert (s.executed, s.written, s.duplicates, s.failed) == (3, 3, 0, [])
+    assert "Dask" in s.executor
+    for spec in specs:
+        assert (out / "runs" / spec.name / "COMPLETE").is_file()
+    manifest = json.loads((out / MANIFEST_NAME).read_text())
+    assert {k: v["status"] for k, v in manifest["runs"].items()} == dict.fromkeys((sp.name for sp in specs), "complete")
+    validate_claims(json.loads((out / "claims.json").read_text()))
+    # the workers returned the results; the client wrote them (different processes)
+    pids = {v["worker"]["pid"] for v in manifest["runs"].values()}
+    import os
+
+    assert os.getpid() not in pids
+
+
+def test_duplicate_execution_gives_one_record(cluster, tmp_path):
+    from ccrobot.report.tasks import DaskExecutor
+
+    spec = _tiny_specs()[0]
+    cfg = spec.config()
+    task = make_task(spec.name, cfg)
+    out = tmp_path / "dup"
+    out.mkdir()
+    manifest = Manifest.open(out, quick=True)
+    sink = RunSink(manifest, {spec.name: cfg}, {spec.name: spec.scenario})
+    ex = DaskExecutor(cluster.scheduler_address)
+    try:
+        payloads = list(ex.run(execute_task, [task, task]))
+    finally:
+        ex.close()
+    assert len(payloads) == 2 and payloads[0]["execution_id"] != payloads[1]["execution_id"]
+    statuses = [sink.accept(p) for p in payloads]
+    assert sorted(statuses) == ["duplicate", "written"]
+    assert (sink.written, sink.duplicates) == (1, 1)
+    runs = json.loads((out / MANIFEST_NAME).read_text())["runs"]
+    assert list(runs) == [spec.name]
+    first = payloads[statuses.index("written")]
+    assert runs[spec.name]["execution_id"] == first["execution_id"]
+    assert [p.name for p in (out / "runs").iterdir()] == [spec.name]
+    prov = json.loads((out / "runs" / spec.name / "provenance.json").read_text())
+    assert prov["reproduce"]["execution_id"] == first["execution_id"]
