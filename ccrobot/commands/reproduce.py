@@ -9,15 +9,31 @@ HELP = "Run the paper's experiment set (resumable, parallel) and write report.ht
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--out", default="results", metavar="DIR", help="output directory (default: results); re-running resumes")
-    parser.add_argument("--quick", action="store_true", help="reduced set with ~1 s runs (under a minute; for tests)")
-    parser.add_argument("--workers", type=int, metavar="N", help="local worker processes (default: all cores; 1 = this process)")
+    parser.add_argument(
+        "--out",
+        default="results",
+        metavar="DIR",
+        help="output directory (default: results); re-running resumes",
+    )
+    parser.add_argument(
+        "--quick",
+        action="store_true",
+        help="reduced set with ~1 s runs (under a minute; for tests)",
+    )
+    parser.add_argument(
+        "--workers",
+        type=int,
+        metavar="N",
+        help="local worker processes (default: all cores; 1 = this process)",
+    )
     parser.add_argument(
         "--scheduler",
         metavar="ADDRESS",
         help="send the runs to an existing Dask distributed scheduler, e.g. tcp://127.0.0.1:8786 (needs ccrobot[distributed])",
     )
-    parser.add_argument("--force", action="store_true", help="recompute every run even if its result is complete")
+    parser.add_argument(
+        "--force", action="store_true", help="recompute every run even if its result is complete"
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -34,17 +50,30 @@ def run(args: argparse.Namespace) -> int:
         force=args.force,
         progress=not args.quiet,
     )
-    print(f"reproduce: {s.out}  ({s.n_runs} runs: {s.written} computed, {s.resumed} resumed" + (f", {s.duplicates} duplicate results dropped" if s.duplicates else "") + ")")
+    print(
+        f"reproduce: {s.out}  ({s.n_runs} runs: {s.written} computed, {s.resumed} resumed"
+        + (f", {s.duplicates} duplicate results dropped" if s.duplicates else "")
+        + ")"
+    )
     w = max(len(c["id"]) for c in s.claims) if s.claims else 2
     for c in s.claims:
         parts = c["part_verdicts"]
         n_pass = sum(1 for v in parts.values() if v == "PASS")
-        print(f"  {c['id']:<{w}}  {c['verdict']:<7}  {n_pass}/{len(parts)} parts  {c['claim'][:70]}…")
-    print(f"  report: {s.out / 'report.html'}  {s.out / 'report.md'}  claims: {s.out / 'claims.json'}")
+        print(
+            f"  {c['id']:<{w}}  {c['verdict']:<7}  {n_pass}/{len(parts)} parts  {c['claim'][:70]}…"
+        )
+    print(
+        f"  report: {s.out / 'report.html'}  {s.out / 'report.md'}  claims: {s.out / 'claims.json'}"
+    )
     if s.diverged:
         print(f"  diverged runs (judged by the claims): {', '.join(s.diverged)}")
-    print(f"wall time {s.wall_time_s:.1f} s (runs {s.runs_wall_s:.1f} s on {s.executor}; {s.engine_note})")
+    print(
+        f"wall time {s.wall_time_s:.1f} s (runs {s.runs_wall_s:.1f} s on {s.executor}; {s.engine_note})"
+    )
     if s.failed:
-        print(f"error: {len(s.failed)} run(s) failed without a result: {', '.join(s.failed)} (see manifest.json; re-run to retry)", file=sys.stderr)
+        print(
+            f"error: {len(s.failed)} run(s) failed without a result: {', '.join(s.failed)} (see manifest.json; re-run to retry)",
+            file=sys.stderr,
+        )
         return 1
     return 0

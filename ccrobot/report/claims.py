@@ -88,7 +88,9 @@ def compare(measured: Number, threshold: Any, op: str) -> bool:
     return {"<": m < t, "<=": m <= t, ">": m > t, ">=": m >= t, "==": m == t}[op]
 
 
-def verdict(measured: Number | Mapping[str, Number], threshold: Any, op: str | Mapping[str, str]) -> str:
+def verdict(
+    measured: Number | Mapping[str, Number], threshold: Any, op: str | Mapping[str, str]
+) -> str:
     """PASS / PARTIAL / FAIL from numbers and thresholds (see the module docstring).
 
     Args:
@@ -105,8 +107,13 @@ def verdict(measured: Number | Mapping[str, Number], threshold: Any, op: str | M
             raise ClaimsError("a single measured value needs a single op")
         return "PASS" if compare(measured, threshold, op) else "FAIL"
     if not isinstance(threshold, Mapping) or set(threshold) != set(measured):
-        raise ClaimsError(f"threshold parts {sorted(threshold) if isinstance(threshold, Mapping) else threshold!r} do not match measured parts {sorted(measured)}")
-    ok = [compare(measured[k], threshold[k], op[k] if isinstance(op, Mapping) else op) for k in measured]
+        raise ClaimsError(
+            f"threshold parts {sorted(threshold) if isinstance(threshold, Mapping) else threshold!r} do not match measured parts {sorted(measured)}"
+        )
+    ok = [
+        compare(measured[k], threshold[k], op[k] if isinstance(op, Mapping) else op)
+        for k in measured
+    ]
     if ok and all(ok):
         return "PASS"
     return "PARTIAL" if any(ok) else "FAIL"
@@ -168,7 +175,9 @@ def measure_c1(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
             kp_min = float(o.spec.params["kp"])
             break
     ev = {
-        "rms_position_error_mm_by_kp": {f"{o.spec.params['kp']:g}": _mm(e) for o, e in zip(runs, errs, strict=True)},
+        "rms_position_error_mm_by_kp": {
+            f"{o.spec.params['kp']:g}": _mm(e) for o, e in zip(runs, errs, strict=True)
+        },
         "eval_window_s": runs[0].metrics.get("eval_window_s") if runs and runs[0].metrics else None,
         "runs": _runs(R, [o.spec.name for o in runs]),
         "rule": "smallest Kp from which on every larger Kp of the sweep gives RMS error < 1 mm",
@@ -194,8 +203,12 @@ def measure_c2(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
     nn, pd, fr = (R.metric(n, "rms_position_error_m") for n in names)
     ev = {
         "rms_position_error_mm": {n: _mm(R.metric(n, "rms_position_error_m")) for n in names},
-        "rms_position_error_vs_desired_mm": {n: _mm(R.metric(n, "rms_position_error_desired_m")) for n in names},
-        "rms_orientation_error_mrad": {n: _mm(R.metric(n, "rms_orientation_error_rad")) for n in names},
+        "rms_position_error_vs_desired_mm": {
+            n: _mm(R.metric(n, "rms_position_error_desired_m")) for n in names
+        },
+        "rms_orientation_error_mrad": {
+            n: _mm(R.metric(n, "rms_orientation_error_rad")) for n in names
+        },
         "runs": _runs(R, names),
         "note": "errors against the commanded trajectory x_c each controller tracks (x_c = x_d for PD)",
     }
@@ -212,7 +225,10 @@ def _robust(R: Results, variants: tuple[str, ...]) -> tuple[dict[str, Number], d
         for v in variants:
             name = f"robust_{ctrl}_{v}"
             names.append(name)
-            for q, key in (("position", "rms_position_error_m"), ("orientation", "rms_orientation_error_rad")):
+            for q, key in (
+                ("position", "rms_position_error_m"),
+                ("orientation", "rms_orientation_error_rad"),
+            ):
                 r = _ratio(R.metric(name, key), R.metric(base, key))
                 if ctrl == "nn":
                     measured[f"{v}.{q}_ratio"] = r
@@ -275,13 +291,22 @@ def impedance_achievable(cfg, n_samples: int = 40) -> tuple[bool, float]:
 
     from ccrobot.experiments.config import matrix, vector
 
-    keys = ("trajectory.kind", "trajectory.center", "trajectory.amplitude", "trajectory.frequency_hz", "trajectory.phase", "trajectory.ramp_s")
+    keys = (
+        "trajectory.kind",
+        "trajectory.center",
+        "trajectory.amplitude",
+        "trajectory.frequency_hz",
+        "trajectory.phase",
+        "trajectory.ramp_s",
+    )
     vals = {k: cfg[k] for k in keys}
     from ccrobot.experiments.config import defaults
 
     full = dict(defaults().values)
     full.update(vals)
-    robot, rows = _trajectory_dynamics(json.dumps(full, sort_keys=True), str(cfg["robot"]), n_samples)
+    robot, rows = _trajectory_dynamics(
+        json.dumps(full, sort_keys=True), str(cfg["robot"]), n_samples
+    )
     n = robot.n_task
     Me = matrix(cfg["environment.Me"], n, "environment.Me")
     Be = matrix(cfg["environment.Be"], n, "environment.Be")
@@ -303,7 +328,9 @@ def measure_c5(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
     for o in R.group("environment"):
         ok, peak = impedance_achievable(o.config)
         row = {
-            "Me": o.spec.params["Me"], "Be": o.spec.params["Be"], "Ke": o.spec.params["Ke"],
+            "Me": o.spec.params["Me"],
+            "Be": o.spec.params["Be"],
+            "Ke": o.spec.params["Ke"],
             "peak_torque_over_limit": peak,
             "rms_position_error_mm": _mm(o.metric("rms_position_error_m")),
             "rms_orientation_error_mrad": _mm(o.metric("rms_orientation_error_rad")),
@@ -329,7 +356,11 @@ def measure_c5(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
 def measure_c6(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
     name = "fig4_nn_force"
     o = R[name]
-    measured: dict[str, Number] = {"force_mean_error_N": None, "x_rms_error_mm": None, "psi_rms_error_mrad": None}
+    measured: dict[str, Number] = {
+        "force_mean_error_N": None,
+        "x_rms_error_mm": None,
+        "psi_rms_error_mrad": None,
+    }
     ev: dict[str, Any] = {"runs": _runs(R, [name])}
     log = R.log(name) if o is not None and o.ok else None
     if o is not None and log is not None:
@@ -357,7 +388,12 @@ def measure_c6(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
 def measure_c7(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
     name = "free_to_contact"
     o = R[name]
-    measured: dict[str, Number] = {"free_max_error_mm": None, "contact_max_error_mm": None, "contact_fraction": None, "diverged": None}
+    measured: dict[str, Number] = {
+        "free_max_error_mm": None,
+        "contact_max_error_mm": None,
+        "contact_fraction": None,
+        "diverged": None,
+    }
     ev: dict[str, Any] = {"runs": _runs(R, [name])}
     log = R.log(name) if o is not None and o.metrics is not None else None
     if o is not None and log is not None:
@@ -374,7 +410,9 @@ def measure_c7(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
                 "free_rms_error_mm": _mm(_rms(e[free_w])),
                 "contact_rms_error_mm": _mm(_rms(e[cont_w])),
                 "first_contact_s": float(log["t"][np.argmax(contact)]) if contact.any() else None,
-                "peak_contact_force_N": float(np.max(np.linalg.norm(log["F"], axis=1))) if log["F"].size else None,
+                "peak_contact_force_N": float(np.max(np.linalg.norm(log["F"], axis=1)))
+                if log["F"].size
+                else None,
                 "eval_window_s": o.metrics.get("eval_window_s") if o.metrics else None,
                 "controller": f"{o.config['controller.type']} with impedance filter enabled = {o.config['impedance.enabled']} for the whole run (no mode switch)",
             }
@@ -409,10 +447,19 @@ def measure_c8(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
         if "signal.z_norm" in ln:
             measured["initial_weight_norm"] = float(ln["signal.z_norm"][0])
         measured["last_over_first_window"] = _ratio(last, first)
-        ev.update({"window_s": W, "nn_first_window_rms_mm": _mm(first), "nn_last_window_rms_mm": _mm(last)})
+        ev.update(
+            {
+                "window_s": W,
+                "nn_first_window_rms_mm": _mm(first),
+                "nn_last_window_rms_mm": _mm(last),
+            }
+        )
         if lf is not None:
             last_f = _window_rms(lf, T - W, T + 1e-9)
-            start_n, start_f = _window_rms(ln, 0.0, START_WINDOW_S), _window_rms(lf, 0.0, START_WINDOW_S)
+            start_n, start_f = (
+                _window_rms(ln, 0.0, START_WINDOW_S),
+                _window_rms(lf, 0.0, START_WINDOW_S),
+            )
             measured["start_error_nn_over_frozen"] = _ratio(start_n, start_f)
             measured["last_window_nn_over_frozen"] = _ratio(last, last_f)
             ev.update(
@@ -474,7 +521,8 @@ CLAIMS: tuple[ClaimSpec, ...] = (
     ClaimSpec(
         "C3",
         f"The NN controller is robust to the disturbances tau_d = 0.2 N m and 0.2 sin(20 pi t) N m: RMS position and "
-        f"orientation errors at most {ROBUST_RATIO:g}x those of the undisturbed twin of the same duration. " + _RULE_TEXT,
+        f"orientation errors at most {ROBUST_RATIO:g}x those of the undisturbed twin of the same duration. "
+        + _RULE_TEXT,
         "Sec. 4: 'The results indicate that the controller is robust to unknown but bounded disturbances' "
         "(and the PD 'is not able to track the inputs very well').",
         "disturbed / undisturbed RMS error (position, orientation), NN controller; PD ratios in the evidence",
@@ -484,7 +532,8 @@ CLAIMS: tuple[ClaimSpec, ...] = (
     ClaimSpec(
         "C4",
         f"The NN controller is robust to the M, N reduction by '80 %' under both readings (plant.mass_scale 0.2 and "
-        f"0.8): RMS position and orientation errors at most {ROBUST_RATIO:g}x those of the nominal twin. " + _RULE_TEXT,
+        f"0.8): RMS position and orientation errors at most {ROBUST_RATIO:g}x those of the nominal twin. "
+        + _RULE_TEXT,
         "Sec. 4: 'M and N are reduced by a factor of 80% in the robot simulator. The response is almost identical "
         "to the one shown in Figure 3'.",
         "mass-scaled / nominal RMS error (position, orientation), NN controller; PD ratios in the evidence",
@@ -507,7 +556,8 @@ CLAIMS: tuple[ClaimSpec, ...] = (
     ClaimSpec(
         "C6",
         f"NN impedance position/force control tracks FY = 1 N (|mean F_y - 1| <= {FORCE_TOLERANCE_N:g} N) while X "
-        f"and Psi track (RMS error <= {TRACK_MM:g} mm and <= {TRACK_MRAD:.3g} mrad against x_c). " + _RULE_TEXT,
+        f"and Psi track (RMS error <= {TRACK_MM:g} mm and <= {TRACK_MRAD:.3g} mrad against x_c). "
+        + _RULE_TEXT,
         "Sec. 4, Fig. 4: force in Y (FY = 1 N), position in X and orientation tracked; 'force and position "
         "controllers are robust'.",
         "|mean F_y - F_d| [N], RMS x and psi errors against x_c over the evaluation window",
@@ -582,7 +632,9 @@ def evaluate_claim(spec: ClaimSpec, R: Results) -> dict[str, Any]:
     ops, thresholds = {}, {}
     for part in measured:
         ops[part], thresholds[part] = _resolve(spec, part, R)
-    part_verdicts = {k: ("PASS" if compare(measured[k], thresholds[k], ops[k]) else "FAIL") for k in measured}
+    part_verdicts = {
+        k: ("PASS" if compare(measured[k], thresholds[k], ops[k]) else "FAIL") for k in measured
+    }
     return {
         "id": spec.id,
         "claim": spec.claim,
@@ -606,17 +658,38 @@ def evaluate_claims(R: Results) -> list[dict[str, Any]]:
 _NUM_OR_NULL = {"type": ["number", "null"]}
 CLAIM_SCHEMA: dict[str, Any] = {
     "type": "object",
-    "required": ["id", "claim", "paper_says", "measured", "metric", "threshold", "op", "verdict", "evidence"],
+    "required": [
+        "id",
+        "claim",
+        "paper_says",
+        "measured",
+        "metric",
+        "threshold",
+        "op",
+        "verdict",
+        "evidence",
+    ],
     "properties": {
         "id": {"type": "string", "pattern": r"^C[0-9]+$"},
         "claim": {"type": "string", "minLength": 1},
         "paper_says": {"type": "string", "minLength": 1},
         "metric": {"type": "string", "minLength": 1},
         "measured": {"type": "object", "additionalProperties": _NUM_OR_NULL},
-        "threshold": {"type": "object", "additionalProperties": {"type": ["number", "array"], "items": {"type": "number"}, "minItems": 2, "maxItems": 2}},
+        "threshold": {
+            "type": "object",
+            "additionalProperties": {
+                "type": ["number", "array"],
+                "items": {"type": "number"},
+                "minItems": 2,
+                "maxItems": 2,
+            },
+        },
         "op": {"type": "object", "additionalProperties": {"type": "string", "enum": list(OPS)}},
         "verdict": {"type": "string", "enum": list(VERDICTS)},
-        "part_verdicts": {"type": "object", "additionalProperties": {"type": "string", "enum": ["PASS", "FAIL"]}},
+        "part_verdicts": {
+            "type": "object",
+            "additionalProperties": {"type": "string", "enum": ["PASS", "FAIL"]},
+        },
         "evidence": {"type": "object"},
     },
 }
@@ -626,7 +699,9 @@ _TYPES = {
     "object": lambda v: isinstance(v, dict),
     "array": lambda v: isinstance(v, list),
     "string": lambda v: isinstance(v, str),
-    "number": lambda v: isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v),
+    "number": lambda v: (
+        isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+    ),
     "null": lambda v: v is None,
     "boolean": lambda v: isinstance(v, bool),
 }
@@ -642,7 +717,9 @@ def schema_errors(instance: Any, schema: Mapping[str, Any], path: str = "$") -> 
     if types is not None:
         tl = [types] if isinstance(types, str) else list(types)
         if not any(_TYPES[t](instance) for t in tl):
-            return [f"{path}: expected {' or '.join(tl)}, got {type(instance).__name__} {instance!r:.60}"]
+            return [
+                f"{path}: expected {' or '.join(tl)}, got {type(instance).__name__} {instance!r:.60}"
+            ]
     if "enum" in schema and instance not in schema["enum"]:
         errs.append(f"{path}: {instance!r} not one of {schema['enum']}")
     if isinstance(instance, str):
@@ -700,9 +777,15 @@ def validate_claims(claims: Any) -> None:
                 continue
             expect = verdict(m, t, o)
             if c["verdict"] != expect:
-                errs.append(f"$[{i}] ({c['id']}): verdict {c['verdict']} but the numbers give {expect}")
+                errs.append(
+                    f"$[{i}] ({c['id']}): verdict {c['verdict']} but the numbers give {expect}"
+                )
             for k, pv in (c.get("part_verdicts") or {}).items():
                 if k not in m or pv != ("PASS" if compare(m[k], t[k], o[k]) else "FAIL"):
                     errs.append(f"$[{i}].part_verdicts.{k}: {pv} inconsistent")
     if errs:
-        raise ClaimsError("claims.json is invalid: " + "; ".join(errs[:20]) + (f" (+{len(errs) - 20} more)" if len(errs) > 20 else ""))
+        raise ClaimsError(
+            "claims.json is invalid: "
+            + "; ".join(errs[:20])
+            + (f" (+{len(errs) - 20} more)" if len(errs) > 20 else "")
+        )

@@ -80,7 +80,11 @@ def _claim_cells(c: dict[str, Any]) -> tuple[str, str]:
         return meas, thr
     n_pass = sum(1 for v in pv.values() if v == "PASS")
     failing = [k for k, v in pv.items() if v != "PASS"]
-    meas = f"{n_pass}/{len(m)} parts pass" + (f"; failing: {', '.join(failing[:6])}" + (" …" if len(failing) > 6 else "") if failing else "")
+    meas = f"{n_pass}/{len(m)} parts pass" + (
+        f"; failing: {', '.join(failing[:6])}" + (" …" if len(failing) > 6 else "")
+        if failing
+        else ""
+    )
     rules = sorted({f"{k.split('.')[-1]} {o[k]} {fmt(t[k])}" for k in m})
     return meas, "; ".join(rules)
 
@@ -90,7 +94,11 @@ def claims_table(claims: list[dict[str, Any]]) -> Table:
     for c in claims:
         meas, thr = _claim_cells(c)
         rows.append([c["id"], c["claim"], c["paper_says"], meas, thr, c["verdict"]])
-    return Table(["id", "claim (rule)", "paper says", "measured", "threshold", "verdict"], rows, verdict_column=5)
+    return Table(
+        ["id", "claim (rule)", "paper says", "measured", "threshold", "verdict"],
+        rows,
+        verdict_column=5,
+    )
 
 
 def _window_text(R: Results, name: str) -> str:
@@ -112,7 +120,15 @@ def _durations_table(specs: list[RunSpec], R: Results) -> Table:
         durs = sorted({float(R[s.name].config["duration"]) for s in runs})
         evs = sorted({float(R[s.name].config["metrics.eval_start"]) for s in runs})
         notes = sorted({s.note for s in runs if s.note})
-        rows.append([g, str(len(runs)), ", ".join(f"{d:g}" for d in durs), ", ".join(f"{e:g}" for e in evs), "; ".join(notes) or ""])
+        rows.append(
+            [
+                g,
+                str(len(runs)),
+                ", ".join(f"{d:g}" for d in durs),
+                ", ".join(f"{e:g}" for e in evs),
+                "; ".join(notes) or "",
+            ]
+        )
     return Table(["group", "runs", "duration [s]", "eval window start [s]", "note"], rows)
 
 
@@ -124,7 +140,16 @@ def _section2(quick: bool, n_instances: int) -> list:
     for conv in CONVENTIONS:
         for eq in EQUATIONS:
             v = rep.verdict(eq, conv)
-            rows.append([f"({eq})", conv, "holds" if v.holds_as_printed else "FAILS", f"{v.max_residual:.2e}", v.corrected or "—", f"{v.corrected_max_residual:.2e}"])
+            rows.append(
+                [
+                    f"({eq})",
+                    conv,
+                    "holds" if v.holds_as_printed else "FAILS",
+                    f"{v.max_residual:.2e}",
+                    v.corrected or "—",
+                    f"{v.corrected_max_residual:.2e}",
+                ]
+            )
     blocks: list = [
         Para(
             f"Paper Section 2 (eqs. 12–21) checked with CasADi against the exact coupled robot–environment dynamics on "
@@ -132,7 +157,17 @@ def _section2(quick: bool, n_instances: int) -> list:
             f"residual is ≤ {HOLD_TOLERANCE:g} on every instance. 'paper': τf = +Jhᵀ F as printed; 'reaction': F is the "
             f"force on the environment (ccrobot's convention)."
         ),
-        Table(["eq.", "convention", "as printed", "max residual", "corrected form", "corrected residual"], rows),
+        Table(
+            [
+                "eq.",
+                "convention",
+                "as printed",
+                "max residual",
+                "corrected form",
+                "corrected residual",
+            ],
+            rows,
+        ),
         Para(
             f"PD law (16), free motion, SPD gains: stable as printed: {rep.pd_law_16.stable_as_printed} "
             f"(max Re λ = {rep.pd_law_16.max_real_eig_printed:.3g} 1/s); stable form: {rep.pd_law_16.stable_form} "
@@ -148,7 +183,11 @@ def _fixed_point(quick: bool) -> list:
     try:
         from ccrobot.symbolic.omega_delta import fixed_point_demo
     except ImportError:
-        return [Para("Fixed-point vn force-tracking demonstration: not available in this build (ccrobot.symbolic.omega_delta is not installed).")]
+        return [
+            Para(
+                "Fixed-point vn force-tracking demonstration: not available in this build (ccrobot.symbolic.omega_delta is not installed)."
+            )
+        ]
     try:
         demo = fixed_point_demo(quick)
         summary = demo.get("summary", {})
@@ -180,7 +219,10 @@ def _workspace(specs: list[RunSpec], R: Results, n_grid: int) -> list:
         return [Para("no runs: no workspace map")]
     robot = load_robot(str(ref.config["robot"]))
     trajs: dict[str, np.ndarray] = {}
-    for name, label in (("fig3_nn_position", "x_d, eqs. (41)–(43) (Fig. 2, 3)"), ("fig4_nn_force", "Fig. 4: X, Ψ tracked, y at the force set-point")):
+    for name, label in (
+        ("fig3_nn_position", "x_d, eqs. (41)–(43) (Fig. 2, 3)"),
+        ("fig4_nn_force", "Fig. 4: X, Ψ tracked, y at the force set-point"),
+    ):
         o = R[name]
         if o is None:
             continue
@@ -211,9 +253,18 @@ def _workspace(specs: list[RunSpec], R: Results, n_grid: int) -> list:
     return [Fig("workspace", cap + note, F.png_bytes(fig))]
 
 
-def build_document(specs: list[RunSpec], R: Results, claims: list[dict[str, Any]], info: SessionInfo, section2_instances: int, workspace_grid: int) -> Document:
+def build_document(
+    specs: list[RunSpec],
+    R: Results,
+    claims: list[dict[str, Any]],
+    info: SessionInfo,
+    section2_instances: int,
+    workspace_grid: int,
+) -> Document:
     """The whole report."""
-    doc = Document("ccrobot reproduce: Mesbah-Nejad & Moallem (IFAC 2005), NN impedance control of a redundantly actuated closed-chain robot")
+    doc = Document(
+        "ccrobot reproduce: Mesbah-Nejad & Moallem (IFAC 2005), NN impedance control of a redundantly actuated closed-chain robot"
+    )
     n_status: dict[str, int] = {}
     for o in R.outcomes.values():
         n_status[o.status] = n_status.get(o.status, 0) + 1
@@ -229,13 +280,22 @@ def build_document(specs: list[RunSpec], R: Results, claims: list[dict[str, Any]
                     + f"; this session computed {info.executed} and resumed {info.resumed}. Executor: {info.executor}; "
                     f"{info.engine_note}. Wall time of this session's runs: {info.runs_wall_s:.1f} s (the command prints the total)."
                 ),
-                Para(f"Claims: {verdicts['PASS']} PASS, {verdicts['PARTIAL']} PARTIAL, {verdicts['FAIL']} FAIL. Thresholds are fixed in ccrobot/report/claims.py and stated in every claim; verdicts follow mechanically."),
-                Para("Durations: the paper does not state simulation lengths. Headline runs and sweeps are budgeted for about 5 minutes on 2 cores with the numpy engine (≈ 1× real time):"),
+                Para(
+                    f"Claims: {verdicts['PASS']} PASS, {verdicts['PARTIAL']} PARTIAL, {verdicts['FAIL']} FAIL. Thresholds are fixed in ccrobot/report/claims.py and stated in every claim; verdicts follow mechanically."
+                ),
+                Para(
+                    "Durations: the paper does not state simulation lengths. Headline runs and sweeps are budgeted for about 5 minutes on 2 cores with the numpy engine (≈ 1× real time):"
+                ),
                 _durations_table(specs, R),
             ],
         )
     )
-    doc.sections.append(Section("Claims", [claims_table(claims), Para("Details and evidence of every claim: claims.json.")]))
+    doc.sections.append(
+        Section(
+            "Claims",
+            [claims_table(claims), Para("Details and evidence of every claim: claims.json.")],
+        )
+    )
 
     c1 = _claim(claims, "C1")
     doc.sections.append(
@@ -254,7 +314,10 @@ def build_document(specs: list[RunSpec], R: Results, claims: list[dict[str, Any]
                 F.kp_sweep(R),
                 f"Paper: Kp ≥ 400 for an error below 1 mm. Measured: smallest Kp from which the RMS error stays below 1 mm: "
                 f"{fmt(c1['measured'].get('smallest_kp_below_1mm'))} (RMS error per Kp [mm]: "
-                + ", ".join(f"{k}: {fmt(v)}" for k, v in c1["evidence"].get("rms_position_error_mm_by_kp", {}).items())
+                + ", ".join(
+                    f"{k}: {fmt(v)}"
+                    for k, v in c1["evidence"].get("rms_position_error_mm_by_kp", {}).items()
+                )
                 + f"); verdict {c1['verdict']}.",
                 "no Kp sweep result",
             ),
@@ -302,7 +365,15 @@ def build_document(specs: list[RunSpec], R: Results, claims: list[dict[str, Any]
             o = R[n]
             if o is None:
                 continue
-            rob_rows.append([n, o.status, _mm(R, n, "rms_position_error_m"), _mm(R, n, "rms_orientation_error_rad"), fmt((o.metrics or {}).get("saturation_events"))])
+            rob_rows.append(
+                [
+                    n,
+                    o.status,
+                    _mm(R, n, "rms_position_error_m"),
+                    _mm(R, n, "rms_orientation_error_rad"),
+                    fmt((o.metrics or {}).get("saturation_events")),
+                ]
+            )
     doc.sections.append(
         Section(
             "Robustness: disturbances and mass scaling",
@@ -318,7 +389,18 @@ def build_document(specs: list[RunSpec], R: Results, claims: list[dict[str, Any]
                 + "). PD ratios are in claims.json.",
                 "no robustness result",
             )
-            + [Table(["run", "status", "RMS position [mm]", "RMS orientation [mrad]", "saturation events"], rob_rows)],
+            + [
+                Table(
+                    [
+                        "run",
+                        "status",
+                        "RMS position [mm]",
+                        "RMS orientation [mrad]",
+                        "saturation events",
+                    ],
+                    rob_rows,
+                )
+            ],
         )
     )
     c5 = _claim(claims, "C5")
@@ -326,10 +408,17 @@ def build_document(specs: list[RunSpec], R: Results, claims: list[dict[str, Any]
     achievable = {o.spec.name: impedance_achievable(o.config) for o in env}
     env_rows = [
         [
-            o.spec.name, fmt(o.spec.params["Me"]), fmt(o.spec.params["Be"]), fmt(o.spec.params["Ke"]),
-            "yes" if achievable[o.spec.name][0] else "no", fmt(achievable[o.spec.name][1]), o.status,
-            _mm(R, o.spec.name, "rms_position_error_m"), _mm(R, o.spec.name, "rms_orientation_error_rad"),
-            fmt((o.metrics or {}).get("saturation_events")), o.spec.note,
+            o.spec.name,
+            fmt(o.spec.params["Me"]),
+            fmt(o.spec.params["Be"]),
+            fmt(o.spec.params["Ke"]),
+            "yes" if achievable[o.spec.name][0] else "no",
+            fmt(achievable[o.spec.name][1]),
+            o.status,
+            _mm(R, o.spec.name, "rms_position_error_m"),
+            _mm(R, o.spec.name, "rms_orientation_error_rad"),
+            fmt((o.metrics or {}).get("saturation_events")),
+            o.spec.note,
         ]
         for o in env
     ]
@@ -346,7 +435,24 @@ def build_document(specs: list[RunSpec], R: Results, claims: list[dict[str, Any]
                 f"over {sum(1 for v in achievable.values() if v[0])} achievable of {len(env)} grid points).",
                 "no environment result",
             )
-            + [Table(["run", "Me", "Be", "Ke", "achievable", "peak τ / limit", "status", "RMS position [mm]", "RMS orientation [mrad]", "saturation events", "note"], env_rows)],
+            + [
+                Table(
+                    [
+                        "run",
+                        "Me",
+                        "Be",
+                        "Ke",
+                        "achievable",
+                        "peak τ / limit",
+                        "status",
+                        "RMS position [mm]",
+                        "RMS orientation [mrad]",
+                        "saturation events",
+                        "note",
+                    ],
+                    env_rows,
+                )
+            ],
         )
     )
     c7 = _claim(claims, "C7")
@@ -365,28 +471,72 @@ def build_document(specs: list[RunSpec], R: Results, claims: list[dict[str, Any]
             ),
         )
     )
-    doc.sections.append(Section("Section 2: the derivation, checked", _section2(info.quick, section2_instances) + _fixed_point(info.quick)))
-    doc.sections.append(Section("Workspace and singularity map", _workspace(specs, R, workspace_grid)))
+    doc.sections.append(
+        Section(
+            "Section 2: the derivation, checked",
+            _section2(info.quick, section2_instances) + _fixed_point(info.quick),
+        )
+    )
+    doc.sections.append(
+        Section("Workspace and singularity map", _workspace(specs, R, workspace_grid))
+    )
 
     run_rows = []
     for s in specs:
         o = R[s.name]
         m = o.metrics or {}
-        anim: str | Link = Link("animation", info.animations[s.name]) if s.name in info.animations else ""
+        anim: str | Link = (
+            Link("animation", info.animations[s.name]) if s.name in info.animations else ""
+        )
         ov = ", ".join(f"{k}={v}" for k, v in s.overrides if k != "duration")
         run_rows.append(
-            [s.name, s.group, s.scenario, ov, fmt(float(o.config["duration"])), o.status + (f": {o.error}" if o.error else ""),
-             _mm(R, s.name, "rms_position_error_m"), _mm(R, s.name, "rms_orientation_error_rad"), fmt(m.get("wall_time_s")),
-             o.config.config_hash()[:12], anim, s.note]
+            [
+                s.name,
+                s.group,
+                s.scenario,
+                ov,
+                fmt(float(o.config["duration"])),
+                o.status + (f": {o.error}" if o.error else ""),
+                _mm(R, s.name, "rms_position_error_m"),
+                _mm(R, s.name, "rms_orientation_error_rad"),
+                fmt(m.get("wall_time_s")),
+                o.config.config_hash()[:12],
+                anim,
+                s.note,
+            ]
         )
     blocks: list = [
-        Table(["run", "group", "scenario", "overrides", "duration [s]", "status", "RMS pos. [mm]", "RMS orient. [mrad]", "wall [s]", "config hash", "animation", "note"], run_rows)
+        Table(
+            [
+                "run",
+                "group",
+                "scenario",
+                "overrides",
+                "duration [s]",
+                "status",
+                "RMS pos. [mm]",
+                "RMS orient. [mrad]",
+                "wall [s]",
+                "config hash",
+                "animation",
+                "note",
+            ],
+            run_rows,
+        )
     ]
     if info.animation_note:
         blocks.append(Para(info.animation_note))
     blocks.append(
-        Para("Every run directory runs/<name>/ holds config.toml, log.npz, metrics.json, provenance.json and COMPLETE; re-run one with ccrobot run runs/<name>/config.toml.")
+        Para(
+            "Every run directory runs/<name>/ holds config.toml, log.npz, metrics.json, provenance.json and COMPLETE; re-run one with ccrobot run runs/<name>/config.toml."
+        )
     )
-    blocks.append(Code("ccrobot reproduce --out DIR" + (" --quick" if info.quick else "") + "   # resumes; --force recomputes"))
+    blocks.append(
+        Code(
+            "ccrobot reproduce --out DIR"
+            + (" --quick" if info.quick else "")
+            + "   # resumes; --force recomputes"
+        )
+    )
     doc.sections.append(Section("Runs", blocks))
     return doc

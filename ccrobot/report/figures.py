@@ -61,7 +61,11 @@ def _tracking_axes(fig: Figure, axes, log, t_show: float, title: str) -> None:
 def _window(R: Results, name: str) -> float:
     o = R[name]
     T = float(o.config["duration"]) if o is not None else 1.0
-    f = np.asarray(o.config["trajectory.frequency_hz"], dtype=float) if o is not None else np.ones(1)
+    f = (
+        np.asarray(o.config["trajectory.frequency_hz"], dtype=float)
+        if o is not None
+        else np.ones(1)
+    )
     period = 1.0 / float(np.max(f)) if np.max(f) > 0 else T
     return min(period, T / 4)
 
@@ -73,7 +77,9 @@ def fig2_pd(R: Results) -> Figure | None:
     fig = Figure(figsize=(7.5, 8))
     axes = fig.subplots(4, 1, sharex=False)
     t = log["t"]
-    _tracking_axes(fig, axes[:3], log, min(2.0, float(t[-1])), "FL-PD, Kp = 200, Kv = 10 (first 2 s)")
+    _tracking_axes(
+        fig, axes[:3], log, min(2.0, float(t[-1])), "FL-PD, Kp = 200, Kv = 10 (first 2 s)"
+    )
     axes[3].plot(t, _pos_err_mm(log), lw=0.8)
     axes[3].axhline(1.0, color="r", ls=":", lw=1, label="1 mm")
     axes[3].set_ylabel("‖e_xy‖ [mm]")
@@ -112,7 +118,9 @@ def fig3_nn(R: Results) -> Figure | None:
     fig = Figure(figsize=(7.5, 10))
     axes = fig.subplots(5, 1)
     t = log["t"]
-    _tracking_axes(fig, axes[:3], log, min(2.0, float(t[-1])), "NN impedance position control (first 2 s)")
+    _tracking_axes(
+        fig, axes[:3], log, min(2.0, float(t[-1])), "NN impedance position control (first 2 s)"
+    )
     w = _window(R, "fig3_nn_position")
     for name, label, style in (
         ("fig3_nn_position", "NN (learning)", "-"),
@@ -215,7 +223,16 @@ def environment(R: Results, achievable: dict[str, bool]) -> Figure | None:
             txt = "div." if v is None else f"{1e3 * v:.3g}"
             if not achievable.get(o.spec.name, True):
                 txt += "\n(n/a)"
-            ax.text(j, i, txt, ha="center", va="center", fontsize=7, color="k", bbox={"facecolor": "white", "alpha": 0.7, "lw": 0, "pad": 1.5})
+            ax.text(
+                j,
+                i,
+                txt,
+                ha="center",
+                va="center",
+                fontsize=7,
+                color="k",
+                bbox={"facecolor": "white", "alpha": 0.7, "lw": 0, "pad": 1.5},
+            )
         im = ax.imshow(grid, origin="lower", cmap="viridis_r", norm=norm, aspect="auto")
         ax.set_xticks(range(len(Bes)), [f"{b:g}" for b in Bes])
         ax.set_yticks(range(len(Mes)), [f"{m:g}" for m in Mes])
@@ -224,7 +241,10 @@ def environment(R: Results, achievable: dict[str, bool]) -> Figure | None:
     axes[0].set_ylabel("Me [kg]")
     if im is not None and norm is not None:
         fig.colorbar(im, ax=list(axes), label="RMS position error [mm]")
-    fig.suptitle("Environment sweep, NN impedance position control ((n/a): impedance not achievable)", fontsize=9)
+    fig.suptitle(
+        "Environment sweep, NN impedance position control ((n/a): impedance not achievable)",
+        fontsize=9,
+    )
     return fig
 
 
@@ -237,7 +257,11 @@ def free_to_contact(R: Results) -> Figure | None:
     axes = fig.subplots(3, 1, sharex=True)
     t = log["t"]
     contact = np.linalg.norm(log["F"], axis=1) > 0
-    wall_y = -float(o.config["environment.wall_offset"]) if o.config["environment.kind"] == "wall" else None
+    wall_y = (
+        -float(o.config["environment.wall_offset"])
+        if o.config["environment.kind"] == "wall"
+        else None
+    )
     axes[0].plot(t, log["xd"][:, 1], "k--", lw=1, label="$y_d$")
     axes[0].plot(t, log["xc"][:, 1], color="tab:orange", lw=1, label="$y_c$")
     axes[0].plot(t, log["x"][:, 1], color="tab:blue", lw=1, label="$y$")
@@ -251,14 +275,25 @@ def free_to_contact(R: Results) -> Figure | None:
     axes[2].set_ylabel("‖x − x_c‖ [mm]")
     axes[2].set_xlabel("t [s]")
     for ax in axes:
-        ax.fill_between(t, 0, 1, where=contact, color="tab:red", alpha=0.08, transform=ax.get_xaxis_transform(), label=None)
+        ax.fill_between(
+            t,
+            0,
+            1,
+            where=contact,
+            color="tab:red",
+            alpha=0.08,
+            transform=ax.get_xaxis_transform(),
+            label=None,
+        )
         ax.grid(alpha=0.3)
     axes[0].set_title("Free space → wall contact, one NN impedance controller (shaded: in contact)")
     fig.tight_layout()
     return fig
 
 
-def workspace_map(robot, trajectories: dict[str, np.ndarray], n_grid: int, yaw: float = math.pi / 2) -> tuple[Figure, dict[str, float]]:
+def workspace_map(
+    robot, trajectories: dict[str, np.ndarray], n_grid: int, yaw: float = math.pi / 2
+) -> tuple[Figure, dict[str, float]]:
     """Actuation condition number over an (x, y) grid at fixed ``yaw`` with trajectories drawn on it.
 
     Unreachable poses (no loop-closing configuration in the working mode)
@@ -290,10 +325,18 @@ def workspace_map(robot, trajectories: dict[str, np.ndarray], n_grid: int, yaw: 
     fig = Figure(figsize=(6.5, 5.5))
     ax = fig.subplots()
     finite = cond[np.isfinite(cond)]
-    norm = LogNorm(vmin=max(1.0, float(finite.min())), vmax=max(10.0, float(np.percentile(finite, 99)))) if finite.size else None
+    norm = (
+        LogNorm(
+            vmin=max(1.0, float(finite.min())), vmax=max(10.0, float(np.percentile(finite, 99)))
+        )
+        if finite.size
+        else None
+    )
     im = ax.pcolormesh(xs, ys, cond, cmap="magma_r", norm=norm, shading="nearest")
     fig.colorbar(im, ax=ax, label="actuation condition number (yaw column / L)")
-    for (label, pts), color in zip(trajectories.items(), ("cyan", "lime", "white", "yellow"), strict=False):
+    for (label, pts), color in zip(
+        trajectories.items(), ("cyan", "lime", "white", "yellow"), strict=False
+    ):
         ax.plot(pts[:, 0], pts[:, 1], color=color, lw=2, label=label)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")

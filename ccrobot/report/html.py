@@ -34,8 +34,12 @@ class Link:
     href: str
 
     def __post_init__(self) -> None:
-        if re.match(r"^\s*([a-zA-Z][a-zA-Z0-9+.-]*:|//|/)", self.href) or ".." in self.href.split("/"):
-            raise ConfigError(f"report link {self.href!r} must be a relative path inside the output directory")
+        if re.match(r"^\s*([a-zA-Z][a-zA-Z0-9+.-]*:|//|/)", self.href) or ".." in self.href.split(
+            "/"
+        ):
+            raise ConfigError(
+                f"report link {self.href!r} must be a relative path inside the output directory"
+            )
 
 
 Cell = str | Link
@@ -82,7 +86,7 @@ def _md_cell(c: Cell) -> str:
 
 
 def _md_text(s: str) -> str:
-    return s.replace("<", "&lt;").replace(">", "&gt;")
+    return s.replace("<", "&lt;")
 
 
 def to_markdown(doc: Document) -> str:
@@ -102,7 +106,12 @@ def to_markdown(doc: Document) -> str:
                     out.append("| " + " | ".join(_md_cell(c) for c in r) + " |")
                 out.append("")
             elif isinstance(b, Fig):
-                out += [f"![{_md_cell(b.name)}](figures/{b.name}.png)", "", f"*{_md_text(b.caption)}*", ""]
+                out += [
+                    f"![{_md_cell(b.name)}](figures/{b.name}.png)",
+                    "",
+                    f"*{_md_text(b.caption)}*",
+                    "",
+                ]
     return "\n".join(out).rstrip() + "\n"
 
 
@@ -151,11 +160,20 @@ def to_html(doc: Document) -> str:
             elif isinstance(b, Code):
                 parts.append(f"<pre>{_esc(b.text)}</pre>")
             elif isinstance(b, Table):
-                rows = ["<table>", "<tr>" + "".join(f"<th>{_esc(h)}</th>" for h in b.header) + "</tr>"]
+                rows = [
+                    "<table>",
+                    "<tr>" + "".join(f"<th>{_esc(h)}</th>" for h in b.header) + "</tr>",
+                ]
                 for r in b.rows:
                     cells = []
                     for i, c in enumerate(r):
-                        cls = f' class="{_esc(c)}"' if i == b.verdict_column and isinstance(c, str) and c in ("PASS", "FAIL", "PARTIAL") else ""
+                        cls = (
+                            f' class="{_esc(c)}"'
+                            if i == b.verdict_column
+                            and isinstance(c, str)
+                            and c in ("PASS", "FAIL", "PARTIAL")
+                            else ""
+                        )
                         cells.append(f"<td{cls}>{_html_cell(c)}</td>")
                     rows.append("<tr>" + "".join(cells) + "</tr>")
                 rows.append("</table>")

@@ -42,6 +42,8 @@ from ccrobot.experiments.config import ScenarioConfig
 from ccrobot.experiments.runner import RunResult, _clean, _json_default, write_run
 
 MANIFEST_NAME = "manifest.json"
+#: Lock file held (``flock``) while a reproduce session writes the directory.
+LOCK_NAME = ".reproduce.lock"
 TOOL = "ccrobot reproduce"
 FORMAT_VERSION = 1
 RUN_FILES = ("config.toml", "log.npz", "metrics.json", "provenance.json", "COMPLETE")
@@ -125,7 +127,7 @@ class Manifest:
             probe = probe.parent
         if not os.access(probe, os.W_OK | os.X_OK):
             raise OutputError(f"{out}: not writable (no write permission on {probe})")
-        if not out.exists() or not any(out.iterdir()):
+        if not out.exists() or not any(p.name != LOCK_NAME for p in out.iterdir()):
             return cls(out, fresh)
         mpath = out / MANIFEST_NAME
         if not mpath.is_file():
@@ -136,9 +138,17 @@ class Manifest:
         try:
             data = json.loads(mpath.read_text(encoding="utf-8"))
         except (OSError, UnicodeDecodeError, ValueError) as exc:
-            raise OutputError(f"{mpath}: unreadable manifest ({exc}); refusing to write into {out}") from None
-        if not isinstance(data, dict) or data.get("tool") != TOOL or not isinstance(data.get("runs"), dict):
-            raise OutputError(f"{mpath}: not a ccrobot reproduce manifest; refusing to write into {out}")
+            raise OutputError(
+                f"{mpath}: unreadable manifest ({exc}); refusing to write into {out}"
+            ) from None
+        if (
+            not isinstance(data, dict)
+            or data.get("tool") != TOOL
+            or not isinstance(data.get("runs"), dict)
+        ):
+            raise OutputError(
+                f"{mpath}: not a ccrobot reproduce manifest; refusing to write into {out}"
+            )
         if data.get("format_version") != FORMAT_VERSION:
             raise OutputError(
                 f"{mpath}: manifest format {data.get('format_version')!r} is not {FORMAT_VERSION}; use a new --out"
@@ -149,10 +159,49 @@ class Manifest:
         data["quick"] = bool(quick)
         return cls(out, data)
 
+    def lock(self) -> None:
+        """Take the directory's exclusive lock (released when the process exits).
+
+        Raises:
+            OutputError: another ``ccrobot reproduce`` is writing this directory.
+        """
+        try:
+            import fcntl
+        except ImportError:  # pragma: no cover - no flock (Windows): no protection
+            return
+        self.out.mkdir(parents=True, exist_ok=True)
+        f = open(self.out / LOCK_NAME, "a+")  # noqa: SIM115 - held for the session
+        try:
+            fcntl.flock(f.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            f.close()
+            raise OutputError(
+                f"{self.out}: another ccrobot reproduce is writing this directory"
+            ) from None
+        self._lock = f
+
+    def unlock(self) -> None:
+        f = getattr(self, "_lock", None)
+        if f is not None:
+            self._lock = None
+            f.close()
+
+    def remove_stale_temporaries(self) -> None:
+        """Delete half-written run directories left by a killed session (``runs/.<name>.*``)."""
+        import shutil
+
+        runs = self.out / "runs"
+        if runs.is_dir():
+            for p in runs.iterdir():
+                if p.name.startswith(".") and p.is_dir():
+                    shutil.rmtree(p, ignore_errors=True)
+
     def save(self) -> None:
         """Replace ``manifest.json`` atomically."""
         self.data["updated_unix"] = time.time()
-        text = json.dumps(_clean(self.data), indent=2, sort_keys=False, default=_json_default) + "\n"
+        text = (
+            json.dumps(_clean(self.data), indent=2, sort_keys=False, default=_json_default) + "\n"
+        )
         atomic_write_text(self.path, text)
 
     def run_dir(self, name: str) -> Path:
@@ -161,7 +210,12 @@ class Manifest:
     def is_complete(self, name: str, config_hash: str, engine: str) -> bool:
         """Whether run ``name`` has a verified result for ``config_hash`` and ``engine``."""
         e = self.runs.get(name)
-        if not e or e.get("config_hash") != config_hash or e.get("engine") != engine or e.get("status") not in RESULT_STATUSES:
+        if (
+            not e
+            or e.get("config_hash") != config_hash
+            or e.get("engine") != engine
+            or e.get("status") not in RESULT_STATUSES
+        ):
             return False
         d = self.run_dir(name)
         try:
@@ -236,7 +290,11 @@ class RunSink:
             self.manifest.save()
             return "failed"
         prov = dict(payload.get("provenance") or {})
-        prov["reproduce"] = {"worker": payload.get("worker"), "execution_id": payload.get("execution_id"), "engine": payload.get("engine")}
+        prov["reproduce"] = {
+            "worker": payload.get("worker"),
+            "execution_id": payload.get("execution_id"),
+            "engine": payload.get("engine"),
+        }
         result = RunResult(cfg, payload["log"], payload["metrics"], prov, payload.get("error"))
         d = write_run(result, self.manifest.run_dir(name), force=True)
         entry["files"] = {f: sha256_file(d / f) for f in RUN_FILES}

@@ -82,7 +82,10 @@ def _animations(out: Path, R: Results) -> tuple[dict[str, str], str | None]:
     try:
         from ccrobot.viz.animate import write_html
     except ImportError:
-        return {}, "Animations: ccrobot.viz.animate is not available in this build (ccrobot animate RUN_DIR --html FILE makes one later)."
+        return (
+            {},
+            "Animations: ccrobot.viz.animate is not available in this build (ccrobot animate RUN_DIR --html FILE makes one later).",
+        )
     links: dict[str, str] = {}
     errors = []
     for name in ANIMATED:
@@ -91,7 +94,10 @@ def _animations(out: Path, R: Results) -> tuple[dict[str, str], str | None]:
             continue
         target = out / "animations" / f"{name}.html"
         try:
-            if not target.is_file() or target.stat().st_mtime < (o.directory / "COMPLETE").stat().st_mtime:
+            if (
+                not target.is_file()
+                or target.stat().st_mtime < (o.directory / "COMPLETE").stat().st_mtime
+            ):
                 target.parent.mkdir(parents=True, exist_ok=True)
                 write_html(o.directory, target)
             links[name] = f"animations/{name}.html"
@@ -139,37 +145,67 @@ def reproduce(
     configs = {s.name: s.config() for s in specs}
     ex = executor if executor is not None else make_executor(workers, scheduler)
 
-    todo = [s for s in specs if force or not manifest.is_complete(s.name, configs[s.name].config_hash(), engine)]
+    todo = [
+        s
+        for s in specs
+        if force or not manifest.is_complete(s.name, configs[s.name].config_hash(), engine)
+    ]
     todo.sort(key=lambda s: estimated_cost(s, configs[s.name]), reverse=True)
     resumed = len(specs) - len(todo)
+    plan = _Plan(
+        out, manifest, specs, configs, todo, resumed, ex, engine, force, progress, quick, t_start
+    )
     if todo:
         ex.open()  # e.g. connect to the scheduler before anything is written
     try:
-        return _session(out, manifest, specs, configs, todo, resumed, ex, engine, force, progress, quick, t_start)
+        manifest.lock()
+        try:
+            return _write_session(plan)
+        finally:
+            manifest.unlock()
     finally:
         ex.close()
 
 
-def _session(
-    out: Path,
-    manifest: Manifest,
-    specs: list[RunSpec],
-    configs: dict[str, Any],
-    todo: list[RunSpec],
-    resumed: int,
-    ex: Executor,
-    engine: str,
-    force: bool,
-    progress: bool,
-    quick: bool,
-    t_start: float,
-) -> ReproduceSummary:
-    """The part of :func:`reproduce` that writes (the executor is open)."""
+@dataclass
+class _Plan:
+    out: Path
+    manifest: Manifest
+    specs: list[RunSpec]
+    configs: dict[str, Any]
+    todo: list[RunSpec]
+    resumed: int
+    ex: Executor
+    engine: str
+    force: bool
+    progress: bool
+    quick: bool
+    t_start: float
+
+
+def _write_session(plan: _Plan) -> ReproduceSummary:
+    """The part of :func:`reproduce` that writes (executor open, directory locked)."""
     from ccrobot import __version__
     from ccrobot.experiments.runner import _git_hash
 
+    out, manifest, specs, configs, todo, ex, engine = (
+        plan.out,
+        plan.manifest,
+        plan.specs,
+        plan.configs,
+        plan.todo,
+        plan.ex,
+        plan.engine,
+    )
+    resumed, force, progress, quick, t_start = (
+        plan.resumed,
+        plan.force,
+        plan.progress,
+        plan.quick,
+        plan.t_start,
+    )
     d = durations_for(quick)
-    out.mkdir(parents=True, exist_ok=True)
+    manifest.remove_stale_temporaries()
     session: dict[str, Any] = {
         "started_unix": time.time(),
         "executor": ex.description,
@@ -186,13 +222,24 @@ def _session(
     if progress:
         from tqdm import tqdm
 
-        bar = tqdm(total=len(specs), initial=resumed, desc="reproduce", unit="run", file=sys.stderr, mininterval=0.5)
+        bar = tqdm(
+            total=len(specs),
+            initial=resumed,
+            desc="reproduce",
+            unit="run",
+            file=sys.stderr,
+            mininterval=0.5,
+        )
     t_runs = time.perf_counter()
     try:
-        for payload in ex.run(execute_task, [make_task(s.name, configs[s.name], engine) for s in todo]):
+        for payload in ex.run(
+            execute_task, [make_task(s.name, configs[s.name], engine) for s in todo]
+        ):
             status = sink.accept(payload)
             if bar is not None and status in ("written", "failed"):
-                bar.set_postfix_str(f"{payload.get('name')}: {payload.get('status')}", refresh=False)
+                bar.set_postfix_str(
+                    f"{payload.get('name')}: {payload.get('status')}", refresh=False
+                )
                 bar.update(1)
     finally:
         if bar is not None:

@@ -75,7 +75,13 @@ class Results:
         return self._logs[name]
 
     @classmethod
-    def from_directory(cls, out: Path, specs: list[RunSpec], configs: dict[str, ScenarioConfig], manifest_runs: dict[str, dict[str, Any]]) -> Results:
+    def from_directory(
+        cls,
+        out: Path,
+        specs: list[RunSpec],
+        configs: dict[str, ScenarioConfig],
+        manifest_runs: dict[str, dict[str, Any]],
+    ) -> Results:
         outcomes: dict[str, RunOutcome] = {}
         for s in specs:
             cfg = configs[s.name]

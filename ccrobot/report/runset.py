@@ -106,7 +106,11 @@ QUICK = Durations(
 ROBUSTNESS: dict[str, dict[str, Any]] = {
     "nominal": {},
     "dist_constant": {"disturbance.kind": "constant", "disturbance.amplitude": 0.2},
-    "dist_sine": {"disturbance.kind": "sine", "disturbance.amplitude": 0.2, "disturbance.frequency_hz": 10.0},
+    "dist_sine": {
+        "disturbance.kind": "sine",
+        "disturbance.amplitude": 0.2,
+        "disturbance.frequency_hz": 10.0,
+    },
     "mass_0.2": {"plant.mass_scale": 0.2},
     "mass_0.8": {"plant.mass_scale": 0.8},
 }
@@ -123,7 +127,15 @@ HEADLINE: dict[str, tuple[str, str]] = {
     "free_to_contact": ("free_to_contact", "free_to_contact"),
 }
 
-GROUPS: tuple[str, ...] = ("fig2", "kp_sweep", "fig3", "fig4", "robustness", "environment", "free_to_contact")
+GROUPS: tuple[str, ...] = (
+    "fig2",
+    "kp_sweep",
+    "fig3",
+    "fig4",
+    "robustness",
+    "environment",
+    "free_to_contact",
+)
 
 
 @dataclass(frozen=True)
@@ -152,9 +164,13 @@ class RunSpec:
 
     def __post_init__(self) -> None:
         if self.group not in GROUPS:
-            raise ConfigError(f"run {self.name!r}: group {self.group!r} is not one of {', '.join(GROUPS)}")
+            raise ConfigError(
+                f"run {self.name!r}: group {self.group!r} is not one of {', '.join(GROUPS)}"
+            )
         if not self.name or any(c in self.name for c in "/\\") or self.name.startswith("."):
-            raise ConfigError(f"run name {self.name!r} must be a non-empty file name (no '/', no leading '.')")
+            raise ConfigError(
+                f"run name {self.name!r} must be a non-empty file name (no '/', no leading '.')"
+            )
 
     def config(self) -> ScenarioConfig:
         """The resolved scenario; its ``name`` is the run name."""
@@ -209,10 +225,18 @@ def paper_run_set(quick: bool = False, budget: bool = True) -> list[RunSpec]:
     specs: list[RunSpec] = []
     for name, (scenario, group) in HEADLINE.items():
         dur = d.free_to_contact_s if name == "free_to_contact" else d.headline_s
-        specs.append(RunSpec(name, scenario, tuple({"duration": dur, **ev}.items()), group, headline=True))
+        specs.append(
+            RunSpec(name, scenario, tuple({"duration": dur, **ev}.items()), group, headline=True)
+        )
     for kp in d.kp_values:
         specs.append(
-            RunSpec(f"kp_sweep_{kp:g}", "pd", tuple({"duration": d.sweep_s, "controller.kp": kp, **ev}.items()), "kp_sweep", params={"kp": kp})
+            RunSpec(
+                f"kp_sweep_{kp:g}",
+                "pd",
+                tuple({"duration": d.sweep_s, "controller.kp": kp, **ev}.items()),
+                "kp_sweep",
+                params={"kp": kp},
+            )
         )
     for ctrl, scenario in ROBUST_CONTROLLERS.items():
         for variant, ov in ROBUSTNESS.items():
@@ -226,8 +250,22 @@ def paper_run_set(quick: bool = False, budget: bool = True) -> list[RunSpec]:
                 )
             )
     for me, be, ke in itertools.product(d.env_Me, d.env_Be, d.env_Ke):
-        ov = {"duration": d.sweep_s, "environment.Me": me, "environment.Be": be, "environment.Ke": ke, **ev}
-        specs.append(RunSpec(f"env_Me{me:g}_Be{be:g}_Ke{ke:g}", "nn_position", tuple(ov.items()), "environment", params={"Me": me, "Be": be, "Ke": ke}))
+        ov = {
+            "duration": d.sweep_s,
+            "environment.Me": me,
+            "environment.Be": be,
+            "environment.Ke": ke,
+            **ev,
+        }
+        specs.append(
+            RunSpec(
+                f"env_Me{me:g}_Be{be:g}_Ke{ke:g}",
+                "nn_position",
+                tuple(ov.items()),
+                "environment",
+                params={"Me": me, "Be": be, "Ke": ke},
+            )
+        )
     if budget:
         specs = [apply_budget(s, d) for s in specs]
     check_unique(specs)

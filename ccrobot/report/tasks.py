@@ -65,7 +65,12 @@ def run_config(cfg: ScenarioConfig, engine: str = "numpy") -> RunResult:
 def make_task(name: str, cfg: ScenarioConfig, engine: str = "numpy") -> Task:
     """The picklable task of one run."""
     check_engine(engine)
-    return {"name": name, "values": dict(cfg.values), "config_hash": cfg.config_hash(), "engine": engine}
+    return {
+        "name": name,
+        "values": dict(cfg.values),
+        "config_hash": cfg.config_hash(),
+        "engine": engine,
+    }
 
 
 def _base(task: Task) -> Payload:
@@ -80,7 +85,15 @@ def _base(task: Task) -> Payload:
 
 def failed_payload(task: Task, error: str) -> Payload:
     """Payload of a task that produced no result."""
-    return {**_base(task), "status": "failed", "error": error, "metrics": None, "log": None, "provenance": None, "task_wall_s": None}
+    return {
+        **_base(task),
+        "status": "failed",
+        "error": error,
+        "metrics": None,
+        "log": None,
+        "provenance": None,
+        "task_wall_s": None,
+    }
 
 
 def execute_task(task: Task) -> Payload:
@@ -180,7 +193,10 @@ class ProcessExecutor(_NoResources):
         tasks = list(tasks)
         if not tasks:
             return
-        pool = ProcessPoolExecutor(max_workers=min(self.workers, len(tasks)), mp_context=multiprocessing.get_context("spawn"))
+        pool = ProcessPoolExecutor(
+            max_workers=min(self.workers, len(tasks)),
+            mp_context=multiprocessing.get_context("spawn"),
+        )
         clean = False
         try:
             futures = {pool.submit(fn, t): t for t in tasks}
@@ -215,7 +231,9 @@ class DaskExecutor:
                 "--scheduler needs Dask distributed: pip install 'ccrobot[distributed]'"
             ) from None
         if not isinstance(address, str) or not address.strip():
-            raise ConfigError(f"--scheduler needs an address such as tcp://127.0.0.1:8786; got {address!r}")
+            raise ConfigError(
+                f"--scheduler needs an address such as tcp://127.0.0.1:8786; got {address!r}"
+            )
         self.address = address.strip()
         self.timeout_s = timeout_s
         self.description = f"Dask cluster at {self.address}"
@@ -228,9 +246,13 @@ class DaskExecutor:
         from distributed import Client
 
         try:
-            self._client = Client(self.address, timeout=f"{self.timeout_s:g}s", set_as_default=False)
+            self._client = Client(
+                self.address, timeout=f"{self.timeout_s:g}s", set_as_default=False
+            )
         except (OSError, TimeoutError, ValueError) as exc:
-            raise SchedulerUnavailable(f"cannot connect to the Dask scheduler at {self.address}: {exc}") from None
+            raise SchedulerUnavailable(
+                f"cannot connect to the Dask scheduler at {self.address}: {exc}"
+            ) from None
 
     def close(self) -> None:
         if self._client is not None:
@@ -250,10 +272,12 @@ class DaskExecutor:
             for t in tasks:
                 key = f"ccrobot-run-{t['name']}-{str(t['config_hash'])[:12]}-{uuid.uuid4().hex[:8]}"
                 futures[client.submit(fn, t, key=key, pure=False)] = t
-            for fut in as_completed(list(futures)):
+            for fut in as_completed(list(futures), loop=client.loop):
                 try:
                     yield fut.result()
-                except Exception as exc:  # worker-side import error, lost worker beyond retries, ...
+                except (
+                    Exception
+                ) as exc:  # worker-side import error, lost worker beyond retries, ...
                     yield failed_payload(futures[fut], f"{type(exc).__name__}: {exc}")
         finally:
             client.cancel(list(futures))
@@ -271,7 +295,9 @@ def make_executor(workers: int | None = None, scheduler: str | None = None) -> E
     """
     if scheduler is not None:
         if workers is not None:
-            raise ConfigError("--workers and --scheduler are exclusive (the cluster decides the workers)")
+            raise ConfigError(
+                "--workers and --scheduler are exclusive (the cluster decides the workers)"
+            )
         return DaskExecutor(scheduler)
     n = (os.cpu_count() or 1) if workers is None else workers
     if not isinstance(n, int) or isinstance(n, bool) or n < 1:

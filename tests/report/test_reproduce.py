@@ -18,8 +18,19 @@ from ccrobot.report.manifest import MANIFEST_NAME, RUN_FILES, Manifest, RunSink
 from ccrobot.report.tasks import execute_task, make_task
 
 QUICK_SPECS = paper_run_set(quick=True)
-FIGURES = ("fig2_pd", "fig2_kp_sweep", "fig3_nn_position", "fig4_nn_force", "robustness", "environment_sweep", "free_to_contact", "workspace")
-REMOTE = re.compile(r"""(?:\b(?:src|href)\s*=\s*["']?\s*|url\(\s*["']?\s*)(?:https?:|//)""", re.IGNORECASE)
+FIGURES = (
+    "fig2_pd",
+    "fig2_kp_sweep",
+    "fig3_nn_position",
+    "fig4_nn_force",
+    "robustness",
+    "environment_sweep",
+    "free_to_contact",
+    "workspace",
+)
+REMOTE = re.compile(
+    r"""(?:\b(?:src|href)\s*=\s*["']?\s*|url\(\s*["']?\s*)(?:https?:|//)""", re.IGNORECASE
+)
 
 
 def _cli(*argv: str) -> tuple[int, str, str]:
@@ -33,7 +44,9 @@ def _cli(*argv: str) -> tuple[int, str, str]:
 def quick(tmp_path_factory):
     """One `ccrobot reproduce --quick --workers 2` run shared by the tests below."""
     out = tmp_path_factory.mktemp("reproduce") / "results"
-    rc, stdout, stderr = _cli("reproduce", "--out", str(out), "--quick", "--workers", "2", "--quiet")
+    rc, stdout, stderr = _cli(
+        "reproduce", "--out", str(out), "--quick", "--workers", "2", "--quiet"
+    )
     return out, rc, stdout, stderr
 
 
@@ -86,18 +99,27 @@ def test_claims_validate_and_verdicts_follow_from_numbers(quick):
     for c in claims:
         assert c["verdict"] == verdict(c["measured"], c["threshold"], c["op"]), c["id"]
         for part, pv in c["part_verdicts"].items():
-            assert pv == ("PASS" if compare(c["measured"][part], c["threshold"][part], c["op"][part]) else "FAIL")
+            assert pv == (
+                "PASS"
+                if compare(c["measured"][part], c["threshold"][part], c["op"][part])
+                else "FAIL"
+            )
     by_id = {c["id"]: c for c in claims}
     # C1 recomputed from the run directories: smallest Kp from which on every Kp is < 1 mm
     errs = {}
     for s in QUICK_SPECS:
         if s.group == "kp_sweep":
-            errs[s.params["kp"]] = json.loads((out / "runs" / s.name / "metrics.json").read_text())["rms_position_error_m"]
+            errs[s.params["kp"]] = json.loads((out / "runs" / s.name / "metrics.json").read_text())[
+                "rms_position_error_m"
+            ]
     kps = sorted(errs)
     expect = next((k for i, k in enumerate(kps) if all(errs[j] < 1e-3 for j in kps[i:])), None)
     assert by_id["C1"]["measured"]["smallest_kp_below_1mm"] == expect
     # C2 ratio from metrics.json
-    m = {n: json.loads((out / "runs" / n / "metrics.json").read_text()) for n in ("fig3_nn_position", "fig2_pd")}
+    m = {
+        n: json.loads((out / "runs" / n / "metrics.json").read_text())
+        for n in ("fig3_nn_position", "fig2_pd")
+    }
     ratio = m["fig3_nn_position"]["rms_position_error_m"] / m["fig2_pd"]["rms_position_error_m"]
     assert by_id["C2"]["measured"]["nn_over_pd"] == pytest.approx(ratio, rel=1e-12)
     # C6 force error from metrics.json
@@ -143,7 +165,9 @@ def test_resume_does_no_work(quick):
     assert (s.executed, s.written, s.resumed) == (0, 0, len(QUICK_SPECS))
     assert _tree(out / "runs") == runs_before
     after = json.loads((out / MANIFEST_NAME).read_text())["runs"]
-    assert {k: v["completed_unix"] for k, v in after.items()} == {k: v["completed_unix"] for k, v in before.items()}
+    assert {k: v["completed_unix"] for k, v in after.items()} == {
+        k: v["completed_unix"] for k, v in before.items()
+    }
     validate_claims(json.loads((out / "claims.json").read_text()))
 
 
@@ -171,20 +195,53 @@ def test_refuses_non_empty_directory_without_manifest(tmp_path):
     assert rc == 2 and _tree(d) == before
 
 
-@pytest.mark.parametrize("args", [("--workers", "0"), ("--workers", "2", "--scheduler", "tcp://127.0.0.1:1")])
+@pytest.mark.parametrize(
+    "args", [("--workers", "0"), ("--workers", "2", "--scheduler", "tcp://127.0.0.1:1")]
+)
 def test_bad_options_exit_2(tmp_path, args):
     rc, _, stderr = _cli("reproduce", "--out", str(tmp_path / "o"), "--quick", "--quiet", *args)
     assert rc == 2 and stderr.startswith("error:")
     assert not (tmp_path / "o").exists()
 
 
+def test_second_session_on_a_locked_directory_is_refused(quick, tmp_path):
+    from ccrobot.errors import OutputError
+
+    out = tmp_path / "locked"
+    shutil.copytree(quick[0], out)
+    holder = Manifest.open(out, quick=True)
+    holder.lock()
+    try:
+        with pytest.raises(OutputError, match="another ccrobot reproduce"):
+            reproduce(out, quick=True, workers=1, progress=False)
+    finally:
+        holder.unlock()
+
+
+def test_unreachable_scheduler_writes_nothing(tmp_path):
+    pytest.importorskip(
+        "distributed", reason="dask[distributed] is not installed (pip install '.[dev]')"
+    )
+    from ccrobot.report.tasks import DaskExecutor, SchedulerUnavailable
+
+    out = tmp_path / "never"
+    ex = DaskExecutor("tcp://127.0.0.1:1", timeout_s=0.5)
+    with pytest.raises(SchedulerUnavailable, match="127.0.0.1:1"):
+        reproduce(out, quick=True, executor=ex, specs=_tiny_specs(), progress=False)
+    assert not out.exists()
+
+
 # ----------------------------------------------------------------------------- Dask
 @pytest.fixture(scope="module")
 def cluster():
-    pytest.importorskip("distributed", reason="dask[distributed] is not installed (pip install '.[dev]')")
+    pytest.importorskip(
+        "distributed", reason="dask[distributed] is not installed (pip install '.[dev]')"
+    )
     from distributed import LocalCluster
 
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None) as c:
+    with LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+    ) as c:
         yield c
 
 
@@ -205,7 +262,9 @@ def test_dask_path(cluster, tmp_path):
     for spec in specs:
         assert (out / "runs" / spec.name / "COMPLETE").is_file()
     manifest = json.loads((out / MANIFEST_NAME).read_text())
-    assert {k: v["status"] for k, v in manifest["runs"].items()} == dict.fromkeys((sp.name for sp in specs), "complete")
+    assert {k: v["status"] for k, v in manifest["runs"].items()} == dict.fromkeys(
+        (sp.name for sp in specs), "complete"
+    )
     validate_claims(json.loads((out / "claims.json").read_text()))
     # the workers returned the results; the client wrote them (different processes)
     pids = {v["worker"]["pid"] for v in manifest["runs"].values()}
