@@ -1,0 +1,461 @@
+"""The fused closed loop: one CasADi function per control tick, compiled to C.
+
+Architecture
+------------
+One **tick** is the MX function
+
+.. math:: (s_{k+1},\\ \\text{row}_k) = \\text{tick}(s_k, p)
+
+with ``s`` the whole closed-loop state (plant ``q, v, t``, held torque,
+controller state: tracked ``q``, ``S``, filter deviation, estimator and NN
+weights, metric accumulators, failure code) and ``p`` every runtime
+parameter (physics, friction, environment, disturbance, gains, trajectory,
+filter ``Φ, Γ``, ...). Its body calls the SX functions of
+:mod:`ccrobot.engine.plant` and :mod:`ccrobot.engine.controller`:
+
+``stage_full`` (the measurement's dynamics evaluation, reused as the first
+RK4 stage) → ``pre`` (measurement, controller, saturation, faults) → three
+``accel`` (RK4 stages 2-4) → ``project`` → ``post`` (failure code, metric
+accumulators, the log row); repeated sub-steps for ``plant.substep < T``.
+The actuation condition number is evaluated every
+:data:`ccrobot.experiments.runner.SINGULARITY_CHECK_EVERY` ticks in a
+short-circuit branch. Each SX function is generated once in the C file
+and called from the tick (small code, I-cache friendly).
+
+``tick.fold(N)`` runs ``N`` ticks per call (metrics-only batch: only the
+final state comes back) and ``tick.mapaccum(N)`` returns ``N`` log rows.
+All three are compiled with :func:`ccrobot.symbolic.codegen.compile_function`
+(on-disk cache keyed by the function, the model and the compiler) and
+called through :class:`~ccrobot.symbolic.codegen.FastCall`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import math
+import warnings
+from dataclasses import dataclass
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from ccrobot.engine.controller import ControllerSpec, SymbolicController, controller_parameters, controller_state, signal_names
+from ccrobot.engine.layout import Layout
+from ccrobot.engine.plant import (
+    FAIL_ACTUATION,
+    FAIL_KKT,
+    FAIL_NONFINITE,
+    FAIL_RESIDUAL,
+    FAIL_SPEED,
+    SymbolicPlant,
+    plant_parameters,
+)
+from ccrobot.errors import ConfigError
+from ccrobot.model.robot import RobotModel
+from ccrobot.sim.plant import DIVERGENCE_RESIDUAL, MAX_JOINT_SPEED
+from ccrobot.symbolic.codegen import CompileResult, FastCall, compile_function_info
+from ccrobot.symbolic.dynamics import SymbolicRobot
+
+SX, MX = ca.SX, ca.MX
+
+#: Compiler flags of the engine library (``-O3``; ``-fno-math-errno`` lets sqrt inline).
+ENGINE_FLAGS: tuple[str, ...] = ("-O3", "-fno-math-errno", "-fPIC", "-shared")
+
+#: Bump when the generated engine changes meaning (part of the cache key).
+ENGINE_FORMAT = "ccrobot-engine-1"
+
+
+@dataclass(frozen=True)
+class EngineSpec:
+    """Everything structural about a compiled engine (changing it recompiles).
+
+    Attributes:
+        controller: Controller structure.
+        substeps: RK4 sub-steps per control tick.
+        singularity_every: Ticks between actuation condition checks.
+    """
+
+    controller: ControllerSpec
+    substeps: int = 1
+    singularity_every: int = 20
+
+    def key(self) -> str:
+        return repr(dataclasses.astuple(self))
+
+
+def robot_key(robot: RobotModel) -> str:
+    """Cache-key text of a robot (URDF digest; the engine takes the mass scale at runtime)."""
+    h = hashlib.sha256(robot.description.xml.encode("utf-8")).hexdigest()
+    return f"robot={robot.name} urdf={h}"
+
+
+def _elements(v: Any) -> list[Any]:
+    return [v[i] for i in range(v.numel())]
+
+
+class Engine:
+    """The compiled closed loop of one robot and one :class:`EngineSpec`.
+
+    Build with :func:`get_engine` (cached per process). Attributes ``P``,
+    ``S`` and ``R`` are the layouts of the parameter vector, the state and
+    the log row.
+    """
+
+    def __init__(self, robot: RobotModel, spec: EngineSpec):
+        if robot.n_constraint_rows + robot.n_task != robot.n_tree:
+            raise ConfigError(f"{robot.name}: the compiled engine needs a square [Jc; Jt] (n_c + n_task = n_tree)")
+        if robot.n_task not in (2, 3):
+            raise ConfigError(f"{robot.name}: the compiled engine supports 2 or 3 task coordinates")
+        self.robot = robot
+        self.spec = spec
+        n, na, nt = robot.n_tree, robot.n_act, robot.n_task
+        self.sym = SymbolicRobot(robot)
+        P = Layout("params")
+        plant_parameters(P, robot)
+        for k in ("fault_kind", "fault_time", "fault_value"):
+            P.add(k, na)
+        controller_parameters(P, robot, spec.controller)
+        P.add("win", 2)  # metrics window [t0, t1]
+        P.add("fd_metric", 1)  # desired force on the first force axis
+        P.add("char_length", 1)
+        self.P = P
+        S = Layout("state")
+        S.add("q", n)
+        S.add("v", n)
+        S.add("t", 1)  # plant time (accumulated like Plant.t)
+        S.add("tau_prev", na)  # torque held by the last step
+        S.add("k", 1)  # tick index
+        S.add("fail", 1)
+        S.add("fail_k", 1)
+        controller_state(S, robot, spec.controller)
+        for k in ("sat", "max_res", "max_tau", "max_proj_res", "max_cond", "sing_n", "sing_t", "sing_c", "unconverged",
+                  "m_n", "m_ep2", "m_epmax", "m_ed2", "m_ey2", "m_eyd2", "m_ef2", "m_f"):
+            S.add(k, 1)
+        self.S = S
+        R = Layout("row")
+        R.add("q", n)
+        for k in ("x", "xdot", "xd", "xc", "x_env", "F", "F_meas"):
+            R.add(k, nt)
+        R.add("tau_cmd", na)
+        R.add("tau", na)
+        R.add("residual", 1)
+        self.signals = signal_names(spec.controller)
+        for s in self.signals:
+            R.add(f"signal.{s}", 1 if s == "z_norm" else nt)
+        self.R = R
+        self.plant = SymbolicPlant(robot, self.sym, P)
+        self.controller = SymbolicController(robot, self.sym, spec.controller, P, S)
+        self.cond_fn = self._cond_function()
+        self.pre_fn, self.carry = self._pre_function()
+        self.post_fn = self._post_function()
+        self.check_fn = self._check_function()
+        self.tick = self._tick_function()
+        self.key_extra = f"{ENGINE_FORMAT} {robot_key(robot)} {spec.key()} {P.describe()} {S.describe()} {R.describe()}"
+        self._compiled: dict[str, CompileResult] = {}
+
+    # ------------------------------------------------------------------ SX pieces
+    def _cond_function(self) -> ca.Function:
+        """Actuation condition number (RobotModel.singularity_measure) at ``q``."""
+        sym, robot = self.sym, self.robot
+        p = self.plant.p
+        Pd = self.P.sx(p)
+        A = ca.sparsify(ca.vertcat(sym.Jc, sym.Jt))
+        nc, nt = sym.n_c, sym.n_task
+        rhs = SX.zeros(sym.n_tree, nt)
+        for j in range(nt):
+            rhs[nc + j, j] = 1.0
+        J = ca.solve(A, ca.sparsify(rhs))[[int(i) for i in robot.actuated_index], :]
+        if "yaw" in robot.task_coordinates:
+            j = robot.task_coordinates.index("yaw")
+            cols = [J[:, i] for i in range(nt)]
+            cols[j] = cols[j] / Pd["char_length"]
+            J = ca.horzcat(*cols)
+        G = ca.densify(ca.mtimes(J.T, J))
+        if nt == 2:
+            tr = G[0, 0] + G[1, 1]
+            disc = ca.sqrt(((G[0, 0] - G[1, 1]) / 2) ** 2 + G[0, 1] ** 2)
+            lmax, lmin = tr / 2 + disc, tr / 2 - disc
+        else:
+            p1 = G[0, 1] ** 2 + G[0, 2] ** 2 + G[1, 2] ** 2
+            qm = (G[0, 0] + G[1, 1] + G[2, 2]) / 3
+            p2 = (G[0, 0] - qm) ** 2 + (G[1, 1] - qm) ** 2 + (G[2, 2] - qm) ** 2 + 2 * p1
+            pp = ca.sqrt(p2 / 6)
+            B = (G - qm * SX.eye(3)) / pp
+            r = ca.fmin(1.0, ca.fmax(-1.0, ca.det(B) / 2))
+            phi = ca.acos(r) / 3
+            lmax = qm + 2 * pp * ca.cos(phi)
+            lmin = qm + 2 * pp * ca.cos(phi + 2 * math.pi / 3)
+            iso = p2 <= 1e-300
+            lmax = ca.if_else(iso, qm, lmax)
+            lmin = ca.if_else(iso, qm, lmin)
+        cond = ca.if_else(lmin <= 1e-300 * ca.fmax(lmax, 1.0), ca.inf, ca.sqrt(lmax / lmin))
+        return ca.Function("actuation_condition", [sym.q, p], [cond], ["q", "p"], ["cond"], {"cse": True})
+
+    def _pre_function(self) -> tuple[ca.Function, Layout]:
+        """Measurement, controller, faults and saturation at the start of a tick."""
+        robot = self.robot
+        na, nt = robot.n_act, robot.n_task
+        p = self.plant.p
+        Pd = self.P.sx(p)
+        s = SX.sym("s", self.S.size)
+        Sd = self.S.sx(s)
+        st_in = [SX.sym(nm, *self.plant.stage_full.sparsity_out(i).shape) for i, nm in enumerate(self.plant.stage_full.name_out())]
+        st = dict(zip(self.plant.stage_full.name_out(), st_in, strict=True))
+        # measurement (Plant.measure with the torque held by the last step)
+        xdd = ca.mtimes(st["Jt"], st["qdd0"] + ca.mtimes(st["Z"], Sd["tau_prev"])) + st["dtt"]
+        F_true = st["Fr"] + ca.mtimes(Pd["Me"], xdd)
+        x_env_true = self.plant.env_pose(st["x"])
+        xm = st["x"] + Pd["bias_x"]
+        xdm = st["xdot"] + Pd["bias_xdot"]
+        Fm = F_true + Pd["bias_force"]
+        xem = x_env_true + Pd["bias_x_env"]
+        t_ctrl = Sd["k"] * Pd["period"]
+        law = self.controller.build(xm, xdm, Fm, xem, t_ctrl, Pd, Sd)
+        tau_cmd = law["tau"]
+        lim = Pd["limit"]
+        tau_log = ca.fmin(ca.fmax(tau_cmd, -ca.if_else(lim > 0, lim, ca.inf)), ca.if_else(lim > 0, lim, ca.inf))
+        # plant side: faults (from the plant time), then saturation, then a reduced limit
+        t_pl = Sd["t"]
+        on = t_pl + 1e-12 >= Pd["fault_time"]
+        kind = Pd["fault_kind"]
+        tau_f = tau_cmd
+        tau_f = ca.if_else(ca.logic_and(on, kind == 1), 0, tau_f)
+        tau_f = ca.if_else(ca.logic_and(on, kind == 2), Pd["fault_value"], tau_f)
+        tau_f_el = _elements(tau_f)
+        tau_sat_el = [ca.fmin(ca.fmax(tau_f_el[i], -lim[i]), lim[i]) for i in range(na)]
+        clipped = SX(0)
+        for a, b in zip(tau_f_el, tau_sat_el, strict=True):
+            clipped = ca.logic_or(clipped, a != b)
+        tau_sat = ca.vertcat(*tau_sat_el)
+        red = ca.logic_and(on, kind == 3)
+        tau_app = ca.if_else(red, ca.fmin(ca.fmax(tau_sat, -Pd["fault_value"]), Pd["fault_value"]), tau_sat)
+        carry = Layout("carry")
+        parts: dict[str, SX] = {}
+
+        def put(name: str, e: SX) -> None:
+            e = ca.densify(SX(e))
+            carry.add(name, *e.shape)
+            parts[name] = e
+
+        put("tau_cmd", tau_cmd)
+        put("tau_log", tau_log)
+        put("tau_app", tau_app)
+        put("sat", clipped)
+        put("F_true", F_true)
+        put("F_meas", Fm)
+        put("x_env", xem)
+        put("xd", law["xd"])
+        put("xc", law["xc"])
+        put("ok", law["ok"])
+        put("converged", law["converged"])
+        for sig in self.signals:
+            put(f"signal.{sig}", law[sig])
+        for key, slot in self.S.slots.items():
+            if f"state:{key}" in law:
+                put(f"cs.{key}", ca.reshape(law[f"state:{key}"], slot.rows, slot.cols))
+        f = ca.Function(
+            "pre", [s, p, *st_in], [carry.assemble(parts)], ["s", "p", *[f"st_{n}" for n in st]], ["carry"], {"cse": True}
+        )
+        return f, carry
+
+    def _check_function(self) -> ca.Function:
+        """Failure code of one sub-step (the numpy plant's order of checks)."""
+        n = self.robot.n_tree
+        q_rk, v_rk, q_new, v_new = (SX.sym(nm, n) for nm in ("q_rk", "v_rk", "q_new", "v_new"))
+        res, ok, fail = SX.sym("res"), SX.sym("ok"), SX.sym("fail")
+        total = ca.sum1(q_rk) + ca.sum1(v_rk)
+        finite = ca.fabs(total) < ca.inf
+        speed = ca.mmax(ca.fabs(v_new))
+        code = ca.if_else(
+            ok < 0.5,
+            FAIL_KKT,
+            ca.if_else(
+                ca.logic_not(finite),
+                FAIL_NONFINITE,
+                ca.if_else(
+                    ca.logic_not(res <= DIVERGENCE_RESIDUAL),
+                    FAIL_RESIDUAL,
+                    ca.if_else(ca.logic_not(speed <= MAX_JOINT_SPEED), FAIL_SPEED, 0.0),
+                ),
+            ),
+        )
+        out = ca.if_else(fail > 0, fail, code)
+        return ca.Function("check", [q_rk, v_rk, q_new, v_new, res, ok, fail], [out],
+                           ["q_rk", "v_rk", "q_new", "v_new", "res", "ok", "fail"], ["fail_out"])
+
+    def _post_function(self) -> ca.Function:
+        """Next state (metric accumulators, failure code) and the log row."""
+        robot, S, C, Pl = self.robot, self.S, self.carry, self.P
+        n, nt = robot.n_tree, robot.n_task
+        p = self.plant.p
+        Pd = Pl.sx(p)
+        s = SX.sym("s", S.size)
+        Sd = S.sx(s)
+        cv = SX.sym("carry", C.size)
+        Cd = C.sx(cv)
+        q_new, v_new = SX.sym("q_new", n), SX.sym("v_new", n)
+        x, xdot, residual = SX.sym("x", nt), SX.sym("xdot", nt), SX.sym("residual")
+        fail_plant, proj_res, cond = SX.sym("fail_plant"), SX.sym("proj_res"), SX.sym("cond")
+        k = Sd["k"]
+        t = k * Pd["period"]
+        ctrl_fail = Cd["ok"] < 0.5
+        fail_prev = Sd["fail"]
+        alive = fail_prev < 0.5
+        fail_now = ca.if_else(alive, ca.if_else(ctrl_fail, FAIL_ACTUATION, fail_plant), fail_prev)
+        # a row counts when the run was alive and the controller produced a torque (runner semantics)
+        logged = ca.logic_and(alive, ca.logic_not(ctrl_fail))
+        w0, w1 = Pd["win"][0], Pd["win"][1]
+        inwin = ca.logic_and(logged, ca.logic_and(t >= w0 - 1e-12, t <= w1 + 1e-12))
+        coords = robot.task_coordinates
+        pos = [i for i, c in enumerate(coords) if c in ("x", "y")]
+        xc, xd = Cd["xc"], Cd["xd"]
+        ep = ca.norm_2(ca.vertcat(*[x[i] - xc[i] for i in pos]))
+        ed = ca.norm_2(ca.vertcat(*[x[i] - xd[i] for i in pos]))
+        if "yaw" in coords:
+            j = coords.index("yaw")
+            ey, eyd = x[j] - xc[j], x[j] - xd[j]
+        else:
+            ey = eyd = SX(0)
+        fa = self.spec.controller.force_axes
+        fval = Cd["F_true"][fa[0]] if fa else SX(0)
+        nxt: dict[str, SX] = {}
+        for key, slot in S.slots.items():
+            nxt[key] = Sd[key]
+        nxt["q"], nxt["v"] = q_new, v_new
+        nxt["t"] = Sd["t"] + Pd["period"]
+        nxt["tau_prev"] = Cd["tau_app"]
+        nxt["k"] = k + 1
+        nxt["fail"] = fail_now
+        nxt["fail_k"] = ca.if_else(ca.logic_and(alive, fail_now > 0), k, Sd["fail_k"])
+        for key in S.slots:
+            if f"cs.{key}" in C:
+                nxt[key] = Cd[f"cs.{key}"]
+
+        def acc(name: str, val: SX, cond_: SX = inwin) -> None:
+            nxt[name] = ca.if_else(cond_, Sd[name] + val, Sd[name])
+
+        def accmax(name: str, val: SX, cond_: SX = logged) -> None:
+            nxt[name] = ca.if_else(cond_, ca.fmax(Sd[name], val), Sd[name])
+
+        acc("sat", Cd["sat"], logged)
+        accmax("max_res", residual)
+        accmax("max_tau", ca.mmax(ca.fabs(Cd["tau_log"])))
+        accmax("max_proj_res", proj_res)
+        every = float(self.spec.singularity_every)
+        check = ca.logic_and(logged, ca.fmod(k, every) == 0)
+        accmax("max_cond", cond, check)
+        warn = ca.logic_and(check, ca.logic_not(cond < 100.0))
+        first = ca.logic_and(warn, Sd["sing_n"] < 0.5)
+        nxt["sing_t"] = ca.if_else(first, t, Sd["sing_t"])
+        nxt["sing_c"] = ca.if_else(first, cond, Sd["sing_c"])
+        acc("sing_n", SX(1), warn)
+        acc("unconverged", ca.if_else(Cd["converged"] > 0.5, 0, 1), logged)
+        acc("m_n", SX(1))
+        acc("m_ep2", ep**2)
+        accmax("m_epmax", ep, inwin)
+        acc("m_ed2", ed**2)
+        acc("m_ey2", ey**2)
+        acc("m_eyd2", eyd**2)
+        acc("m_ef2", (fval - Pd["fd_metric"]) ** 2)
+        acc("m_f", fval)
+        row = {
+            "q": Sd["q"], "x": x, "xdot": xdot, "xd": xd, "xc": xc, "x_env": Cd["x_env"], "F": Cd["F_true"],
+            "F_meas": Cd["F_meas"], "tau_cmd": Cd["tau_cmd"], "tau": Cd["tau_log"], "residual": residual,
+        }
+        for sig in self.signals:
+            row[f"signal.{sig}"] = Cd[f"signal.{sig}"]
+        inputs = [s, p, cv, q_new, v_new, x, xdot, residual, fail_plant, proj_res, cond]
+        names = ["s", "p", "carry", "q_new", "v_new", "x", "xdot", "residual", "fail_plant", "proj_res", "cond"]
+        return ca.Function("post", inputs, [S.assemble(nxt), self.R.assemble(row)], names, ["s_next", "row"], {"cse": True})
+
+    # ------------------------------------------------------------------ tick
+    def _tick_function(self) -> ca.Function:
+        plant, S, Pl = self.plant, self.S, self.P
+        s = MX.sym("s", S.size)
+        p = MX.sym("p", Pl.size)
+        Sd, Pd = S.sx(s), Pl.sx(p)
+        q, v, t0 = Sd["q"], Sd["v"], Sd["t"]
+        st = plant.stage_full(q=q, v=v, t=t0, p=p)
+        names = plant.stage_full.name_out()
+        carry = self.pre_fn(s, p, *[st[nm] for nm in names])
+        Cd = self.carry.sx(carry)
+        tau = Cd["tau_app"]
+        h = Pd["h"]
+        hh = 0.5 * h
+        h6 = h / 6.0
+        nsub = self.spec.substeps
+        fail = MX(0)
+        proj_res = MX(0)
+        for i in range(nsub):
+            ti = t0 + i * h if i else t0
+            if i == 0:
+                a1 = st["qdd0"] + ca.mtimes(st["Z"], tau)
+                ok = st["ok"]
+            else:
+                o = plant.accel(q=q, v=v, t=ti, tau=tau, p=p)
+                a1, ok = o["qdd"], o["ok"]
+            q2, v2 = q + hh * v, v + hh * a1
+            o2 = plant.accel(q=q2, v=v2, t=ti + hh, tau=tau, p=p)
+            q3, v3 = q + hh * v2, v + hh * o2["qdd"]
+            o3 = plant.accel(q=q3, v=v3, t=ti + hh, tau=tau, p=p)
+            q4, v4 = q + h * v3, v + h * o3["qdd"]
+            o4 = plant.accel(q=q4, v=v4, t=ti + h, tau=tau, p=p)
+            q_rk = q + h6 * (v + 2.0 * (v2 + v3) + v4)
+            v_rk = v + h6 * (a1 + 2.0 * (o2["qdd"] + o3["qdd"]) + o4["qdd"])
+            okall = ok * o2["ok"] * o3["ok"] * o4["ok"]
+            pr = plant.project(q=q_rk, v=v_rk, p=p)
+            fail = self.check_fn(q_rk, v_rk, pr["q_new"], pr["v_new"], pr["residual"], okall, fail)
+            proj_res = ca.fmax(proj_res, pr["residual"])
+            q, v = pr["q_new"], pr["v_new"]
+        every = float(self.spec.singularity_every)
+        cond = ca.if_else(ca.fmod(Sd["k"], every) == 0, self.cond_fn(Sd["q"], p), 0, True)
+        s_next, row = self.post_fn(s, p, carry, q, v, st["x"], st["xdot"], st["residual"], fail, proj_res, cond)
+        return ca.Function("ccrobot_tick", [s, p], [s_next, row], ["s", "p"], ["s_next", "row"])
+
+    # ------------------------------------------------------------------ compiled variants
+    def compiled(self, mode: str = "tick", batch: int = 1) -> CompileResult:
+        """Compiled ``tick`` (``mode="tick"``), ``fold`` over ``batch`` ticks or ``mapaccum`` (log rows)."""
+        key = f"{mode}:{batch}"
+        if key in self._compiled:
+            return self._compiled[key]
+        if mode == "tick":
+            f = self.tick
+        elif mode == "fold":
+            f = ca.Function(f"ccrobot_fold{batch}", [self.tick.mx_in(0), self.tick.mx_in(1)],
+                            [self.tick.fold(batch)(self.tick.mx_in(0), ca.repmat(self.tick.mx_in(1), 1, batch))[0]],
+                            ["s", "p"], ["s_next"])
+        elif mode == "mapaccum":
+            F = self.tick.mapaccum(f"ccrobot_acc{batch}", batch)
+            s, p = self.tick.mx_in(0), self.tick.mx_in(1)
+            S_all, rows = F(s, ca.repmat(p, 1, batch))
+            f = ca.Function(f"ccrobot_map{batch}", [s, p], [S_all[:, -1], rows], ["s", "p"], ["s_next", "rows"])
+        else:
+            raise ConfigError(f"mode {mode!r}: valid are 'tick', 'fold', 'mapaccum'")
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            info = compile_function_info(f, self.key_extra, flags=ENGINE_FLAGS)
+        self.compile_warnings = [str(w.message) for w in caught]
+        self._compiled[key] = info
+        return info
+
+    def caller(self, mode: str = "tick", batch: int = 1) -> FastCall:
+        """A :class:`FastCall` of :meth:`compiled` (inputs ``s``, ``p``)."""
+        return FastCall(self.compiled(mode, batch).function)
+
+
+_ENGINES: dict[tuple[str, str], Engine] = {}
+
+
+def get_engine(robot: RobotModel, spec: EngineSpec) -> Engine:
+    """The :class:`Engine` of ``robot`` and ``spec`` (built once per process)."""
+    key = (robot_key(robot), spec.key())
+    eng = _ENGINES.get(key)
+    if eng is None:
+        eng = Engine(robot, spec)
+        _ENGINES[key] = eng
+    return eng
+
+
+__all__ = ["ENGINE_FLAGS", "Engine", "EngineSpec", "get_engine", "robot_key"]

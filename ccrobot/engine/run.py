@@ -1,0 +1,513 @@
+"""Run a scenario on the compiled engine: same log keys and metrics as the numpy runner.
+
+:func:`run_scenario_compiled` mirrors
+:func:`ccrobot.experiments.runner.run_scenario`: the scenario is built with
+:mod:`ccrobot.experiments.build` (the numpy plant and controller objects
+give the initial state, the sub-step, the filter matrices, ...), the
+runtime parameter vector is packed from them, and the compiled tick runs
+the loop. Scenarios using a feature the engine does not implement (sensor
+noise, sensor dropout, the bounded-QP torque distribution, a redundancy
+preload, non-square closed chains) fall back to the numpy engine with a
+one-line notice on stderr (:func:`unsupported_features`).
+
+Modes: ``log=True`` calls the compiled ``mapaccum`` over
+:data:`LOG_BATCH` ticks per call and fills the log from the returned rows;
+``log=False`` (metrics only) calls the compiled ``fold`` over
+:data:`FOLD_BATCH` ticks and reads the metric sums from the state.
+``batch=1`` forces one call per tick.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import sys
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ccrobot.engine.controller import ControllerSpec
+from ccrobot.engine.loop import Engine, EngineSpec, get_engine
+from ccrobot.engine.plant import FAIL_MESSAGES
+from ccrobot.errors import ConfigError
+from ccrobot.experiments.build import (
+    check_trajectory,
+    controller_from_config,
+    plant_from_config,
+    robots_for,
+    trajectory_from_config,
+)
+from ccrobot.experiments.config import ScenarioConfig, vector
+from ccrobot.experiments.runner import (
+    LOG_FORMAT_VERSION,
+    SINGULARITY_CHECK_EVERY,
+    SINGULARITY_WARNING_CONDITION,
+    RunResult,
+    compute_metrics,
+    provenance,
+    run_scenario,
+)
+from ccrobot.model.robot import RobotModel
+
+#: Ticks per compiled call in the full-log mode.
+LOG_BATCH = 100
+#: Ticks per compiled call in the metrics-only mode.
+FOLD_BATCH = 1000
+
+
+def unsupported_features(cfg: ScenarioConfig, robot: RobotModel | None = None) -> list[str]:
+    """Features of ``cfg`` the compiled engine does not implement (empty: it runs compiled)."""
+    out = []
+    for key in ("sensors.position_noise_std", "sensors.velocity_noise_std", "sensors.force_noise_std"):
+        if cfg[key] > 0:
+            out.append(f"sensor noise ({key})")
+    if _has(cfg, "sensors.dropout_duration") and cfg["sensors.dropout_duration"] > 0:
+        out.append("sensor dropout")
+    if _has(cfg, "redundancy.method") and cfg["redundancy.method"] != "min_norm":
+        out.append(f"redundancy.method = {cfg['redundancy.method']!r}")
+    if cfg["redundancy.preload"] != 0:
+        out.append("redundancy.preload")
+    if _has(cfg, "faults.actuators"):
+        acts = cfg["faults.actuators"] if isinstance(cfg["faults.actuators"], list) else [cfg["faults.actuators"]]
+        if len(set(acts)) != len(acts):
+            out.append("repeated faults.actuators")
+    if robot is not None:
+        if robot.n_constraint_rows + robot.n_task != robot.n_tree or robot.n_task not in (2, 3):
+            out.append(f"robot {robot.name} (the engine needs a square [Jc; Jt] and 2 or 3 task coordinates)")
+    known = set(_KNOWN_KEYS)
+    extra = [k for k in cfg.values if k not in known]
+    for k in extra:
+        spec_default = _schema_default(k)
+        if cfg[k] != spec_default:
+            out.append(f"{k} (not known to the compiled engine)")
+    return out
+
+
+_KNOWN_KEYS = (
+    "name", "description", "robot", "seed", "duration", "control.rate_hz", "plant.dt", "plant.initial",
+    "plant.mass_scale", "plant.friction", "environment.kind", "environment.Me", "environment.Be", "environment.Ke",
+    "environment.attached", "environment.rest_pose", "environment.wall_normal", "environment.wall_offset",
+    "environment.wall_stiffness", "environment.wall_damping", "disturbance.kind", "disturbance.amplitude",
+    "disturbance.frequency_hz", "sensors.position_noise_std", "sensors.velocity_noise_std", "sensors.force_noise_std",
+    "sensors.force_offset", "sensors.dropout_time", "sensors.dropout_duration", "faults.actuators", "faults.kind",
+    "faults.time", "faults.value", "faults.controller_aware", "trajectory.kind", "trajectory.center",
+    "trajectory.amplitude", "trajectory.frequency_hz", "trajectory.phase", "trajectory.ramp_s", "controller.type",
+    "controller.kp", "controller.kv", "controller.force_feedforward", "controller.lambda", "controller.rho",
+    "controller.zm", "controller.eta1", "controller.eta2", "controller.k", "controller.task_scale",
+    "controller.hidden", "controller.preprocess", "controller.angle_features", "controller.partitioned",
+    "impedance.enabled", "impedance.Md", "impedance.Bd", "impedance.Kd", "impedance.mode", "impedance.Fd",
+    "estimator.initial_stiffness", "estimator.lower_bound", "estimator.forgetting", "estimator.bandwidth",
+    "redundancy.weights", "redundancy.method", "redundancy.preload", "metrics.eval_start", "metrics.eval_end",
+)
+
+
+def _has(cfg: ScenarioConfig, key: str) -> bool:
+    return key in cfg.values
+
+
+def _schema_default(key: str) -> Any:
+    from ccrobot.experiments.config import SCHEMA
+
+    return SCHEMA[key].default if key in SCHEMA else None
+
+
+# ---------------------------------------------------------------------------- preparation
+@dataclass
+class Prepared:
+    """A scenario ready for the compiled engine.
+
+    Attributes:
+        engine: The engine (structure).
+        params: Runtime parameter vector ``p``.
+        state: Initial state ``s₀``.
+        n_ticks: Control ticks of the run.
+        period: Control period [s].
+        plant: The numpy plant (initial state set; used for the energy of passive runs).
+        robot: Nominal model.
+        force_axes, fd: Force-controlled axes and desired forces (metrics).
+        energy0: ``plant.energy()`` at the start.
+    """
+
+    engine: Engine
+    params: np.ndarray
+    state: np.ndarray
+    n_ticks: int
+    period: float
+    plant: Any
+    robot: RobotModel
+    force_axes: list[int]
+    fd: np.ndarray
+    energy0: float
+    trajectory: Any
+
+
+def engine_spec(cfg: ScenarioConfig, robot: RobotModel, plant: Any, controller: Any) -> EngineSpec:
+    """The structural options of ``cfg`` (what a sweep over numbers keeps fixed)."""
+    kind = cfg["controller.type"]
+    imp = bool(cfg["impedance.enabled"]) and kind != "none"
+    force_axes = tuple(i for i, m in enumerate(cfg["impedance.mode"]) if m == "force") if imp else ()
+    if kind == "nn":
+        nn = controller.config.nn
+        cspec = ControllerSpec("nn", imp, force_axes, nn.n_hidden, nn.input_mode, tuple(nn.angular_coordinates))
+    else:
+        cspec = ControllerSpec(kind, imp, force_axes)
+    T = cfg.control_period
+    nsub = max(1, math.ceil(T / plant.substep - 1e-9))
+    return EngineSpec(cspec, nsub, SINGULARITY_CHECK_EVERY)
+
+
+def _plant_values(cfg: ScenarioConfig, plant: Any, robot: RobotModel, T: float, nsub: int) -> dict[str, Any]:
+    from ccrobot.sim import MassSpringDamper, Wall
+
+    r = plant.robot
+    n, na, nt = r.n_tree, r.n_act, r.n_task
+    nl = r.n_loops
+    vals: dict[str, Any] = {"mass_scale": plant.mass_scale, "limit": r.effort_limit, "inv_ws": 1.0 / plant.friction_velocity_scale}
+    if plant.friction:
+        vals["fc"] = np.concatenate([r.joint_friction, r.loop_friction])
+        vals["b"] = np.concatenate([r.joint_damping, r.loop_damping])
+    else:
+        vals["fc"] = vals["b"] = np.zeros(n + nl)
+    d = plant.disturbance
+    if d is not None and d.kind != "none":
+        vals["dist_amp"] = d.amplitude_vector(na)
+        vals["dist_sine"] = 1.0 if d.kind == "sine" else 0.0
+        vals["dist_omega"] = 2.0 * math.pi * d.frequency_hz
+        vals["dist_phase"] = d.phase
+    env = plant.environment_config
+    zeros = np.zeros((nt, nt))
+    vals.update(Me=zeros, Be=zeros, Ke=zeros, rest=np.zeros(nt), wall_n=np.zeros(nt), wall_offset=-1.0)
+    vals["x_env_default"] = np.array(r.home_pose, dtype=float)
+    if isinstance(env, MassSpringDamper):
+        b = env.bind(r)
+        vals["rest"] = b.rest_pose
+        vals["x_env_default"] = b.rest_pose
+        if b.attached:
+            vals["Be"], vals["Ke"] = b.Be, b.Ke
+            if b.mass is not None:
+                vals["Me"] = b.mass
+    elif isinstance(env, Wall):
+        b = env.bind(r)
+        vals.update(wall_n=b.nt, wall_k=b.k, wall_b=b.b, wall_offset=b.offset, wall=1.0)
+    vals["h"] = T / nsub
+    vals["period"] = T
+    if cfg.values.get("sensors.force_offset") is not None:
+        vals["bias_force"] = vector(cfg["sensors.force_offset"], nt, "sensors.force_offset")
+    faults = getattr(plant, "faults", None)
+    kind = np.zeros(na)
+    ftime = np.zeros(na)
+    fval = np.zeros(na)
+    for f in getattr(faults, "actuators", ()) or ():
+        kind[f.actuator] = {"free": 1.0, "stuck": 2.0, "limit": 3.0}[f.kind]
+        ftime[f.actuator], fval[f.actuator] = f.time, f.value
+    vals.update(fault_kind=kind, fault_time=ftime, fault_value=fval)
+    return vals
+
+
+def _controller_values(spec: ControllerSpec, controller: Any, traj: Any, T: float, robot: RobotModel) -> dict[str, Any]:
+    na, nt = robot.n_act, robot.n_task
+    vals: dict[str, Any] = {
+        "traj_center": traj.center, "traj_amp": traj.amplitude, "traj_w": 2 * np.pi * traj.frequency_hz,
+        "traj_phase": traj.phase, "traj_ramp": traj.ramp_s,
+        "weights_inv": np.ones(na), "active_after": np.ones(na), "failed_from": math.inf,
+    }
+    if spec.kind == "none":
+        return vals
+    dist = controller.distribute
+    if dist.weights is not None:
+        vals["weights_inv"] = 1.0 / np.asarray(dist.weights, dtype=float)
+    if dist.config.failed:
+        mask = np.ones(na)
+        mask[list(dist.config.failed)] = 0.0
+        vals["active_after"], vals["failed_from"] = mask, dist.config.failed_from
+    cmd = controller.command
+    if spec.impedance:
+        filt = cmd.filter
+        Md, Bd, Kd = filt.matrices
+        Minv = np.linalg.inv(Md)
+        Phi, Gamma = filt.discrete_matrices
+        vals.update(imp_Md=Md, imp_Bd=Bd, imp_Kd=Kd, imp_Minv=Minv, imp_MinvB=Minv @ Bd, imp_MinvK=Minv @ Kd,
+                    imp_Phi=Phi, imp_Gamma=Gamma, imp_g=filt.config.force_error_gain, imp_Fd=cmd.Fd)
+    if spec.force_axes:
+        est = next(iter(cmd.estimators.values()))
+        c = est.config
+        # the estimator's own exact discretization (StiffnessEstimator._discretize) for dt = T
+        est._discretize(T)  # noqa: SLF001 - reuse, do not re-derive, the numpy discretization
+        vals.update(est_disc=np.array(est._disc), est_lam=c.filter_bandwidth, est_mu=c.forgetting_factor,
+                    est_cov_max=c.covariance_max, est_warmup=est._warmup, est_lower=c.stiffness_lower_bound)
+    if spec.kind == "pd":
+        vals.update(kp=controller.kp, kv=controller.kv, force_ff=float(controller.config.force_feedforward))
+    else:
+        nn = controller.config.nn
+        vals.update(nn_Lambda=controller.Lambda, nn_Kv=controller.Kv, nn_rho=controller.rho, nn_scale=controller.scale,
+                    nn_ZM=nn.ZM, nn_eta1=nn.eta1, nn_eta2=nn.eta2, nn_k=nn.k)
+    return vals
+
+
+def _initial_state(engine: Engine, plant: Any, controller: Any, traj: Any, m0: Any, spec: ControllerSpec) -> np.ndarray:
+    vals: dict[str, Any] = {"q": plant.q, "v": plant.v, "t": plant.t, "tau_prev": plant.tau_applied}
+    if spec.kind != "none":
+        trk = controller.tracker
+        vals.update(trk_q=trk.q, trk_S=trk.S, trk_x=trk.x)
+    if spec.impedance:
+        xd, xd_dot, _ = traj(0.0)
+        x0, x0_dot = xd.copy(), xd_dot.copy()
+        mask = controller.command.force_mask
+        x0[mask] = m0.x[mask]
+        x0_dot[mask] = 0.0
+        vals["imp_z"] = np.concatenate([x0, x0_dot])
+        vals["imp_held"] = np.ones(engine.robot.n_task)
+    for i in spec.force_axes:
+        c = controller.command.estimators[i].config
+        theta = np.array([c.initial_stiffness, c.initial_damping, c.initial_inertia])
+        vals[f"est{i}_theta"] = theta
+        vals[f"est{i}_P"] = c.initial_covariance * np.eye(3)
+    return engine.S.pack(vals)
+
+
+def prepare(cfg: ScenarioConfig, *, check: bool = True) -> Prepared:
+    """Build the numpy scenario objects and the compiled engine's ``(p, s₀)``.
+
+    Raises:
+        ConfigError: the scenario uses a feature the engine does not support
+            (:func:`unsupported_features`), or the usual scenario errors.
+    """
+    from ccrobot.experiments.runner import _initial_state as runner_initial_state
+
+    robot = robots_for(cfg)
+    bad = unsupported_features(cfg, robot)
+    if bad:
+        raise ConfigError(f"the compiled engine does not support {', '.join(bad)}")
+    n = robot.n_task
+    traj = trajectory_from_config(cfg, n)
+    if check:
+        check_trajectory(cfg, robot, traj)
+    plant = plant_from_config(cfg, robot)
+    controller = controller_from_config(cfg, robot, traj)
+    T = cfg.control_period
+    n_ticks = int(round(float(cfg["duration"]) / T))
+    x0, xdot0 = runner_initial_state(cfg, traj, n)
+    plant.reset(x0, xdot0)
+    m0 = plant.measure()
+    controller.reset(0.0, m0)
+    spec = engine_spec(cfg, robot, plant, controller)
+    engine = get_engine(robot, spec)
+    vals = _plant_values(cfg, plant, robot, T, spec.substeps)
+    vals.update(_controller_values(spec.controller, controller, traj, T, robot))
+    fd = vector(cfg["impedance.Fd"], n, "impedance.Fd") if cfg["impedance.enabled"] else np.zeros(n)
+    force_axes = [i for i, m in enumerate(cfg["impedance.mode"]) if m == "force"] if cfg["impedance.enabled"] else []
+    t0w = float(cfg["metrics.eval_start"])
+    t1w = float(cfg["metrics.eval_end"]) or float(cfg["duration"])
+    t_last = (n_ticks - 1) * T
+    if n_ticks and t0w >= t_last:
+        t0w = 0.0
+    vals["win"] = np.array([t0w, t1w])
+    vals["fd_metric"] = fd[force_axes[0]] if force_axes else 0.0
+    vals["char_length"] = plant.robot.characteristic_length
+    params = engine.P.pack(vals)
+    state = _initial_state(engine, plant, controller, traj, m0, spec.controller)
+    return Prepared(engine, params, state, n_ticks, T, plant, robot, force_axes, fd, plant.energy(), traj)
+
+
+# ---------------------------------------------------------------------------- running
+def _fail_message(code: int, k: int, T: float) -> str:
+    name, text = FAIL_MESSAGES.get(code, ("SimulationDiverged", "failure"))
+    return f"{name} at t = {k * T:.4f} s: {text} (compiled engine)"
+
+
+def run_prepared(prep: Prepared, *, log: bool = True, batch: int | None = None, progress: bool = False) -> dict[str, Any]:
+    """Run the compiled loop; returns ``{"state", "rows" (or None), "wall", "n_logged", "fail", "fail_k"}``."""
+    eng = prep.engine
+    S = eng.S
+    n_ticks = prep.n_ticks
+    if batch is None:
+        batch = LOG_BATCH if log else FOLD_BATCH
+    batch = max(1, min(batch, n_ticks)) if n_ticks else 1
+    mode = "tick" if batch == 1 else ("mapaccum" if log else "fold")
+    full = eng.caller(mode, batch)
+    tail = n_ticks % batch
+    rest = eng.caller("tick", 1) if tail and batch > 1 else None
+    s = prep.state.copy()
+    rows = np.empty((n_ticks, eng.R.size)) if log else None
+    fk = S.slots["fail"].offset
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=n_ticks, unit="tick", mininterval=0.5, file=sys.stderr, leave=False)
+    full.args[1][:] = prep.params
+    if rest is not None:
+        rest.args[1][:] = prep.params
+    t_wall = time.perf_counter()
+    k = 0
+    while k < n_ticks:
+        fc = full if n_ticks - k >= batch else rest
+        m = batch if fc is full else 1
+        fc.args[0][:] = s
+        out = fc.call()
+        s = out[0].copy()
+        if log:
+            r = out[1]
+            rows[k : k + m] = r.T if r.ndim == 2 else r
+        k += m
+        if bar is not None:
+            bar.update(m)
+        if s[fk] > 0:
+            break
+    wall = time.perf_counter() - t_wall
+    if bar is not None:
+        bar.close()
+    fail = int(s[fk])
+    fail_k = int(S.get(s, "fail_k")[0]) if fail else None
+    n_logged = int(S.get(s, "k")[0]) if not fail else fail_k + (0 if fail == 5 else 1)
+    n_logged = min(n_logged, n_ticks)
+    return {"state": s, "rows": rows[:n_logged] if log else None, "wall": wall, "n_logged": n_logged, "fail": fail, "fail_k": fail_k}
+
+
+def _log_from_rows(eng: Engine, rows: np.ndarray, T: float, fd: np.ndarray) -> dict[str, np.ndarray]:
+    R = eng.R
+    nrow = rows.shape[0]
+    out: dict[str, np.ndarray] = {"t": np.arange(nrow) * T}
+    for key in ("q", "x", "xdot", "xd", "xc", "x_env", "F", "F_meas", "tau_cmd", "tau", "residual"):
+        out[key] = R.get(rows, key) if key != "residual" else R.get(rows, key)[:, 0]
+    out["Fd"] = np.tile(fd, (nrow, 1))
+    for sig in eng.signals:
+        v = R.get(rows, f"signal.{sig}")
+        out[f"signal.{sig}"] = v[:, 0] if sig == "z_norm" else v
+    out["format_version"] = np.array(LOG_FORMAT_VERSION)
+    return out
+
+
+def _t_of_rows(n: int, T: float) -> np.ndarray:
+    return np.array([k * T for k in range(n)], dtype=float)
+
+
+def run_scenario_compiled(
+    cfg: ScenarioConfig, *, progress: bool = False, check: bool = True, log: bool = True, batch: int | None = None
+) -> RunResult:
+    """Run one scenario on the compiled engine (same log keys and metrics as ``run_scenario``).
+
+    Args:
+        cfg: Resolved scenario.
+        progress: tqdm progress bar on stderr.
+        check: Check the desired trajectory first.
+        log: Full time-series log (``False``: metrics only, accumulated in the compiled state).
+        batch: Ticks per compiled call (default :data:`LOG_BATCH` / :data:`FOLD_BATCH`; 1 = per tick).
+
+    Returns:
+        A :class:`~ccrobot.experiments.runner.RunResult`; its provenance has
+        an ``engine`` entry (compiled, cache status, compile time).
+        Unsupported scenarios run on the numpy engine (notice on stderr).
+    """
+    robot = robots_for(cfg)
+    bad = unsupported_features(cfg, robot)
+    if bad:
+        print(f"notice: compiled engine: {', '.join(bad)} not supported; running {cfg.name} on the numpy engine", file=sys.stderr)
+        res = run_scenario(cfg, progress=progress, check=check, log=log)
+        res.provenance["engine"] = {"name": "numpy", "fallback_reason": ", ".join(bad)}
+        return res
+    t_prep = time.perf_counter()
+    prep = prepare(cfg, check=check)
+    eng = prep.engine
+    mode_batch = batch if batch is not None else (LOG_BATCH if log else FOLD_BATCH)
+    t_build = time.perf_counter() - t_prep
+    t_c = time.perf_counter()
+    bmode = "tick" if min(mode_batch, max(prep.n_ticks, 1)) <= 1 else ("mapaccum" if log else "fold")
+    info = eng.compiled(bmode, max(1, min(mode_batch, max(prep.n_ticks, 1))))
+    t_compile = time.perf_counter() - t_c
+    for w in getattr(eng, "compile_warnings", []):
+        print(f"notice: {w}", file=sys.stderr)
+    out = run_prepared(prep, log=log, batch=mode_batch, progress=progress)
+    s = out["state"]
+    S = eng.S
+    T = prep.period
+    err = _fail_message(out["fail"], out["fail_k"], T) if out["fail"] else None
+    n_logged = out["n_logged"]
+    t_end = (out["fail_k"] if err else prep.n_ticks) * T
+    if log:
+        logd = _log_from_rows(eng, out["rows"], T, prep.fd)
+        metrics = compute_metrics(cfg, prep.robot, logd, prep.force_axes, prep.fd)
+    else:
+        logd = {}
+        metrics = _metrics_from_state(cfg, eng, s, prep, n_logged)
+    plant = prep.plant
+    q_end, v_end = S.get(s, "q"), S.get(s, "v")
+    final_res = plant.robot.constraint_residual(q_end) if err is None else 0.0
+    max_res = float(S.get(s, "max_res")[0])
+    sing_n = int(S.get(s, "sing_n")[0])
+    if sing_n:
+        print(
+            f"warning: {cfg.name}: near-singular configuration at t = {float(S.get(s, 'sing_t')[0]):.3f} s "
+            f"(actuation condition {float(S.get(s, 'sing_c')[0]):.3g} >= {SINGULARITY_WARNING_CONDITION:g}); results near it are unreliable",
+            file=sys.stderr,
+        )
+    energy = None
+    if cfg["controller.type"] == "none" and err is None and prep.energy0 > 0:
+        st = plant.get_state()
+        plant.set_state(dataclasses.replace(st, q=q_end, v=v_end, t=float(S.get(s, "t")[0])))
+        energy = abs(plant.energy() - prep.energy0) / prep.energy0
+    wall = out["wall"]
+    metrics.update(
+        {
+            "scenario": cfg.name,
+            "duration_s": float(cfg["duration"]),
+            "simulated_s": t_end,
+            "max_constraint_residual_m": max(max_res, final_res) if err is None else max_res,
+            "max_torque_Nm": float(S.get(s, "max_tau")[0]),
+            "saturation_events": int(S.get(s, "sat")[0]),
+            "max_actuation_condition": float(S.get(s, "max_cond")[0]),
+            "singularity_warnings": sing_n,
+            "energy_drift_rel": energy,
+            "wall_time_s": wall,
+            "realtime_factor": t_end / wall if wall > 0 else None,
+            "diverged": err is not None,
+        }
+    )
+    prov = provenance(cfg)
+    prov["engine"] = {
+        "name": "compiled",
+        "status": info.status,
+        "library": str(info.library) if info.library else None,
+        "compile_s": t_compile,
+        "build_s": t_build,
+        "ticks_per_call": mode_batch,
+        "substeps": eng.spec.substeps,
+        "max_projection_residual_m": float(S.get(s, "max_proj_res")[0]),
+        "tracker_unconverged_ticks": int(S.get(s, "unconverged")[0]),
+    }
+    return RunResult(cfg, logd, metrics, prov, err)
+
+
+def _metrics_from_state(cfg: ScenarioConfig, eng: Engine, s: np.ndarray, prep: Prepared, n_logged: int) -> dict[str, Any]:
+    """:func:`compute_metrics` from the accumulated sums (metrics-only mode)."""
+    S = eng.S
+
+    def g(k: str) -> float:
+        return float(S.get(s, k)[0])
+
+    t0, t1 = (float(v) for v in prep.params[eng.P.slots["win"].offset : eng.P.slots["win"].stop])
+    out: dict[str, Any] = {"eval_window_s": [t0, t1]}
+    m = g("m_n")
+    keys = ("rms_position_error_m", "max_position_error_m", "rms_position_error_desired_m", "rms_orientation_error_rad",
+            "rms_orientation_error_desired_rad", "rms_force_error_N", "mean_force_N")
+    if m <= 0:
+        return {**out, **dict.fromkeys(keys)}
+    out["rms_position_error_m"] = math.sqrt(g("m_ep2") / m)
+    out["max_position_error_m"] = g("m_epmax")
+    out["rms_position_error_desired_m"] = math.sqrt(g("m_ed2") / m)
+    if "yaw" in prep.robot.task_coordinates:
+        out["rms_orientation_error_rad"] = math.sqrt(g("m_ey2") / m)
+        out["rms_orientation_error_desired_rad"] = math.sqrt(g("m_eyd2") / m)
+    else:
+        out["rms_orientation_error_rad"] = out["rms_orientation_error_desired_rad"] = None
+    if prep.force_axes:
+        out["rms_force_error_N"] = math.sqrt(g("m_ef2") / m)
+        out["mean_force_N"] = g("m_f") / m
+    else:
+        out["rms_force_error_N"] = out["mean_force_N"] = None
+    return out
+
+
+__all__ = ["FOLD_BATCH", "LOG_BATCH", "Prepared", "prepare", "run_prepared", "run_scenario_compiled", "unsupported_features"]
