@@ -24,4 +24,13 @@ def __getattr__(name: str):
     raise AttributeError(f"module 'ccrobot' has no attribute {name!r}")
 
 
-__all__ = ["CcrobotError", "RobotModel", "__version__", "available_robots", "load_robot", "load_run", "load_scenario", "run_scenario"]
+__all__ = [
+    "CcrobotError",
+    "RobotModel",
+    "__version__",
+    "available_robots",
+    "load_robot",
+    "load_run",
+    "load_scenario",
+    "run_scenario",
+]

@@ -17,7 +17,6 @@ from pathlib import Path
 import numpy as np
 
 
-
 def _f(*vals: float) -> str:
     return " ".join(repr(0.0 if abs(v) < 1e-15 else float(v)) for v in vals)
 
@@ -46,24 +45,41 @@ def _link(name: str, body: str = "") -> str:
     return f'  <link name="{name}">\n{body}  </link>\n'
 
 
-def _joint(name: str, parent: str, child: str, xyz, yaw: float, *, actuated: bool, coulomb: float,
-           viscous: float, effort: float, jtype: str = "revolute") -> str:
-    s = (f'  <joint name="{name}" type="{jtype}">\n'
-         f'    <parent link="{parent}"/><child link="{child}"/>\n'
-         f'    <origin xyz="{_f(*xyz)}" rpy="{_f(0, 0, yaw)}"/>\n')
+def _joint(
+    name: str,
+    parent: str,
+    child: str,
+    xyz,
+    yaw: float,
+    *,
+    actuated: bool,
+    coulomb: float,
+    viscous: float,
+    effort: float,
+    jtype: str = "revolute",
+) -> str:
+    s = (
+        f'  <joint name="{name}" type="{jtype}">\n'
+        f'    <parent link="{parent}"/><child link="{child}"/>\n'
+        f'    <origin xyz="{_f(*xyz)}" rpy="{_f(0, 0, yaw)}"/>\n'
+    )
     if jtype == "revolute":
-        s += ('    <axis xyz="0 0 1"/>\n'
-              f'    <limit lower="{_f(-2 * math.pi)}" upper="{_f(2 * math.pi)}" effort="{_f(effort)}" velocity="50"/>\n'
-              f'    <dynamics damping="{_f(viscous)}" friction="{_f(coulomb)}"/>\n')
+        s += (
+            '    <axis xyz="0 0 1"/>\n'
+            f'    <limit lower="{_f(-2 * math.pi)}" upper="{_f(2 * math.pi)}" effort="{_f(effort)}" velocity="50"/>\n'
+            f'    <dynamics damping="{_f(viscous)}" friction="{_f(coulomb)}"/>\n'
+        )
     return s + "  </joint>\n"
 
 
 def _transmission(joint: str) -> str:
-    return (f'  <transmission name="{joint}_transmission">\n'
-            '    <type>transmission_interface/SimpleTransmission</type>\n'
-            f'    <joint name="{joint}"><hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface></joint>\n'
-            f'    <actuator name="{joint}_motor"><mechanicalReduction>1</mechanicalReduction></actuator>\n'
-            '  </transmission>\n')
+    return (
+        f'  <transmission name="{joint}_transmission">\n'
+        "    <type>transmission_interface/SimpleTransmission</type>\n"
+        f'    <joint name="{joint}"><hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface></joint>\n'
+        f'    <actuator name="{joint}_motor"><mechanicalReduction>1</mechanicalReduction></actuator>\n'
+        "  </transmission>\n"
+    )
 
 
 def _elbow(a: np.ndarray, b: np.ndarray, l1: float, l2: float, left: bool) -> np.ndarray:
@@ -80,18 +96,35 @@ def _angle(v: np.ndarray) -> float:
     return math.atan2(float(v[1]), float(v[0]))
 
 
-def parallel_rrr(name: str, pivots, anchors_deg, home, *, l1=0.3, l2=0.3, m1=0.4, m2=0.3,
-                 i1=0.003, i2=0.00225, mp=0.5, ip=0.001, radius=0.06) -> str:
+def parallel_rrr(
+    name: str,
+    pivots,
+    anchors_deg,
+    home,
+    *,
+    l1=0.3,
+    l2=0.3,
+    m1=0.4,
+    m2=0.3,
+    i1=0.003,
+    i2=0.00225,
+    mp=0.5,
+    ip=0.001,
+    radius=0.06,
+) -> str:
     xh, yh, psih = home
     center = np.array([xh, yh])
     n = len(pivots)
-    out = [f'<?xml version="1.0"?>\n<robot name="{name}">\n',
-           '  <material name="grey"><color rgba="0.5 0.5 0.55 1"/></material>\n'
-           '  <material name="blue"><color rgba="0.2 0.4 0.8 1"/></material>\n'
-           '  <material name="orange"><color rgba="0.9 0.5 0.1 1"/></material>\n']
+    out = [
+        f'<?xml version="1.0"?>\n<robot name="{name}">\n',
+        '  <material name="grey"><color rgba="0.5 0.5 0.55 1"/></material>\n'
+        '  <material name="blue"><color rgba="0.2 0.4 0.8 1"/></material>\n'
+        '  <material name="orange"><color rgba="0.9 0.5 0.1 1"/></material>\n',
+    ]
     base_vis = "".join(
         f'    <visual><origin xyz="{_f(p[0], p[1], 0)}" rpy="0 0 0"/><geometry><cylinder radius="0.02" length="0.02"/></geometry><material name="grey"/></visual>\n'
-        for p in pivots)
+        for p in pivots
+    )
     out.append(_link("base", base_vis))
     anchors_world = []
     for k in range(n):
@@ -107,23 +140,70 @@ def parallel_rrr(name: str, pivots, anchors_deg, home, *, l1=0.3, l2=0.3, m1=0.4
         th2 = _angle(b - e)
         out.append(_link(f"leg{i}_proximal", _inertial(m1, l1 / 2, i1) + _bar_visual(l1, "blue")))
         out.append(_link(f"leg{i}_distal", _inertial(m2, l2 / 2, i2) + _bar_visual(l2, "orange")))
-        out.append(_joint(f"leg{i}_actuator", "base", f"leg{i}_proximal", (a[0], a[1], 0), th1,
-                          actuated=True, coulomb=0.05, viscous=0.01, effort=10.0))
-        out.append(_joint(f"leg{i}_elbow", f"leg{i}_proximal", f"leg{i}_distal", (l1, 0, 0), th2 - th1,
-                          actuated=False, coulomb=0.005, viscous=0.0, effort=0.0))
+        out.append(
+            _joint(
+                f"leg{i}_actuator",
+                "base",
+                f"leg{i}_proximal",
+                (a[0], a[1], 0),
+                th1,
+                actuated=True,
+                coulomb=0.05,
+                viscous=0.01,
+                effort=10.0,
+            )
+        )
+        out.append(
+            _joint(
+                f"leg{i}_elbow",
+                f"leg{i}_proximal",
+                f"leg{i}_distal",
+                (l1, 0, 0),
+                th2 - th1,
+                actuated=False,
+                coulomb=0.005,
+                viscous=0.0,
+                effort=0.0,
+            )
+        )
         if i == 1:
             # The revolute joint sits at anchor B1; a massless pivot link carries
             # the platform whose origin (COM = tool point) is the platform centre.
             out.append(_link("leg1_platform_pivot"))
-            out.append(_joint("leg1_platform", "leg1_distal", "leg1_platform_pivot", (l2, 0, 0), psih - th2,
-                              actuated=False, coulomb=0.005, viscous=0.0, effort=0.0))
+            out.append(
+                _joint(
+                    "leg1_platform",
+                    "leg1_distal",
+                    "leg1_platform_pivot",
+                    (l2, 0, 0),
+                    psih - th2,
+                    actuated=False,
+                    coulomb=0.005,
+                    viscous=0.0,
+                    effort=0.0,
+                )
+            )
             ang = math.radians(anchors_deg[0])
             off = -radius * np.array([math.cos(ang), math.sin(ang)])
-            plat_vis = ('    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><cylinder radius="'
-                        f'{_f(radius)}" length="0.01"/></geometry><material name="grey"/></visual>\n')
+            plat_vis = (
+                '    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><cylinder radius="'
+                f'{_f(radius)}" length="0.01"/></geometry><material name="grey"/></visual>\n'
+            )
             out.append(_link("platform", _inertial(mp, 0.0, ip) + plat_vis))
-            out.append(_joint("platform_mount", "leg1_platform_pivot", "platform", (off[0], off[1], 0), 0.0,
-                              actuated=False, coulomb=0, viscous=0, effort=0, jtype="fixed"))
+            out.append(
+                _joint(
+                    "platform_mount",
+                    "leg1_platform_pivot",
+                    "platform",
+                    (off[0], off[1], 0),
+                    0.0,
+                    actuated=False,
+                    coulomb=0,
+                    viscous=0,
+                    effort=0,
+                    jtype="fixed",
+                )
+            )
         else:
             ang = math.radians(anchors_deg[k])
             loops.append(
@@ -132,7 +212,8 @@ def parallel_rrr(name: str, pivots, anchors_deg, home, *, l1=0.3, l2=0.3, m1=0.4
                 f'    <link2 link="platform" xyz="{_f(radius * math.cos(ang), radius * math.sin(ang), 0)}" rpy="0 0 0"/>\n'
                 '    <axis xyz="0 0 1"/>\n'
                 '    <dynamics damping="0" friction="0.005"/>\n'
-                '  </loop_joint>\n')
+                "  </loop_joint>\n"
+            )
     out.extend(loops)
     out.extend(_transmission(f"leg{k + 1}_actuator") for k in range(n))
     out.append(f'  <task link="platform" coordinates="x y yaw" home="{_f(*home)}"/>\n</robot>\n')
@@ -143,11 +224,18 @@ def five_bar() -> str:
     l, m = 0.25, 0.1
     izz = m * l**2 / 12.0
     home = np.array([0.0, 0.3])
-    out = ['<?xml version="1.0"?>\n<robot name="five_bar">\n',
-           '  <material name="grey"><color rgba="0.5 0.5 0.55 1"/></material>\n'
-           '  <material name="blue"><color rgba="0.2 0.4 0.8 1"/></material>\n'
-           '  <material name="orange"><color rgba="0.9 0.5 0.1 1"/></material>\n']
-    out.append(_link("base", '    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.2 0.02 0.02"/></geometry><material name="grey"/></visual>\n'))
+    out = [
+        '<?xml version="1.0"?>\n<robot name="five_bar">\n',
+        '  <material name="grey"><color rgba="0.5 0.5 0.55 1"/></material>\n'
+        '  <material name="blue"><color rgba="0.2 0.4 0.8 1"/></material>\n'
+        '  <material name="orange"><color rgba="0.9 0.5 0.1 1"/></material>\n',
+    ]
+    out.append(
+        _link(
+            "base",
+            '    <visual><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.2 0.02 0.02"/></geometry><material name="grey"/></visual>\n',
+        )
+    )
     for side, ax in (("left", -0.1), ("right", 0.1)):
         a = np.array([ax, 0.0])
         # Elbows outward: the left elbow left of the base, the right one right of it.
@@ -156,17 +244,53 @@ def five_bar() -> str:
         th1, th2 = _angle(e - a), _angle(home - e)
         out.append(_link(f"{side}_proximal", _inertial(m, l / 2, izz) + _bar_visual(l, "blue")))
         out.append(_link(f"{side}_distal", _inertial(m, l / 2, izz) + _bar_visual(l, "orange")))
-        out.append(_joint(f"{side}_actuator", "base", f"{side}_proximal", (a[0], 0, 0), th1,
-                          actuated=True, coulomb=0.01, viscous=0.001, effort=2.0))
-        out.append(_joint(f"{side}_elbow", f"{side}_proximal", f"{side}_distal", (l, 0, 0), th2 - th1,
-                          actuated=False, coulomb=0.0, viscous=0.0, effort=0.0))
+        out.append(
+            _joint(
+                f"{side}_actuator",
+                "base",
+                f"{side}_proximal",
+                (a[0], 0, 0),
+                th1,
+                actuated=True,
+                coulomb=0.01,
+                viscous=0.001,
+                effort=2.0,
+            )
+        )
+        out.append(
+            _joint(
+                f"{side}_elbow",
+                f"{side}_proximal",
+                f"{side}_distal",
+                (l, 0, 0),
+                th2 - th1,
+                actuated=False,
+                coulomb=0.0,
+                viscous=0.0,
+                effort=0.0,
+            )
+        )
     out.append(_link("tool"))
-    out.append(_joint("tool_mount", "left_distal", "tool", (l, 0, 0), 0.0, actuated=False, coulomb=0,
-                      viscous=0, effort=0, jtype="fixed"))
-    out.append('  <loop_joint name="distal_joint" type="revolute">\n'
-               f'    <link1 link="right_distal" xyz="{_f(l, 0, 0)}" rpy="0 0 0"/>\n'
-               f'    <link2 link="left_distal" xyz="{_f(l, 0, 0)}" rpy="0 0 0"/>\n'
-               '    <axis xyz="0 0 1"/>\n  </loop_joint>\n')
+    out.append(
+        _joint(
+            "tool_mount",
+            "left_distal",
+            "tool",
+            (l, 0, 0),
+            0.0,
+            actuated=False,
+            coulomb=0,
+            viscous=0,
+            effort=0,
+            jtype="fixed",
+        )
+    )
+    out.append(
+        '  <loop_joint name="distal_joint" type="revolute">\n'
+        f'    <link1 link="right_distal" xyz="{_f(l, 0, 0)}" rpy="0 0 0"/>\n'
+        f'    <link2 link="left_distal" xyz="{_f(l, 0, 0)}" rpy="0 0 0"/>\n'
+        '    <axis xyz="0 0 1"/>\n  </loop_joint>\n'
+    )
     out.extend(_transmission(j) for j in ("left_actuator", "right_actuator"))
     out.append(f'  <task link="tool" coordinates="x y" home="{_f(*home)}"/>\n</robot>\n')
     return "".join(out)
@@ -179,11 +303,19 @@ def main(argv: list[str] | None = None) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     home = (0.0, 0.4, math.pi / 2)
-    (out / "planar_4rrr.urdf").write_text(parallel_rrr(
-        "planar_4rrr", [(-0.3, 0.1), (0.3, 0.1), (0.3, 0.7), (-0.3, 0.7)], [135, 225, 315, 45], home))
+    (out / "planar_4rrr.urdf").write_text(
+        parallel_rrr(
+            "planar_4rrr",
+            [(-0.3, 0.1), (0.3, 0.1), (0.3, 0.7), (-0.3, 0.7)],
+            [135, 225, 315, 45],
+            home,
+        )
+    )
     c = np.array([0.0, 0.4])
-    piv3 = [tuple(c + 0.4243 * np.array([math.cos(math.radians(a)), math.sin(math.radians(a))]))
-            for a in (210, 330, 90)]
+    piv3 = [
+        tuple(c + 0.4243 * np.array([math.cos(math.radians(a)), math.sin(math.radians(a))]))
+        for a in (210, 330, 90)
+    ]
     (out / "planar_3rrr.urdf").write_text(parallel_rrr("planar_3rrr", piv3, [120, 240, 0], home))
     (out / "five_bar.urdf").write_text(five_bar())
     print(f"wrote URDFs to {out}")

@@ -28,7 +28,19 @@ CASES = [
         for f, (code, frag) in sorted(make_broken.EXPECTED.items())
     ],
     (["check", "{out}/missing.urdf"], 2, "no such URDF file"),
-    (["run", "pd", "--quiet", "--out", "{out}", "--set", f'robot="{DATA / "broken" / "zero_mass.urdf"}"'], 2, "mass must be > 0"),
+    (
+        [
+            "run",
+            "pd",
+            "--quiet",
+            "--out",
+            "{out}",
+            "--set",
+            f'robot="{DATA / "broken" / "zero_mass.urdf"}"',
+        ],
+        2,
+        "mass must be > 0",
+    ),
     # --- scenario keys and values
     ([*RUN, "--set", "controller.kpp=400"], 2, "did you mean 'controller.kp'"),
     ([*RUN, "--set", "controller.kp=fast"], 2, "controller.kp"),
@@ -45,17 +57,39 @@ CASES = [
     (["run", "nn_position", "--duration", "0", "--quiet", "--out", "{out}"], 2, "duration"),
     (["run", "nn_position", "--duration", "-1", "--quiet", "--out", "{out}"], 2, "duration"),
     (["run", "nn_positon", "--quiet", "--out", "{out}"], 2, "available"),
-    (["run", "nn_force", "--duration", "0.01", "--quiet", "--out", "{out}", "--set", "environment.Ke=0"], 2, "Ke"),
+    (
+        [
+            "run",
+            "nn_force",
+            "--duration",
+            "0.01",
+            "--quiet",
+            "--out",
+            "{out}",
+            "--set",
+            "environment.Ke=0",
+        ],
+        2,
+        "Ke",
+    ),
     ([*RUN, "--set", "faults.actuators=[7]"], 2, "faults.actuators"),
     ([*RUN, "--set", "controller.kp"], 2, "KEY=VALUE"),
     # --- CLI / output
-    (["run", "nn_position", "--duration", "0.01", "--quiet", "--out", "{file}/sub"], 2, "not writable"),
+    (
+        ["run", "nn_position", "--duration", "0.01", "--quiet", "--out", "{file}/sub"],
+        2,
+        "not writable",
+    ),
     (["show", "nn_force", "--set", "controller.kpp=1"], 2, "did you mean"),
     (["no-such-command"], 2, "invalid choice"),
 ]
 
 
-@pytest.mark.parametrize(("argv", "code", "fragment"), CASES, ids=[" ".join(c[0][:3]) + f" #{i}" for i, c in enumerate(CASES)])
+@pytest.mark.parametrize(
+    ("argv", "code", "fragment"),
+    CASES,
+    ids=[" ".join(c[0][:3]) + f" #{i}" for i, c in enumerate(CASES)],
+)
 def test_bad_input(tmp_path, capsys, argv, code, fragment):
     out = tmp_path / "out"
     afile = tmp_path / "a_file"
@@ -87,11 +121,33 @@ def test_existing_non_empty_output_dir_is_refused(tmp_path, capsys):
 def test_zero_is_valid_where_the_issue_says_so(tmp_path, capsys):
     """rho, ZM, k, eta, Me, Be, Ke may be 0 (Me = 0 turns the environment into a spring-damper)."""
     out = tmp_path / "ok"
-    rc = main([
-        "run", "nn_position", "--duration", "0.02", "--quiet", "--json", "--out", str(out),
-        "--set", "controller.rho=0", "--set", "controller.zm=0", "--set", "controller.k=0",
-        "--set", "controller.eta1=0", "--set", "controller.eta2=0",
-        "--set", "environment.Me=0", "--set", "environment.Be=0", "--set", "environment.Ke=0",
-    ])
+    rc = main(
+        [
+            "run",
+            "nn_position",
+            "--duration",
+            "0.02",
+            "--quiet",
+            "--json",
+            "--out",
+            str(out),
+            "--set",
+            "controller.rho=0",
+            "--set",
+            "controller.zm=0",
+            "--set",
+            "controller.k=0",
+            "--set",
+            "controller.eta1=0",
+            "--set",
+            "controller.eta2=0",
+            "--set",
+            "environment.Me=0",
+            "--set",
+            "environment.Be=0",
+            "--set",
+            "environment.Ke=0",
+        ]
+    )
     assert rc == 0, capsys.readouterr().err
     assert (out / "COMPLETE").is_file()

@@ -20,24 +20,43 @@ ATTRS = list(ATTR.finditer(SRC))
 values = st.one_of(
     st.text(max_size=12),
     st.floats(allow_nan=True, allow_infinity=True).map(repr),
-    st.sampled_from(["", "0", "-1", "1e400", "nan", "1 2", "a b c", "0 0 0", "revolute", "fixed", "prismatic", "base"]),
+    st.sampled_from(
+        [
+            "",
+            "0",
+            "-1",
+            "1e400",
+            "nan",
+            "1 2",
+            "a b c",
+            "0 0 0",
+            "revolute",
+            "fixed",
+            "prismatic",
+            "base",
+        ]
+    ),
 )
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=150, derandomize=True, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.lists(st.tuples(st.integers(0, len(ATTRS) - 1), values), min_size=1, max_size=4))
 def test_mutated_urdf_attributes_raise_only_ccrobot_errors(mutations):
     text = SRC
     for idx, val in sorted(mutations, key=lambda m: -ATTRS[m[0]].start()):
         m = ATTRS[idx]
-        text = text[: m.start(2)] + val.replace('"', "").replace("<", "").replace("&", "") + text[m.end(2) :]
+        text = (
+            text[: m.start(2)]
+            + val.replace('"', "").replace("<", "").replace("&", "")
+            + text[m.end(2) :]
+        )
     try:
         RobotModel(parse_robot_description(text, "mutated.urdf"))
     except CcrobotError:
         pass
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=100, derandomize=True, deadline=None)
 @given(st.text(max_size=300))
 def test_arbitrary_text_urdf_raises_only_ccrobot_errors(text):
     try:
@@ -46,7 +65,7 @@ def test_arbitrary_text_urdf_raises_only_ccrobot_errors(text):
         pass
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=60, derandomize=True, deadline=None)
 @given(st.integers(10, len(SRC)))
 def test_truncated_urdf_raises_only_ccrobot_errors(n):
     try:
@@ -56,17 +75,23 @@ def test_truncated_urdf_raises_only_ccrobot_errors(n):
 
 
 toml_scalars = st.one_of(
-    st.integers(-10**6, 10**6).map(str),
-    st.floats(allow_nan=True, allow_infinity=True).map(lambda f: repr(f).replace("inf", "inf").replace("nan", "nan")),
+    st.integers(-(10**6), 10**6).map(str),
+    st.floats(allow_nan=True, allow_infinity=True).map(
+        lambda f: repr(f).replace("inf", "inf").replace("nan", "nan")
+    ),
     st.booleans().map(lambda b: "true" if b else "false"),
     st.text(alphabet="abcxyz_ ", max_size=8).map(lambda s: f'"{s}"'),
     st.lists(st.floats(-1e3, 1e3, allow_nan=False), max_size=4).map(str),
-    st.lists(st.lists(st.floats(-1e3, 1e3, allow_nan=False), min_size=1, max_size=3), max_size=3).map(str),
+    st.lists(
+        st.lists(st.floats(-1e3, 1e3, allow_nan=False), min_size=1, max_size=3), max_size=3
+    ).map(str),
 )
-keys = st.one_of(st.sampled_from(sorted(SCHEMA)), st.text(alphabet="abcdefghijklmnop._", min_size=1, max_size=20))
+keys = st.one_of(
+    st.sampled_from(sorted(SCHEMA)), st.text(alphabet="abcdefghijklmnop._", min_size=1, max_size=20)
+)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=200, derandomize=True, deadline=None)
 @given(st.dictionaries(keys, toml_scalars, max_size=5))
 def test_scenario_parser_raises_only_ccrobot_errors(entries):
     try:
@@ -83,7 +108,7 @@ def test_scenario_parser_raises_only_ccrobot_errors(entries):
         pass
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=100, derandomize=True, deadline=None)
 @given(st.text(max_size=200))
 def test_arbitrary_toml_text_raises_only_ccrobot_errors(text):
     try:

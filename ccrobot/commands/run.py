@@ -10,11 +10,21 @@ HELP = "Run one closed-loop scenario and write config, log, metrics and provenan
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("scenario", help="shipped scenario name (see `ccrobot list`) or a .toml file")
+    parser.add_argument(
+        "scenario", help="shipped scenario name (see `ccrobot list`) or a .toml file"
+    )
     parser.add_argument("--duration", type=float, help="override the simulated time [s]")
-    parser.add_argument("--set", action="append", metavar="KEY=VALUE", default=[], help="override a key, e.g. controller.kp=400 (repeatable)")
+    parser.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        default=[],
+        help="override a key, e.g. controller.kp=400 (repeatable)",
+    )
     parser.add_argument("--out", help="output directory (default runs/<scenario>-<timestamp>)")
-    parser.add_argument("--force", action="store_true", help="overwrite a non-empty output directory")
+    parser.add_argument(
+        "--force", action="store_true", help="overwrite a non-empty output directory"
+    )
     parser.add_argument("--json", action="store_true", help="print only the metrics JSON object")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
@@ -31,7 +41,11 @@ def run(args: argparse.Namespace) -> int:
     if args.duration is not None:
         overrides["duration"] = args.duration
     cfg = load_scenario(args.scenario, overrides)
-    out = Path(args.out) if args.out else Path("runs") / f"{cfg.name}-{time.strftime('%Y%m%d-%H%M%S')}"
+    out = (
+        Path(args.out)
+        if args.out
+        else Path("runs") / f"{cfg.name}-{time.strftime('%Y%m%d-%H%M%S')}"
+    )
     prepare_output_dir(out, args.force)  # fail before the run, not after it
     result = run_scenario(cfg, progress=not (args.quiet or args.json))
     write_run(result, out, force=args.force)
@@ -40,8 +54,17 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps(_clean(m)))
     else:
         print(f"run {cfg.name}: {out}")
-        for k in ("rms_position_error_m", "rms_orientation_error_rad", "rms_force_error_N", "mean_force_N",
-                  "max_constraint_residual_m", "max_torque_Nm", "saturation_events", "energy_drift_rel", "realtime_factor"):
+        for k in (
+            "rms_position_error_m",
+            "rms_orientation_error_rad",
+            "rms_force_error_N",
+            "mean_force_N",
+            "max_constraint_residual_m",
+            "max_torque_Nm",
+            "saturation_events",
+            "energy_drift_rel",
+            "realtime_factor",
+        ):
             v = m.get(k)
             if v is not None:
                 print(f"  {k:<28} {v:.6g}" if isinstance(v, float) else f"  {k:<28} {v}")

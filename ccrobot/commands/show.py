@@ -11,7 +11,9 @@ HELP = "Print every key of a scenario with its value, default and valid range."
 def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("scenario", help="shipped scenario name or .toml file")
     parser.add_argument("--set", action="append", metavar="KEY=VALUE", default=[])
-    parser.add_argument("--toml", action="store_true", help="print the resolved scenario as TOML instead")
+    parser.add_argument(
+        "--toml", action="store_true", help="print the resolved scenario as TOML instead"
+    )
 
 
 def run(args: argparse.Namespace) -> int:

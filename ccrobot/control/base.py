@@ -62,7 +62,9 @@ class CommandConfig:
 
     def __post_init__(self) -> None:
         if any(self.force_axes) and self.impedance is None:
-            raise ConfigError("force-controlled axes need the impedance filter (impedance.enabled = true)")
+            raise ConfigError(
+                "force-controlled axes need the impedance filter (impedance.enabled = true)"
+            )
 
 
 class CommandGenerator:
@@ -79,15 +81,21 @@ class CommandGenerator:
         self.dt = dt
         self.trajectory = trajectory
         self.config = config
-        self.filter = ImpedanceFilter(config.impedance, dt, n_task) if config.impedance is not None else None
+        self.filter = (
+            ImpedanceFilter(config.impedance, dt, n_task) if config.impedance is not None else None
+        )
         mask = np.array(config.force_axes if config.force_axes else [False] * n_task, dtype=bool)
         if mask.shape != (n_task,):
-            raise ConfigError(f"impedance.mode must have {n_task} entries, got {len(config.force_axes)}")
+            raise ConfigError(
+                f"impedance.mode must have {n_task} entries, got {len(config.force_axes)}"
+            )
         self.force_mask = mask
         self.Fd = np.array(config.Fd if config.Fd else [0.0] * n_task, dtype=float)
         if self.Fd.shape != (n_task,):
             raise ConfigError(f"impedance.Fd must have {n_task} entries")
-        self.estimators = {int(i): StiffnessEstimator(config.estimator) for i in np.flatnonzero(mask)}
+        self.estimators = {
+            int(i): StiffnessEstimator(config.estimator) for i in np.flatnonzero(mask)
+        }
         self.k_hat = np.full(n_task, np.nan)
         self.xd = np.zeros(n_task)
         self.xc = np.zeros(n_task)
@@ -118,7 +126,13 @@ class CommandGenerator:
                 est.update(delta, float(m.xdot[i]), float(m.force[i]), self.dt)
                 self.k_hat[i] = est.estimate
             xc, xc_dot, xc_ddot = self.filter.step(
-                xd, xd_dot, xd_ddot, m.force, force_axes=self.force_mask, Fd=self.Fd, x_env=m.x_env,
+                xd,
+                xd_dot,
+                xd_ddot,
+                m.force,
+                force_axes=self.force_mask,
+                Fd=self.Fd,
+                x_env=m.x_env,
                 stiffness_estimate=np.where(self.force_mask, self.k_hat, 1.0),
             )
         else:
@@ -149,7 +163,9 @@ class RedundancyConfig:
 
     def __post_init__(self) -> None:
         if self.method not in ("min_norm", "bounded_qp"):
-            raise ConfigError(f"redundancy.method = {self.method!r}: valid are 'min_norm', 'bounded_qp'")
+            raise ConfigError(
+                f"redundancy.method = {self.method!r}: valid are 'min_norm', 'bounded_qp'"
+            )
 
 
 class TorqueDistributor:
@@ -158,7 +174,9 @@ class TorqueDistributor:
     def __init__(self, robot: RobotModel, config: RedundancyConfig | None = None):
         self.robot = robot
         self.config = config or RedundancyConfig()
-        self.weights = None if self.config.weights is None else np.asarray(self.config.weights, dtype=float)
+        self.weights = (
+            None if self.config.weights is None else np.asarray(self.config.weights, dtype=float)
+        )
         mask = np.ones(robot.n_act, dtype=bool)
         mask[list(self.config.failed)] = False
         self._failed_mask = mask
@@ -172,7 +190,9 @@ class TorqueDistributor:
     def __call__(self, t: float, J: FloatArray, F: FloatArray) -> FloatArray:
         active = self.active(t)
         if self.config.method == "bounded_qp":
-            tau, self.qp_exact = self.robot.resolve_redundancy_bounded(None, F, weights=self.weights, active=active, J=J)
+            tau, self.qp_exact = self.robot.resolve_redundancy_bounded(
+                None, F, weights=self.weights, active=active, J=J
+            )
             return tau
         return self.robot.resolve_redundancy_with(J, F, self.weights, self.config.preload, active)
 

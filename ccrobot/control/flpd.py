@@ -24,7 +24,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ccrobot.control.base import CommandGenerator, ConfigurationTracker, RedundancyConfig, TorqueDistributor
+from ccrobot.control.base import (
+    CommandGenerator,
+    ConfigurationTracker,
+    RedundancyConfig,
+    TorqueDistributor,
+)
 from ccrobot.errors import ConfigError
 from ccrobot.model.robot import RobotModel
 from ccrobot.types import FloatArray, Measurement
@@ -52,8 +57,13 @@ class FLPDConfig:
 class FLPDController:
     """Feedback-linearized PD tracking ``x_c`` (see module docstring)."""
 
-    def __init__(self, robot: RobotModel, config: FLPDConfig, command: CommandGenerator,
-                 redundancy: RedundancyConfig | None = None):
+    def __init__(
+        self,
+        robot: RobotModel,
+        config: FLPDConfig,
+        command: CommandGenerator,
+        redundancy: RedundancyConfig | None = None,
+    ):
         self.robot = robot
         self.config = config
         self.command = command

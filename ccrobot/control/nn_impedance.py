@@ -35,7 +35,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ccrobot.control.base import CommandGenerator, ConfigurationTracker, RedundancyConfig, TorqueDistributor
+from ccrobot.control.base import (
+    CommandGenerator,
+    ConfigurationTracker,
+    RedundancyConfig,
+    TorqueDistributor,
+)
 from ccrobot.control.nn import NNConfig, build_input, input_size, make_network
 from ccrobot.errors import ConfigError
 from ccrobot.model.robot import RobotModel
@@ -62,8 +67,14 @@ class NNImpedanceConfig:
 class NNImpedanceController:
     """Lewis NN position tracker of the impedance-filtered trajectory."""
 
-    def __init__(self, robot: RobotModel, config: NNImpedanceConfig, command: CommandGenerator, dt: float,
-                 redundancy: RedundancyConfig | None = None):
+    def __init__(
+        self,
+        robot: RobotModel,
+        config: NNImpedanceConfig,
+        command: CommandGenerator,
+        dt: float,
+        redundancy: RedundancyConfig | None = None,
+    ):
         self.robot = robot
         self.config = config
         self.command = command
@@ -76,8 +87,14 @@ class NNImpedanceController:
         self.rho = config.rho_vector(n)
         s = np.atleast_1d(np.asarray(config.task_scale, dtype=float))
         self.scale = np.full(n, s[0]) if s.size == 1 else s
-        if self.scale.shape != (n,) or not np.all(np.isfinite(self.scale)) or np.any(self.scale <= 0):
-            raise ConfigError(f"controller.task_scale = {s.tolist()}: needs 1 or {n} finite entries > 0")
+        if (
+            self.scale.shape != (n,)
+            or not np.all(np.isfinite(self.scale))
+            or np.any(self.scale <= 0)
+        ):
+            raise ConfigError(
+                f"controller.task_scale = {s.tolist()}: needs 1 or {n} finite entries > 0"
+            )
         self.net = make_network(cfg, n)
         self._y = np.zeros(input_size(n, cfg.input_mode, cfg.angular_coordinates))
         self.distribute = TorqueDistributor(robot, redundancy)
@@ -96,14 +113,32 @@ class NNImpedanceController:
         e = s * (xc - m.x)
         e_dot = s * (xc_dot - m.xdot)
         r = e_dot + self.Lambda * e
-        y = build_input(e, e_dot, s * xc, s * xc_dot, s * xc_ddot, self.Lambda, cfg.input_mode, cfg.angular_coordinates, out=self._y)
+        y = build_input(
+            e,
+            e_dot,
+            s * xc,
+            s * xc_dot,
+            s * xc_ddot,
+            self.Lambda,
+            cfg.input_mode,
+            cfg.angular_coordinates,
+            out=self._y,
+        )
         f_hat = self.net.forward(y)
         z = self.net.frobenius_norm()
         robust = self.rho * (z + cfg.ZM) * r
         F = s * (f_hat + self.Kv * r + robust)
         # weights for the next tick: (39)-(40) integrated over one control period
         self.net.update(y, r, self.dt, cfg.eta1, cfg.eta2, cfg.k)
-        self._sig = {"xc": xc, "r": r, "e": e, "f_hat": f_hat, "robust": robust, "z_norm": z, "F_task": F}
+        self._sig = {
+            "xc": xc,
+            "r": r,
+            "e": e,
+            "f_hat": f_hat,
+            "robust": robust,
+            "z_norm": z,
+            "F_task": F,
+        }
         return F
 
     def step(self, t: float, measurement: Measurement) -> FloatArray:

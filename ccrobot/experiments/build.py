@@ -75,9 +75,17 @@ def plant_from_config(cfg: ScenarioConfig, robot: RobotModel):
     if cfg["disturbance.kind"] != "none":
         amp = cfg["disturbance.amplitude"]
         vector(amp, robot.n_act, "disturbance.amplitude")  # shape check with the key name
-        dist = DisturbanceConfig(kind=cfg["disturbance.kind"], amplitude=_tuple(amp), frequency_hz=float(cfg["disturbance.frequency_hz"]))
+        dist = DisturbanceConfig(
+            kind=cfg["disturbance.kind"],
+            amplitude=_tuple(amp),
+            frequency_hz=float(cfg["disturbance.frequency_hz"]),
+        )
     std = {}
-    for ch, key in (("x", "sensors.position_noise_std"), ("xdot", "sensors.velocity_noise_std"), ("force", "sensors.force_noise_std")):
+    for ch, key in (
+        ("x", "sensors.position_noise_std"),
+        ("xdot", "sensors.velocity_noise_std"),
+        ("force", "sensors.force_noise_std"),
+    ):
         if cfg[key] > 0:
             std[ch] = float(cfg[key])
     bias = {}
@@ -100,10 +108,16 @@ def plant_from_config(cfg: ScenarioConfig, robot: RobotModel):
 def failed_actuators(cfg: ScenarioConfig, robot: RobotModel) -> list[int]:
     """0-based indices of the actuators listed in ``faults.actuators`` (1-based)."""
     out = []
-    for a in cfg["faults.actuators"] if isinstance(cfg["faults.actuators"], list) else [cfg["faults.actuators"]]:
+    for a in (
+        cfg["faults.actuators"]
+        if isinstance(cfg["faults.actuators"], list)
+        else [cfg["faults.actuators"]]
+    ):
         if float(a) != int(a) or not 1 <= int(a) <= robot.n_act:
-            raise ConfigError(f"faults.actuators = {cfg['faults.actuators']}: entries must be integers 1..{robot.n_act} "
-                              f"(actuators {list(robot.actuated_joint_names)})")
+            raise ConfigError(
+                f"faults.actuators = {cfg['faults.actuators']}: entries must be integers 1..{robot.n_act} "
+                f"(actuators {list(robot.actuated_joint_names)})"
+            )
         out.append(int(a) - 1)
     return out
 
@@ -112,10 +126,15 @@ def faults_from_config(cfg: ScenarioConfig, robot: RobotModel):
     from ccrobot.sim import ActuatorFault, FaultConfig, SensorDropout
 
     kind = cfg["faults.kind"]
-    acts = tuple(ActuatorFault(i, kind, float(cfg["faults.time"]), float(cfg["faults.value"])) for i in failed_actuators(cfg, robot))
+    acts = tuple(
+        ActuatorFault(i, kind, float(cfg["faults.time"]), float(cfg["faults.value"]))
+        for i in failed_actuators(cfg, robot)
+    )
     dropout = None
     if cfg["sensors.dropout_duration"] > 0:
-        dropout = SensorDropout(float(cfg["sensors.dropout_time"]), float(cfg["sensors.dropout_duration"]))
+        dropout = SensorDropout(
+            float(cfg["sensors.dropout_time"]), float(cfg["sensors.dropout_duration"])
+        )
     if not acts and dropout is None:
         return None
     return FaultConfig(acts, dropout)
@@ -129,12 +148,18 @@ def redundancy_from_config(cfg: ScenarioConfig, robot: RobotModel):
     weights = None if w == [] else tuple(vector(w, robot.n_act, "redundancy.weights"))
     preload = float(cfg["redundancy.preload"])
     if preload and robot.n_act <= robot.n_task:
-        raise ConfigError(f"redundancy.preload = {preload} needs a redundantly actuated robot; {robot.name} has none")
+        raise ConfigError(
+            f"redundancy.preload = {preload} needs a redundantly actuated robot; {robot.name} has none"
+        )
     failed = tuple(failed_actuators(cfg, robot)) if cfg["faults.controller_aware"] else ()
-    return RedundancyConfig(cfg["redundancy.method"], weights, preload, failed, float(cfg["faults.time"]))
+    return RedundancyConfig(
+        cfg["redundancy.method"], weights, preload, failed, float(cfg["faults.time"])
+    )
 
 
-def command_from_config(cfg: ScenarioConfig, robot: RobotModel, trajectory: SineTrajectory, dt: float) -> CommandGenerator:
+def command_from_config(
+    cfg: ScenarioConfig, robot: RobotModel, trajectory: SineTrajectory, dt: float
+) -> CommandGenerator:
     n = robot.n_task
     imp = None
     force_axes: tuple[bool, ...] = ()
@@ -148,7 +173,9 @@ def command_from_config(cfg: ScenarioConfig, robot: RobotModel, trajectory: Sine
         )
         modes = cfg["impedance.mode"]
         if len(modes) != n:
-            raise ConfigError(f"impedance.mode = {modes} needs {n} entries (one per task axis {list(robot.task_coordinates)})")
+            raise ConfigError(
+                f"impedance.mode = {modes} needs {n} entries (one per task axis {list(robot.task_coordinates)})"
+            )
         force_axes = tuple(m == "force" for m in modes)
         fd = tuple(vector(cfg["impedance.Fd"], n, "impedance.Fd"))
         if any(force_axes):
@@ -171,7 +198,9 @@ def command_from_config(cfg: ScenarioConfig, robot: RobotModel, trajectory: Sine
     return CommandGenerator(n, dt, trajectory, CommandConfig(imp, force_axes, fd, est))
 
 
-def controller_from_config(cfg: ScenarioConfig, robot: RobotModel, trajectory: SineTrajectory) -> Controller:
+def controller_from_config(
+    cfg: ScenarioConfig, robot: RobotModel, trajectory: SineTrajectory
+) -> Controller:
     """Controller on the nominal ``robot``."""
     dt = cfg.control_period
     kind = cfg["controller.type"]
@@ -181,24 +210,51 @@ def controller_from_config(cfg: ScenarioConfig, robot: RobotModel, trajectory: S
     command = command_from_config(cfg, robot, trajectory, dt)
     n = robot.n_task
     if kind == "pd":
-        kp, kv = vector(cfg["controller.kp"], n, "controller.kp"), vector(cfg["controller.kv"], n, "controller.kv")
-        return FLPDController(robot, FLPDConfig(tuple(kp), tuple(kv), bool(cfg["controller.force_feedforward"])), command, red)
+        kp, kv = (
+            vector(cfg["controller.kp"], n, "controller.kp"),
+            vector(cfg["controller.kv"], n, "controller.kv"),
+        )
+        return FLPDController(
+            robot,
+            FLPDConfig(tuple(kp), tuple(kv), bool(cfg["controller.force_feedforward"])),
+            command,
+            red,
+        )
     lam = vector(cfg["controller.lambda"], n, "controller.lambda")
     kv = vector(cfg["controller.kv"], n, "controller.kv")
     rho = vector(cfg["controller.rho"], n, "controller.rho")
     mode = "partitioned" if cfg["controller.partitioned"] else cfg["controller.preprocess"]
-    angular = (robot.task_coordinates.index("yaw"),) if cfg["controller.angle_features"] and "yaw" in robot.task_coordinates else ()
+    angular = (
+        (robot.task_coordinates.index("yaw"),)
+        if cfg["controller.angle_features"] and "yaw" in robot.task_coordinates
+        else ()
+    )
     nn = NNConfig(
-        n_hidden=int(cfg["controller.hidden"]), Lambda=tuple(lam), Kv=tuple(kv), rho=float(np.max(rho)),
-        ZM=float(cfg["controller.zm"]), eta1=float(cfg["controller.eta1"]), eta2=float(cfg["controller.eta2"]),
-        k=float(cfg["controller.k"]), input_mode=mode, angular_coordinates=angular,
+        n_hidden=int(cfg["controller.hidden"]),
+        Lambda=tuple(lam),
+        Kv=tuple(kv),
+        rho=float(np.max(rho)),
+        ZM=float(cfg["controller.zm"]),
+        eta1=float(cfg["controller.eta1"]),
+        eta2=float(cfg["controller.eta2"]),
+        k=float(cfg["controller.k"]),
+        input_mode=mode,
+        angular_coordinates=angular,
     )
     scale = vector(cfg["controller.task_scale"], n, "controller.task_scale")
-    return NNImpedanceController(robot, NNImpedanceConfig(nn, tuple(rho), tuple(scale)), command, dt, red)
+    return NNImpedanceController(
+        robot, NNImpedanceConfig(nn, tuple(rho), tuple(scale)), command, dt, red
+    )
 
 
-def check_trajectory(cfg: ScenarioConfig, robot: RobotModel, trajectory: SineTrajectory, *, n_samples: int = 200,
-                     max_condition: float = 50.0) -> dict[str, float]:
+def check_trajectory(
+    cfg: ScenarioConfig,
+    robot: RobotModel,
+    trajectory: SineTrajectory,
+    *,
+    n_samples: int = 200,
+    max_condition: float = 50.0,
+) -> dict[str, float]:
     """Before running: the desired trajectory must be reachable, away from singularities and within torque limits.
 
     Samples one period of the slowest oscillation (or the run). The torque
@@ -212,7 +268,9 @@ def check_trajectory(cfg: ScenarioConfig, robot: RobotModel, trajectory: SineTra
     from ccrobot.errors import UnreachablePose
 
     f = trajectory.frequency_hz[trajectory.frequency_hz > 0]
-    horizon = min(float(cfg["duration"]), 1.0 / float(np.min(f)) if f.size else 0.0) + trajectory.ramp_s
+    horizon = (
+        min(float(cfg["duration"]), 1.0 / float(np.min(f)) if f.size else 0.0) + trajectory.ramp_s
+    )
     times = np.linspace(0.0, max(horizon, 0.0), n_samples)
     q = None
     worst_cond, worst_tau = 0.0, 0.0
@@ -222,7 +280,9 @@ def check_trajectory(cfg: ScenarioConfig, robot: RobotModel, trajectory: SineTra
         try:
             q = robot.inverse_kinematics(xd, q)
         except UnreachablePose as exc:
-            raise ConfigError(f"trajectory: desired pose at t = {t:.3f} s is not reachable ({exc})") from None
+            raise ConfigError(
+                f"trajectory: desired pose at t = {t:.3f} s is not reachable ({exc})"
+            ) from None
         cond = robot.singularity_measure(q)
         worst_cond = max(worst_cond, cond)
         if not cond < max_condition:

@@ -71,8 +71,12 @@ class Key:
         if self.kind == "vector":
             return f"a number or list of numbers, each {rng}"
         if self.kind == "matrix":
-            what = {"pd": "positive definite", "psd": "positive semidefinite"}.get(self.spd or "", "")
-            return f"a number, a diagonal list or a symmetric {what} matrix (nested list)".replace("  ", " ")
+            what = {"pd": "positive definite", "psd": "positive semidefinite"}.get(
+                self.spd or "", ""
+            )
+            return f"a number, a diagonal list or a symmetric {what} matrix (nested list)".replace(
+                "  ", " "
+            )
         if self.kind == "int":
             return f"an integer {rng}"
         if self.kind == "str":
@@ -90,67 +94,187 @@ SCHEMA: dict[str, Key] = {
     "seed": Key(0, "int", "seed of every random generator (sensor noise)", lo=0),
     "duration": Key(10.0, "float", "simulated time [s]", lo=0.0, lo_open=True),
     "control.rate_hz": Key(1000.0, "float", "controller rate [Hz]", lo=0.0, lo_open=True),
-    "plant.dt": Key(0.001, "float", "plant integration step [s]; the control period must be a multiple", lo=0.0, lo_open=True),
-    "plant.initial": Key("on_trajectory", "str", "initial state: x(0)=xd(0), xdot(0)=xd_dot(0), or at rest", choices=("on_trajectory", "rest")),
-    "plant.mass_scale": Key(1.0, "float", "plant link masses/inertias multiplied by this (controller model unchanged)", lo=0.0, lo_open=True),
+    "plant.dt": Key(
+        0.001,
+        "float",
+        "plant integration step [s]; the control period must be a multiple",
+        lo=0.0,
+        lo_open=True,
+    ),
+    "plant.initial": Key(
+        "on_trajectory",
+        "str",
+        "initial state: x(0)=xd(0), xdot(0)=xd_dot(0), or at rest",
+        choices=("on_trajectory", "rest"),
+    ),
+    "plant.mass_scale": Key(
+        1.0,
+        "float",
+        "plant link masses/inertias multiplied by this (controller model unchanged)",
+        lo=0.0,
+        lo_open=True,
+    ),
     "plant.friction": Key(True, "bool", "joint friction from the URDF in the plant"),
-    "environment.kind": Key("none", "str", "environment model", choices=("none", "mass_spring_damper", "wall")),
-    "environment.Me": Key(0.5, "matrix", "environment mass matrix (paper eq. 44) [kg, kg m^2]", spd="psd"),
-    "environment.Be": Key(1.0, "matrix", "environment damping matrix [N s/m, N m s/rad]", spd="psd"),
+    "environment.kind": Key(
+        "none", "str", "environment model", choices=("none", "mass_spring_damper", "wall")
+    ),
+    "environment.Me": Key(
+        0.5, "matrix", "environment mass matrix (paper eq. 44) [kg, kg m^2]", spd="psd"
+    ),
+    "environment.Be": Key(
+        1.0, "matrix", "environment damping matrix [N s/m, N m s/rad]", spd="psd"
+    ),
     "environment.Ke": Key(10.0, "matrix", "environment stiffness matrix [N/m, N m/rad]", spd="psd"),
-    "environment.attached": Key(True, "bool", "contact point moves with the platform (paper eq. 7)"),
-    "environment.rest_pose": Key([], "vector", "environment rest pose x_env; empty = robot home pose [m, rad]"),
-    "environment.wall_normal": Key([0.0, -1.0], "vector", "wall normal in the (x, y) plane pointing into free space (normalised)"),
-    "environment.wall_offset": Key(-0.45, "float", "free space is normal·p >= offset [m] (default: wall at y = 0.45)"),
+    "environment.attached": Key(
+        True, "bool", "contact point moves with the platform (paper eq. 7)"
+    ),
+    "environment.rest_pose": Key(
+        [], "vector", "environment rest pose x_env; empty = robot home pose [m, rad]"
+    ),
+    "environment.wall_normal": Key(
+        [0.0, -1.0],
+        "vector",
+        "wall normal in the (x, y) plane pointing into free space (normalised)",
+    ),
+    "environment.wall_offset": Key(
+        -0.45, "float", "free space is normal·p >= offset [m] (default: wall at y = 0.45)"
+    ),
     "environment.wall_stiffness": Key(2000.0, "float", "wall stiffness [N/m]", lo=0.0),
     "environment.wall_damping": Key(50.0, "float", "wall damping [N s/m]", lo=0.0),
-    "disturbance.kind": Key("none", "str", "actuator-torque disturbance tau_d (paper eq. 5)", choices=("none", "constant", "sine")),
+    "disturbance.kind": Key(
+        "none",
+        "str",
+        "actuator-torque disturbance tau_d (paper eq. 5)",
+        choices=("none", "constant", "sine"),
+    ),
     "disturbance.amplitude": Key(0.2, "vector", "per-actuator amplitude [N m] (scalar broadcasts)"),
-    "disturbance.frequency_hz": Key(10.0, "float", "sine frequency [Hz] (paper: 0.2 sin(20 pi t))", lo=0.0),
+    "disturbance.frequency_hz": Key(
+        10.0, "float", "sine frequency [Hz] (paper: 0.2 sin(20 pi t))", lo=0.0
+    ),
     "sensors.position_noise_std": Key(0.0, "float", "task pose noise std [m, rad]", lo=0.0),
     "sensors.velocity_noise_std": Key(0.0, "float", "task velocity noise std [m/s, rad/s]", lo=0.0),
     "sensors.force_noise_std": Key(0.0, "float", "force sensor noise std [N, N m]", lo=0.0),
     "sensors.force_offset": Key(0.0, "vector", "force-sensor offset (bias) per task axis [N, N m]"),
-    "sensors.dropout_time": Key(0.0, "float", "sensor dropout onset [s] (all channels hold their last value)", lo=0.0),
-    "sensors.dropout_duration": Key(0.0, "float", "sensor dropout length [s]; 0 = no dropout", lo=0.0),
-    "faults.actuators": Key([], "vector", "failing actuators, 1-based transmission order (e.g. [2]); empty = none", lo=1.0),
-    "faults.kind": Key("free", "str", "actuator fault: free-wheeling, stuck at a torque, reduced torque limit", choices=("free", "stuck", "limit")),
+    "sensors.dropout_time": Key(
+        0.0, "float", "sensor dropout onset [s] (all channels hold their last value)", lo=0.0
+    ),
+    "sensors.dropout_duration": Key(
+        0.0, "float", "sensor dropout length [s]; 0 = no dropout", lo=0.0
+    ),
+    "faults.actuators": Key(
+        [],
+        "vector",
+        "failing actuators, 1-based transmission order (e.g. [2]); empty = none",
+        lo=1.0,
+    ),
+    "faults.kind": Key(
+        "free",
+        "str",
+        "actuator fault: free-wheeling, stuck at a torque, reduced torque limit",
+        choices=("free", "stuck", "limit"),
+    ),
     "faults.time": Key(2.5, "float", "fault onset [s]", lo=0.0),
     "faults.value": Key(0.0, "float", "stuck torque or reduced limit [N m]"),
-    "faults.controller_aware": Key(False, "bool", "the controller knows the failed actuators from faults.time on and redistributes the task wrench over the others"),
-    "trajectory.kind": Key("sine", "str", "desired trajectory: center + amplitude sin(2 pi f t + phase)", choices=("sine", "constant")),
-    "trajectory.center": Key([0.0, 0.4, PI / 2], "vector", "center pose (paper eqs. 41-43) [m, rad]"),
-    "trajectory.amplitude": Key([0.1, 0.1, PI / 20], "vector", "amplitude per task coordinate [m, rad]"),
+    "faults.controller_aware": Key(
+        False,
+        "bool",
+        "the controller knows the failed actuators from faults.time on and redistributes the task wrench over the others",
+    ),
+    "trajectory.kind": Key(
+        "sine",
+        "str",
+        "desired trajectory: center + amplitude sin(2 pi f t + phase)",
+        choices=("sine", "constant"),
+    ),
+    "trajectory.center": Key(
+        [0.0, 0.4, PI / 2], "vector", "center pose (paper eqs. 41-43) [m, rad]"
+    ),
+    "trajectory.amplitude": Key(
+        [0.1, 0.1, PI / 20], "vector", "amplitude per task coordinate [m, rad]"
+    ),
     "trajectory.frequency_hz": Key(1.0, "vector", "frequency per task coordinate [Hz]", lo=0.0),
     "trajectory.phase": Key(0.0, "vector", "phase per task coordinate [rad]"),
-    "trajectory.ramp_s": Key(0.0, "float", "smooth (C2) ramp-in time of the oscillation [s]; 0 = none", lo=0.0),
+    "trajectory.ramp_s": Key(
+        0.0, "float", "smooth (C2) ramp-in time of the oscillation [s]; 0 = none", lo=0.0
+    ),
     "controller.type": Key("pd", "str", "controller", choices=("pd", "nn", "none")),
     "controller.kp": Key(200.0, "vector", "FL-PD proportional gain [1/s^2]", lo=0.0, lo_open=True),
-    "controller.kv": Key(10.0, "vector", "FL-PD derivative gain [1/s]; NN: gain Kv on r [N s/m]", lo=0.0, lo_open=True),
-    "controller.force_feedforward": Key(False, "bool", "FL-PD: add the measured contact force to the task wrench"),
-    "controller.lambda": Key(100.0, "vector", "NN: filtered-error gain Lambda [1/s] (r = e_dot + Lambda e)", lo=0.0, lo_open=True),
+    "controller.kv": Key(
+        10.0,
+        "vector",
+        "FL-PD derivative gain [1/s]; NN: gain Kv on r [N s/m]",
+        lo=0.0,
+        lo_open=True,
+    ),
+    "controller.force_feedforward": Key(
+        False, "bool", "FL-PD: add the measured contact force to the task wrench"
+    ),
+    "controller.lambda": Key(
+        100.0,
+        "vector",
+        "NN: filtered-error gain Lambda [1/s] (r = e_dot + Lambda e)",
+        lo=0.0,
+        lo_open=True,
+    ),
     "controller.rho": Key(1.0, "vector", "NN: robustifying gain rho (eq. 38)", lo=0.0),
     "controller.zm": Key(10.0, "float", "NN: weight bound Z_M (eq. 38)", lo=0.0),
     "controller.eta1": Key(50.0, "float", "NN: learning rate of V (eq. 40)", lo=0.0),
     "controller.eta2": Key(10.0, "float", "NN: learning rate of W (eq. 39)", lo=0.0),
     "controller.k": Key(0.1, "float", "NN: e-modification gain k", lo=0.0),
-    "controller.task_scale": Key(1.0, "vector", "NN: per-axis coordinate scale s (works in s*x, wrench F/s); e.g. [1, 1, 0.06] makes the yaw inertia comparable to x, y [m/rad on yaw]", lo=0.0, lo_open=True),
+    "controller.task_scale": Key(
+        1.0,
+        "vector",
+        "NN: per-axis coordinate scale s (works in s*x, wrench F/s); e.g. [1, 1, 0.06] makes the yaw inertia comparable to x, y [m/rad on yaw]",
+        lo=0.0,
+        lo_open=True,
+    ),
     "controller.hidden": Key(10, "int", "NN: hidden sigmoid neurons", lo=1),
-    "controller.preprocess": Key("preprocessed", "str", "NN input y: paper eq. (34), or (xd_dot + Lambda e), (xd_ddot + Lambda e_dot) in place of e, e_dot (paper Sec. 4)", choices=("paper", "preprocessed")),
-    "controller.angle_features": Key(False, "bool", "NN: sin/cos of the yaw coordinate in the input"),
-    "controller.partitioned": Key(False, "bool", "NN: three 2-layer NNs (inertia, Coriolis, friction terms)"),
-    "impedance.enabled": Key(False, "bool", "impedance filter (paper eqs. 23/24) turns xd into the commanded xc"),
+    "controller.preprocess": Key(
+        "preprocessed",
+        "str",
+        "NN input y: paper eq. (34), or (xd_dot + Lambda e), (xd_ddot + Lambda e_dot) in place of e, e_dot (paper Sec. 4)",
+        choices=("paper", "preprocessed"),
+    ),
+    "controller.angle_features": Key(
+        False, "bool", "NN: sin/cos of the yaw coordinate in the input"
+    ),
+    "controller.partitioned": Key(
+        False, "bool", "NN: three 2-layer NNs (inertia, Coriolis, friction terms)"
+    ),
+    "impedance.enabled": Key(
+        False, "bool", "impedance filter (paper eqs. 23/24) turns xd into the commanded xc"
+    ),
     "impedance.Md": Key(1.0, "matrix", "desired inertia (eq. 45)", spd="pd"),
     "impedance.Bd": Key(20.0, "matrix", "desired damping (eq. 45)", spd="psd"),
     "impedance.Kd": Key(500.0, "matrix", "desired stiffness (eq. 45)", spd="pd"),
-    "impedance.mode": Key(["position", "position", "position"], "strlist", "per task axis: position (eq. 23) or force (eq. 24)", choices=_MODES),
+    "impedance.mode": Key(
+        ["position", "position", "position"],
+        "strlist",
+        "per task axis: position (eq. 23) or force (eq. 24)",
+        choices=_MODES,
+    ),
     "impedance.Fd": Key(0.0, "vector", "desired contact force on force axes [N, N m]"),
-    "estimator.initial_stiffness": Key(5.0, "float", "initial environment stiffness estimate [N/m]", lo=0.0, lo_open=True),
-    "estimator.lower_bound": Key(1.0, "float", "lower bound of the stiffness estimate [N/m]", lo=0.0, lo_open=True),
-    "estimator.forgetting": Key(0.9995, "float", "RLS forgetting factor", lo=0.0, lo_open=True, hi=1.0),
-    "estimator.bandwidth": Key(30.0, "float", "state-variable filter bandwidth [rad/s]", lo=0.0, lo_open=True),
-    "redundancy.weights": Key([], "vector", "actuator weights W (empty = ones)", lo=0.0, lo_open=True),
-    "redundancy.method": Key("min_norm", "str", "minimum weighted norm, or torque-limit-aware QP (load sharing)", choices=("min_norm", "bounded_qp")),
+    "estimator.initial_stiffness": Key(
+        5.0, "float", "initial environment stiffness estimate [N/m]", lo=0.0, lo_open=True
+    ),
+    "estimator.lower_bound": Key(
+        1.0, "float", "lower bound of the stiffness estimate [N/m]", lo=0.0, lo_open=True
+    ),
+    "estimator.forgetting": Key(
+        0.9995, "float", "RLS forgetting factor", lo=0.0, lo_open=True, hi=1.0
+    ),
+    "estimator.bandwidth": Key(
+        30.0, "float", "state-variable filter bandwidth [rad/s]", lo=0.0, lo_open=True
+    ),
+    "redundancy.weights": Key(
+        [], "vector", "actuator weights W (empty = ones)", lo=0.0, lo_open=True
+    ),
+    "redundancy.method": Key(
+        "min_norm",
+        "str",
+        "minimum weighted norm, or torque-limit-aware QP (load sharing)",
+        choices=("min_norm", "bounded_qp"),
+    ),
     "redundancy.preload": Key(0.0, "float", "internal preload along the null space [N m]"),
     "metrics.eval_start": Key(2.0, "float", "evaluation window start [s]", lo=0.0),
     "metrics.eval_end": Key(0.0, "float", "evaluation window end [s]; 0 = end of run", lo=0.0),
@@ -242,7 +366,11 @@ def _check_value(key: str, spec: Key, value: Any, where: str) -> Any:
             return num(value)
         if isinstance(value, list) and value and all(_is_number(v) for v in value):
             return [num(v) for v in value]
-        if isinstance(value, list) and value and all(isinstance(r, list) and r and all(_is_number(v) for v in r) for r in value):
+        if (
+            isinstance(value, list)
+            and value
+            and all(isinstance(r, list) and r and all(_is_number(v) for v in r) for r in value)
+        ):
             return [[num(v) for v in r] for r in value]
         raise bad()
     raise AssertionError(k)  # pragma: no cover
@@ -268,7 +396,9 @@ def vector(value: Any, n: int, key: str) -> np.ndarray:
     """Broadcast a ``vector`` key to length ``n``."""
     if isinstance(value, list):
         if len(value) != n:
-            raise ConfigError(f"{key} = {value} must have {n} entries (one per axis/actuator) or be a single number")
+            raise ConfigError(
+                f"{key} = {value} must have {n} entries (one per axis/actuator) or be a single number"
+            )
         return np.array(value, dtype=float)
     return np.full(n, float(value))
 
@@ -290,9 +420,13 @@ def matrix(value: Any, n: int, key: str, spd: str | None = None) -> np.ndarray:
     if spd:
         eig = np.linalg.eigvalsh(0.5 * (M + M.T))
         if spd == "pd" and eig[0] <= 0:
-            raise ConfigError(f"{key} = {value} must be positive definite (eigenvalues {np.round(eig, 9).tolist()})")
+            raise ConfigError(
+                f"{key} = {value} must be positive definite (eigenvalues {np.round(eig, 9).tolist()})"
+            )
         if spd == "psd" and eig[0] < -1e-12 * max(1.0, float(eig[-1])):
-            raise ConfigError(f"{key} = {value} must be positive semidefinite (eigenvalues {np.round(eig, 9).tolist()})")
+            raise ConfigError(
+                f"{key} = {value} must be positive semidefinite (eigenvalues {np.round(eig, 9).tolist()})"
+            )
     return M
 
 
@@ -319,7 +453,9 @@ class ScenarioConfig:
             if k not in SCHEMA:
                 raise _unknown(k, where)
             vals[k] = _check_value(k, SCHEMA[k], v, where)
-        cfg = ScenarioConfig(vals, self.source, self.overrides + tuple(f"{k}={v!r}" for k, v in overrides.items()))
+        cfg = ScenarioConfig(
+            vals, self.source, self.overrides + tuple(f"{k}={v!r}" for k, v in overrides.items())
+        )
         cfg.validate()
         return cfg
 
@@ -357,9 +493,13 @@ class ScenarioConfig:
                 f"{where}: control period 1/control.rate_hz = {period:g} s must be a positive integer multiple of plant.dt = {v['plant.dt']:g} s"
             )
         if v["duration"] < period:
-            raise ConfigError(f"{where}: duration = {v['duration']:g} s is shorter than one control period ({period:g} s)")
+            raise ConfigError(
+                f"{where}: duration = {v['duration']:g} s is shorter than one control period ({period:g} s)"
+            )
         if v["metrics.eval_end"] and v["metrics.eval_end"] <= v["metrics.eval_start"]:
-            raise ConfigError(f"{where}: metrics.eval_end must be 0 (end of run) or > metrics.eval_start")
+            raise ConfigError(
+                f"{where}: metrics.eval_end must be 0 (end of run) or > metrics.eval_start"
+            )
         if v["metrics.eval_start"] >= v["duration"]:
             # keep short runs usable: the window then starts at 0
             pass
@@ -370,7 +510,9 @@ class ScenarioConfig:
         modes = v["impedance.mode"]
         if "force" in modes and v["impedance.enabled"]:
             if v["environment.kind"] == "none":
-                raise ConfigError(f"{where}: impedance.mode has a force axis but environment.kind = 'none' (force control needs contact)")
+                raise ConfigError(
+                    f"{where}: impedance.mode has a force axis but environment.kind = 'none' (force control needs contact)"
+                )
         if v["controller.type"] == "pd" and v["impedance.enabled"] and "force" in modes:
             pass
 
@@ -401,7 +543,9 @@ def scenario_names() -> list[str]:
     return sorted(p.name[:-5] for p in d.iterdir() if p.name.endswith(".toml"))
 
 
-def load_scenario(name_or_path: str | Path, overrides: Mapping[str, Any] | None = None) -> ScenarioConfig:
+def load_scenario(
+    name_or_path: str | Path, overrides: Mapping[str, Any] | None = None
+) -> ScenarioConfig:
     """Load a shipped scenario by name or a TOML file, then apply ``overrides`` (dotted keys)."""
     s = str(name_or_path)
     p = Path(s)
@@ -420,7 +564,9 @@ def load_scenario(name_or_path: str | Path, overrides: Mapping[str, Any] | None 
         if s not in names:
             close = difflib.get_close_matches(s, names, n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
-            raise ConfigError(f"unknown scenario {s!r}{hint}; available: {', '.join(names)} (or give a .toml path)")
+            raise ConfigError(
+                f"unknown scenario {s!r}{hint}; available: {', '.join(names)} (or give a .toml path)"
+            )
         text = (resources.files("ccrobot") / "scenarios" / f"{s}.toml").read_text(encoding="utf-8")
         cfg = load_scenario_text(text, f"scenario {s}")
     if overrides:
@@ -452,7 +598,9 @@ def describe(cfg: ScenarioConfig) -> str:
         val = json.dumps(cfg.values[k])
         default = json.dumps(spec.default)
         mark = " " if cfg.values[k] == spec.default else "*"
-        lines.append(f"{mark} {k:<{w}} = {val:<28} default {default:<22} valid: {spec.valid_text()} — {spec.doc}")
+        lines.append(
+            f"{mark} {k:<{w}} = {val:<28} default {default:<22} valid: {spec.valid_text()} — {spec.doc}"
+        )
     return "\n".join(lines)
 
 

@@ -81,9 +81,20 @@ class Section2Terms:
 
 
 def section2_terms(
-    Mbar: FloatArray, Me: FloatArray, Be: FloatArray, Ke: FloatArray, Kp: FloatArray, Kv: FloatArray, *,
-    Fd: FloatArray, vn: FloatArray, e: FloatArray, e_dot: FloatArray, xd_ddot: FloatArray,
-    delta: FloatArray, delta_dot: FloatArray,
+    Mbar: FloatArray,
+    Me: FloatArray,
+    Be: FloatArray,
+    Ke: FloatArray,
+    Kp: FloatArray,
+    Kv: FloatArray,
+    *,
+    Fd: FloatArray,
+    vn: FloatArray,
+    e: FloatArray,
+    e_dot: FloatArray,
+    xd_ddot: FloatArray,
+    delta: FloatArray,
+    delta_dot: FloatArray,
 ) -> Section2Terms:
     """Ω, Δ(v_n), the fixed point v_n* and the predicted force (module docstring)."""
     A = np.linalg.inv(Mbar)
@@ -113,8 +124,14 @@ class FixedPointRun:
 
 
 def run_fixed_point(
-    mode: str = "fixed_point", *, duration: float = 2.0, rate_hz: float = 1000.0, robot_name: str = "planar_4rrr",
-    Fd: tuple[float, ...] = (0.0, 1.0, 0.0), kp: float = 200.0, kv: float = 10.0,
+    mode: str = "fixed_point",
+    *,
+    duration: float = 2.0,
+    rate_hz: float = 1000.0,
+    robot_name: str = "planar_4rrr",
+    Fd: tuple[float, ...] = (0.0, 1.0, 0.0),
+    kp: float = 200.0,
+    kv: float = 10.0,
 ) -> FixedPointRun:
     """Simulate the corrected Section-2 law on the plant (no friction, exact model, env. (44)).
 
@@ -134,8 +151,14 @@ def run_fixed_point(
     n = robot.n_task
     Me, Be, Ke = 0.5 * np.eye(n), 1.0 * np.eye(n), 10.0 * np.eye(n)
     x_env = robot.home_pose.copy()
-    plant = Plant(robot, environment=MassSpringDamper(Me=Me, Be=Be, Ke=Ke, rest_pose=tuple(x_env)), friction=False)
-    traj = SineTrajectory(robot.home_pose.copy(), np.array([0.1, 0.1, np.pi / 20])[:n], np.ones(n), np.zeros(n))
+    plant = Plant(
+        robot,
+        environment=MassSpringDamper(Me=Me, Be=Be, Ke=Ke, rest_pose=tuple(x_env)),
+        friction=False,
+    )
+    traj = SineTrajectory(
+        robot.home_pose.copy(), np.array([0.1, 0.1, np.pi / 20])[:n], np.ones(n), np.zeros(n)
+    )
     T = 1.0 / rate_hz
     Kp, Kv = kp * np.eye(n), kv * np.eye(n)
     Fd_v = np.asarray(Fd, dtype=float)[:n]
@@ -153,11 +176,37 @@ def run_fixed_point(
         e, e_dot = xd - x, xd_dot - xdot
         delta, delta_dot = x - x_env, xdot
         Mbar, hbar = robot.task_dynamics(q, xdot)
-        base = section2_terms(Mbar, Me, Be, Ke, Kp, Kv, Fd=Fd_v, vn=np.zeros(n), e=e, e_dot=e_dot,
-                              xd_ddot=xd_ddot, delta=delta, delta_dot=delta_dot)
+        base = section2_terms(
+            Mbar,
+            Me,
+            Be,
+            Ke,
+            Kp,
+            Kv,
+            Fd=Fd_v,
+            vn=np.zeros(n),
+            e=e,
+            e_dot=e_dot,
+            xd_ddot=xd_ddot,
+            delta=delta,
+            delta_dot=delta_dot,
+        )
         vn = base.vn_fixed_point if mode == "fixed_point" else np.zeros(n)
-        terms = section2_terms(Mbar, Me, Be, Ke, Kp, Kv, Fd=Fd_v, vn=vn, e=e, e_dot=e_dot,
-                               xd_ddot=xd_ddot, delta=delta, delta_dot=delta_dot)
+        terms = section2_terms(
+            Mbar,
+            Me,
+            Be,
+            Ke,
+            Kp,
+            Kv,
+            Fd=Fd_v,
+            vn=vn,
+            e=e,
+            e_dot=e_dot,
+            xd_ddot=xd_ddot,
+            delta=delta,
+            delta_dot=delta_dot,
+        )
         tau = robot.resolve_redundancy(q, Mbar @ terms.v + hbar)
         xdd = plant.task_acceleration(tau)  # the plant's own KKT solution
         F_plant = Me @ xdd + Be @ delta_dot + Ke @ delta
@@ -171,7 +220,16 @@ def run_fixed_point(
         rows["res21"].append(res21)
         plant.step(tau, T)
     out = {k: np.array(v) for k, v in rows.items()}
-    run = FixedPointRun(mode, out["t"], out["x"], out["xd"], out["F"], out["F_pred"], out["res21"], np.asarray(xd0, dtype=float))
+    run = FixedPointRun(
+        mode,
+        out["t"],
+        out["x"],
+        out["xd"],
+        out["F"],
+        out["F_pred"],
+        out["res21"],
+        np.asarray(xd0, dtype=float),
+    )
     scale = max(1.0, float(np.max(np.abs(out["F"]))))
     run.summary = {
         "mode": mode,
@@ -180,13 +238,23 @@ def run_fixed_point(
         "max_force_prediction_error_N": float(np.max(np.abs(out["F"] - out["F_pred"]))),
         "max_force_tracking_error_N": float(np.max(np.abs(out["F"] - Fd_v))),
         "max_eq21_residual": float(np.max(np.abs(out["res21"]))) / scale,
-        "rms_position_error_m": float(np.sqrt(np.mean(np.sum((out["x"][:, :2] - out["xd"][:, :2]) ** 2, axis=1)))),
+        "rms_position_error_m": float(
+            np.sqrt(np.mean(np.sum((out["x"][:, :2] - out["xd"][:, :2]) ** 2, axis=1)))
+        ),
     }
     return run
 
 
-def environment_response(t: FloatArray, x0: FloatArray, xdot0: FloatArray, x_env: FloatArray, Fd: FloatArray,
-                         Me: FloatArray, Be: FloatArray, Ke: FloatArray) -> FloatArray:
+def environment_response(
+    t: FloatArray,
+    x0: FloatArray,
+    xdot0: FloatArray,
+    x_env: FloatArray,
+    Fd: FloatArray,
+    Me: FloatArray,
+    Be: FloatArray,
+    Ke: FloatArray,
+) -> FloatArray:
     """Solution of ``M_e Ẍ + B_e Ẋ + K_e (X − x_env) = F_d`` (the motion the fixed point predicts), (len(t), n)."""
     from scipy.integrate import solve_ivp
 
@@ -197,7 +265,9 @@ def environment_response(t: FloatArray, x0: FloatArray, xdot0: FloatArray, x_env
         x, v = z[:n], z[n:]
         return np.concatenate([v, Mi @ (Fd - Be @ v - Ke @ (x - x_env))])
 
-    sol = solve_ivp(rhs, (t[0], t[-1]), np.concatenate([x0, xdot0]), t_eval=t, rtol=1e-11, atol=1e-13)
+    sol = solve_ivp(
+        rhs, (t[0], t[-1]), np.concatenate([x0, xdot0]), t_eval=t, rtol=1e-11, atol=1e-13
+    )
     return sol.y[:n].T
 
 

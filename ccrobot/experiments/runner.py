@@ -38,7 +38,13 @@ from typing import Any
 
 import numpy as np
 
-from ccrobot.errors import CcrobotError, ConfigError, OutputError, SimulationDiverged, SingularConfiguration
+from ccrobot.errors import (
+    CcrobotError,
+    ConfigError,
+    OutputError,
+    SimulationDiverged,
+    SingularConfiguration,
+)
 from ccrobot.experiments.build import (
     check_trajectory,
     controller_from_config,
@@ -81,7 +87,9 @@ class RunResult:
 def _git_hash() -> str | None:
     try:
         here = Path(__file__).resolve().parents[2]
-        out = subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5)
+        out = subprocess.run(
+            ["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=5
+        )
         return out.stdout.strip() or None if out.returncode == 0 else None
     except (OSError, subprocess.SubprocessError):
         return None
@@ -114,7 +122,9 @@ def _initial_state(cfg: ScenarioConfig, traj, n: int) -> tuple[np.ndarray, np.nd
     return xd, xd_dot
 
 
-def run_scenario(cfg: ScenarioConfig, *, progress: bool = False, check: bool = True, log: bool = True) -> RunResult:
+def run_scenario(
+    cfg: ScenarioConfig, *, progress: bool = False, check: bool = True, log: bool = True
+) -> RunResult:
     """Run one closed-loop scenario.
 
     Args:
@@ -141,9 +151,29 @@ def run_scenario(cfg: ScenarioConfig, *, progress: bool = False, check: bool = T
     m0 = plant.measure()
     controller.reset(0.0, m0)
     fd = vector(cfg["impedance.Fd"], n, "impedance.Fd") if cfg["impedance.enabled"] else np.zeros(n)
-    force_axes = [i for i, m in enumerate(cfg["impedance.mode"]) if m == "force"] if cfg["impedance.enabled"] else []
+    force_axes = (
+        [i for i, m in enumerate(cfg["impedance.mode"]) if m == "force"]
+        if cfg["impedance.enabled"]
+        else []
+    )
 
-    rows: dict[str, list] = {k: [] for k in ("t", "q", "x", "xdot", "xd", "xc", "x_env", "F", "F_meas", "tau_cmd", "tau", "residual")}
+    rows: dict[str, list] = {
+        k: []
+        for k in (
+            "t",
+            "q",
+            "x",
+            "xdot",
+            "xd",
+            "xc",
+            "x_env",
+            "F",
+            "F_meas",
+            "tau_cmd",
+            "tau",
+            "residual",
+        )
+    }
     sig_rows: dict[str, list] = {}
     e0 = plant.energy()
     err: str | None = None
@@ -151,7 +181,9 @@ def run_scenario(cfg: ScenarioConfig, *, progress: bool = False, check: bool = T
     if progress:
         from tqdm import tqdm
 
-        bar = tqdm(total=n_ticks, desc=cfg.name, unit="tick", mininterval=0.5, file=sys.stderr, leave=False)
+        bar = tqdm(
+            total=n_ticks, desc=cfg.name, unit="tick", mininterval=0.5, file=sys.stderr, leave=False
+        )
     limit = np.where(robot.effort_limit > 0, robot.effort_limit, np.inf)
     t_wall = time.perf_counter()
     k = 0
@@ -165,7 +197,9 @@ def run_scenario(cfg: ScenarioConfig, *, progress: bool = False, check: bool = T
             m = plant.measure()
             tau_cmd = np.asarray(controller.step(t, m), dtype=float)
             if tau_cmd.shape != (na,) or not np.all(np.isfinite(tau_cmd)):
-                raise SimulationDiverged(f"controller returned a non-finite torque at t = {t:.4f} s", t=t)
+                raise SimulationDiverged(
+                    f"controller returned a non-finite torque at t = {t:.4f} s", t=t
+                )
             tau = np.clip(tau_cmd, -limit, limit)
             res = plant.constraint_residual()
             max_res = max(max_res, res)
@@ -220,12 +254,16 @@ def run_scenario(cfg: ScenarioConfig, *, progress: bool = False, check: bool = T
             "scenario": cfg.name,
             "duration_s": float(cfg["duration"]),
             "simulated_s": t_end,
-            "max_constraint_residual_m": max(max_res, plant.constraint_residual()) if err is None else max_res,
+            "max_constraint_residual_m": max(max_res, plant.constraint_residual())
+            if err is None
+            else max_res,
             "max_torque_Nm": max_tau,
             "saturation_events": int(plant.saturation_events),
             "max_actuation_condition": max_cond,
             "singularity_warnings": sing_warnings,
-            "energy_drift_rel": (abs(plant.energy() - e0) / e0 if e0 > 0 else None) if cfg["controller.type"] == "none" and err is None else None,
+            "energy_drift_rel": (abs(plant.energy() - e0) / e0 if e0 > 0 else None)
+            if cfg["controller.type"] == "none" and err is None
+            else None,
             "wall_time_s": wall,
             "realtime_factor": t_end / wall if wall > 0 else None,
             "diverged": err is not None,
@@ -234,7 +272,9 @@ def run_scenario(cfg: ScenarioConfig, *, progress: bool = False, check: bool = T
     return RunResult(cfg, logd, metrics, provenance(cfg), err)
 
 
-def _finish_log(rows: dict[str, list], sig_rows: dict[str, list], fd: np.ndarray) -> dict[str, np.ndarray]:
+def _finish_log(
+    rows: dict[str, list], sig_rows: dict[str, list], fd: np.ndarray
+) -> dict[str, np.ndarray]:
     out: dict[str, np.ndarray] = {}
     for k, v in rows.items():
         out[k] = np.array(v, dtype=float)
@@ -255,7 +295,9 @@ def _window(cfg: ScenarioConfig, t: np.ndarray) -> np.ndarray:
     return (t >= t0 - 1e-12) & (t <= t1 + 1e-12)
 
 
-def compute_metrics(cfg: ScenarioConfig, robot, log: dict[str, np.ndarray], force_axes: list[int], fd: np.ndarray) -> dict[str, Any]:
+def compute_metrics(
+    cfg: ScenarioConfig, robot, log: dict[str, np.ndarray], force_axes: list[int], fd: np.ndarray
+) -> dict[str, Any]:
     """Tracking metrics over the evaluation window (formulas in the module docstring)."""
     t = log["t"]
     t0 = float(cfg["metrics.eval_start"])
@@ -292,8 +334,15 @@ def compute_metrics(cfg: ScenarioConfig, robot, log: dict[str, np.ndarray], forc
             out["rms_force_error_N"] = None
             out["mean_force_N"] = None
     else:
-        for key in ("rms_position_error_m", "max_position_error_m", "rms_position_error_desired_m",
-                    "rms_orientation_error_rad", "rms_orientation_error_desired_rad", "rms_force_error_N", "mean_force_N"):
+        for key in (
+            "rms_position_error_m",
+            "max_position_error_m",
+            "rms_position_error_desired_m",
+            "rms_orientation_error_rad",
+            "rms_orientation_error_desired_rad",
+            "rms_force_error_N",
+            "mean_force_N",
+        ):
             out[key] = None
     return out
 
@@ -324,7 +373,9 @@ def prepare_output_dir(out: Path, force: bool) -> None:
         if not out.is_dir():
             raise OutputError(f"{out}: exists and is not a directory")
         if any(out.iterdir()) and not force:
-            raise OutputError(f"{out}: directory is not empty (use --force to overwrite or choose another --out)")
+            raise OutputError(
+                f"{out}: directory is not empty (use --force to overwrite or choose another --out)"
+            )
     probe = out.parent if not out.exists() else out
     while not probe.exists() and probe != probe.parent:
         probe = probe.parent
@@ -347,11 +398,15 @@ def write_run(result: RunResult, out: Path, force: bool = False) -> Path:
     try:
         (tmp / "config.toml").write_text(result.config.to_toml())
         np.savez_compressed(tmp / "log.npz", **result.log)
-        (tmp / "metrics.json").write_text(json.dumps(_clean(result.metrics), indent=2, default=_json_default) + "\n")
+        (tmp / "metrics.json").write_text(
+            json.dumps(_clean(result.metrics), indent=2, default=_json_default) + "\n"
+        )
         prov = dict(result.provenance)
         if result.error:
             prov["error"] = result.error
-        (tmp / "provenance.json").write_text(json.dumps(_clean(prov), indent=2, default=_json_default) + "\n")
+        (tmp / "provenance.json").write_text(
+            json.dumps(_clean(prov), indent=2, default=_json_default) + "\n"
+        )
         (tmp / "COMPLETE").write_text(result.config.config_hash() + "\n")
         if out.exists():
             old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old.", dir=out.parent))

@@ -51,6 +51,7 @@ class CheckReport:
     def to_text(self) -> str:
         if self.n_tree_dof is None:
             return f"{self.name}: no model could be built\n  problem: {self.problems[0]}"
+
         def fmt(v: float | None, spec: str) -> str:
             return "n/a" if v is None else format(v, spec)
 
@@ -104,7 +105,9 @@ def check_model(robot: RobotModel) -> CheckReport:
             f"loops do not close at q = 0 (mismatch {res:.3e} m > {HOME_RESIDUAL_TOL:g} m): joint origins must encode the assembled home pose"
         )
     if rep.mobility <= 0:
-        problems.append(f"mobility {rep.mobility} <= 0: the loops lock the mechanism (too many loop closures for the tree)")
+        problems.append(
+            f"mobility {rep.mobility} <= 0: the loops lock the mechanism (too many loop closures for the tree)"
+        )
     elif rep.mobility != robot.n_task:
         problems.append(
             f"mobility {rep.mobility} differs from the {robot.n_task} task coordinates {list(robot.task_coordinates)}"
@@ -118,7 +121,9 @@ def check_model(robot: RobotModel) -> CheckReport:
         except np.linalg.LinAlgError:
             cond = math.inf
         if not (cond < SINGULAR_CONDITION):
-            problems.append(f"the home configuration is singular (actuation condition number {cond:.3g} >= {SINGULAR_CONDITION:g})")
+            problems.append(
+                f"the home configuration is singular (actuation condition number {cond:.3g} >= {SINGULAR_CONDITION:g})"
+            )
         else:
             home = robot.home_pose
             try:

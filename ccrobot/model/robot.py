@@ -105,27 +105,43 @@ class RobotModel:
         try:
             model = pin.buildModelFromXML(description.xml)
         except Exception as exc:  # Pinocchio raises plain RuntimeError/ValueError
-            raise UrdfError(f"{description.path}: Pinocchio cannot build the tree ({exc})") from None
+            raise UrdfError(
+                f"{description.path}: Pinocchio cannot build the tree ({exc})"
+            ) from None
         if mass_scale != 1.0:
             if not (math.isfinite(mass_scale) and mass_scale > 0):
                 raise ConfigError(f"mass_scale={mass_scale}: must be a finite number > 0")
             for i in range(1, model.njoints):
                 I = model.inertias[i]
-                model.inertias[i] = pin.Inertia(mass_scale * I.mass, I.lever, mass_scale * I.inertia)
+                model.inertias[i] = pin.Inertia(
+                    mass_scale * I.mass, I.lever, mass_scale * I.inertia
+                )
         for j in range(1, model.njoints):
             if model.joints[j].nq != 1 or model.joints[j].nv != 1:
-                raise UrdfError(f"{description.path}: joint {model.names[j]!r} is not a 1-DOF revolute joint")
+                raise UrdfError(
+                    f"{description.path}: joint {model.names[j]!r} is not a 1-DOF revolute joint"
+                )
         self.joint_names: tuple[str, ...] = tuple(model.names[j] for j in range(1, model.njoints))
+        missing = [n for n, js in description.joints.items() if js.type == "revolute" and n not in self.joint_names]
+        if missing or len(set(self.joint_names)) != len(self.joint_names):
+            raise UrdfError(
+                f"{description.path}: Pinocchio's tree does not contain the revolute joints {missing} "
+                "(a joint name clashing with a link name or another element?); use unique names"
+            )
         self.n_tree = model.nv
         self.task_coordinates = description.task.coordinates
         self.n_task = len(self.task_coordinates)
         self.actuated_joint_names = description.actuated
         self.n_act = len(self.actuated_joint_names)
         self.n_loops = len(description.loops)
-        self.actuated_index = np.array([model.idx_vs[model.getJointId(n)] for n in self.actuated_joint_names], dtype=int)
+        self.actuated_index = np.array(
+            [model.idx_vs[model.getJointId(n)] for n in self.actuated_joint_names], dtype=int
+        )
         self.B = np.zeros((self.n_act, self.n_tree))
         self.B[np.arange(self.n_act), self.actuated_index] = 1.0
-        self.passive_index = np.array([i for i in range(self.n_tree) if i not in set(self.actuated_index)], dtype=int)
+        self.passive_index = np.array(
+            [i for i in range(self.n_tree) if i not in set(self.actuated_index)], dtype=int
+        )
 
         specs = description.joints
         self.joint_damping = np.array([specs[n].damping for n in self.joint_names])
@@ -140,18 +156,27 @@ class RobotModel:
         placements = []
         for lp in description.loops:
             ids = []
-            for side, (link, T) in enumerate(((lp.link1, lp.origin1), (lp.link2, lp.origin2)), start=1):
+            for side, (link, T) in enumerate(
+                ((lp.link1, lp.origin1), (lp.link2, lp.origin2)), start=1
+            ):
                 body = model.frames[model.getFrameId(link, pin.FrameType.BODY)]
                 placement = body.placement * pin.SE3(T[:3, :3].copy(), T[:3, 3].copy())
                 fid = model.addFrame(
-                    pin.Frame(f"{lp.name}__side{side}", body.parentJoint, placement, pin.FrameType.OP_FRAME)
+                    pin.Frame(
+                        f"{lp.name}__side{side}",
+                        body.parentJoint,
+                        placement,
+                        pin.FrameType.OP_FRAME,
+                    )
                 )
                 ids.append(fid)
                 placements.append((body.parentJoint, placement))
             self._loop_frames.append((ids[0], ids[1]))
             (j1, M1), (j2, M2) = placements[-2], placements[-1]
             self.constraint_models.append(
-                pin.RigidConstraintModel(pin.ContactType.CONTACT_3D, model, j1, M1, j2, M2, pin.ReferenceFrame.LOCAL)
+                pin.RigidConstraintModel(
+                    pin.ContactType.CONTACT_3D, model, j1, M1, j2, M2, pin.ReferenceFrame.LOCAL
+                )
             )
         tb = model.frames[model.getFrameId(description.task.link, pin.FrameType.BODY)]
         To = description.task.origin
@@ -174,9 +199,13 @@ class RobotModel:
         if "yaw" in self.task_coordinates:  # unwrap yaw within ±π of its value at q = 0
             self._yaw_ref = float(self._raw_task(self.q_home)[self.task_coordinates.index("yaw")])
         self.home_pose = (
-            np.array(description.task.home, dtype=float) if description.task.home is not None else self.task_pose(self.q_home)
+            np.array(description.task.home, dtype=float)
+            if description.task.home is not None
+            else self.task_pose(self.q_home)
         )
-        self._home_det_sign = float(np.sign(np.linalg.det(self._newton_matrix(self.q_home)))) if self._square else 0.0
+        self._home_det_sign = (
+            float(np.sign(np.linalg.det(self._newton_matrix(self.q_home)))) if self._square else 0.0
+        )
         self.characteristic_length = self._characteristic_length()
 
     # ------------------------------------------------------------------ setup
@@ -194,7 +223,11 @@ class RobotModel:
         self.planar_problems: list[str] = []
         n = axes[0] / np.linalg.norm(axes[0]) if axes else np.array([0.0, 0.0, 1.0])
         names = list(self.joint_names) + [lp.name for lp in self.description.loops]
-        off = [nm for nm, ax in zip(names, axes, strict=True) if np.linalg.norm(np.cross(n, ax / np.linalg.norm(ax))) > 1e-9]
+        off = [
+            nm
+            for nm, ax in zip(names, axes, strict=True)
+            if np.linalg.norm(np.cross(n, ax / np.linalg.norm(ax))) > 1e-9
+        ]
         if off:
             self.planar_problems.append(
                 f"non-planar: the axes of {', '.join(repr(o) for o in off)} are not parallel to the axis "
@@ -244,7 +277,10 @@ class RobotModel:
             return 1.0
         pin.framesForwardKinematics(self.model, self.data, self.q_home)
         pt = self.data.oMf[self.task_frame_id].translation
-        d = [np.linalg.norm(self._E @ (self.data.oMf[f2].translation - pt)) for _, f2 in self._loop_frames]
+        d = [
+            np.linalg.norm(self._E @ (self.data.oMf[f2].translation - pt))
+            for _, f2 in self._loop_frames
+        ]
         L = float(np.mean(d))
         return L if L > 1e-9 else 1.0
 
@@ -252,7 +288,9 @@ class RobotModel:
     def _check_q(self, q: ArrayLike, what: str = "q") -> FloatArray:
         a = np.asarray(q, dtype=float)
         if a.shape != (self.n_tree,):
-            raise ConfigError(f"{what} must have shape ({self.n_tree},) (the tree joints {list(self.joint_names)}), got {a.shape}")
+            raise ConfigError(
+                f"{what} must have shape ({self.n_tree},) (the tree joints {list(self.joint_names)}), got {a.shape}"
+            )
         if not np.all(np.isfinite(a)):
             raise ConfigError(f"{what} must be finite, got {a.tolist()}")
         return a
@@ -260,7 +298,9 @@ class RobotModel:
     def _check_task(self, x: ArrayLike, what: str = "x") -> FloatArray:
         a = np.asarray(x, dtype=float)
         if a.shape != (self.n_task,):
-            raise ConfigError(f"{what} must have shape ({self.n_task},) for coordinates {self.task_coordinates}, got {a.shape}")
+            raise ConfigError(
+                f"{what} must have shape ({self.n_task},) for coordinates {self.task_coordinates}, got {a.shape}"
+            )
         if not np.all(np.isfinite(a)):
             raise ConfigError(f"{what} must be finite, got {a.tolist()}")
         return a
@@ -318,7 +358,10 @@ class RobotModel:
         q = self._check_q(q)
         pin.framesForwardKinematics(self.model, self.data, q)
         return np.array(
-            [self.data.oMf[f1].translation - self.data.oMf[f2].translation for f1, f2 in self._loop_frames]
+            [
+                self.data.oMf[f1].translation - self.data.oMf[f2].translation
+                for f1, f2 in self._loop_frames
+            ]
         ).reshape(self.n_loops, 3)
 
     def constraint_residual(self, q: ArrayLike) -> float:
@@ -362,7 +405,9 @@ class RobotModel:
         return self._kin(self._check_q(q)).Jt
 
     # -------------------------------------------------------------- inverse kinematics
-    def _newton(self, x: FloatArray, q0: FloatArray, max_iter: int = 30) -> tuple[FloatArray, float]:
+    def _newton(
+        self, x: FloatArray, q0: FloatArray, max_iter: int = 30
+    ) -> tuple[FloatArray, float]:
         """Newton iterations; returns (q, residual) and keeps the last Newton matrix in ``self._last_A``."""
         q = q0.copy()
         res = math.inf
@@ -375,7 +420,11 @@ class RobotModel:
             if res <= IK_TOLERANCE:
                 return q, res
             try:
-                dq = np.linalg.solve(A, -F) if self._square else np.linalg.lstsq(A, -F, rcond=None)[0]
+                dq = (
+                    np.linalg.solve(A, -F)
+                    if self._square
+                    else np.linalg.lstsq(A, -F, rcond=None)[0]
+                )
             except np.linalg.LinAlgError:
                 return q, res
             step = float(np.max(np.abs(dq)))
@@ -428,10 +477,14 @@ class RobotModel:
                 )
         qc, res = self._newton(x, qc)
         if res > IK_TOLERANCE:
-            raise UnreachablePose(f"pose {np.round(x, 6).tolist()}: Newton did not converge (residual {res:.2e})")
+            raise UnreachablePose(
+                f"pose {np.round(x, 6).tolist()}: Newton did not converge (residual {res:.2e})"
+            )
         return qc
 
-    def inverse_kinematics_with_map(self, x: ArrayLike, q_guess: ArrayLike | None = None) -> tuple[FloatArray, FloatArray]:
+    def inverse_kinematics_with_map(
+        self, x: ArrayLike, q_guess: ArrayLike | None = None
+    ) -> tuple[FloatArray, FloatArray]:
         """:meth:`inverse_kinematics` plus the velocity map ``S`` at the solution.
 
         Reuses the Newton matrix of the converged iterate, so ``S`` costs one
@@ -464,7 +517,9 @@ class RobotModel:
         """
         qa = np.asarray(q_a, dtype=float)
         if qa.shape != (self.n_act,) or not np.all(np.isfinite(qa)):
-            raise ConfigError(f"q_a must be {self.n_act} finite actuator angles {list(self.actuated_joint_names)}, got {qa.tolist()}")
+            raise ConfigError(
+                f"q_a must be {self.n_act} finite actuator angles {list(self.actuated_joint_names)}, got {qa.tolist()}"
+            )
         q = self.q_home if q_guess is None else self._check_q(q_guess, "q_guess")
         x = self._raw_task(q)
         err = math.inf
@@ -644,7 +699,9 @@ class RobotModel:
         else:
             w = np.asarray(weights, dtype=float)
             if w.shape != (self.n_act,) or not np.all(np.isfinite(w)) or np.any(w <= 0):
-                raise ConfigError(f"weights must be {self.n_act} finite numbers > 0, got {w.tolist()}")
+                raise ConfigError(
+                    f"weights must be {self.n_act} finite numbers > 0, got {w.tolist()}"
+                )
         if not math.isfinite(preload):
             raise ConfigError(f"preload must be finite, got {preload}")
         Ja = J[mask]
@@ -668,10 +725,14 @@ class RobotModel:
         if preload != 0.0:
             red = int(mask.sum()) - self.n_task
             if red < 1:
-                raise ConfigError(f"preload={preload} needs actuation redundancy; the active actuators give none")
+                raise ConfigError(
+                    f"preload={preload} needs actuation redundancy; the active actuators give none"
+                )
             _, _, Vt = np.linalg.svd(Ja.T)
             if red != 1:
-                raise ConfigError(f"preload needs exactly one redundant actuator, the active actuation has {red}")
+                raise ConfigError(
+                    f"preload needs exactly one redundant actuator, the active actuation has {red}"
+                )
             nvec = np.zeros(self.n_act)
             nvec[mask] = Vt[-1]
             if nvec[np.argmax(np.abs(nvec))] < 0:
@@ -717,7 +778,9 @@ class RobotModel:
         mask = self._active_mask(active)
         lim = self.effort_limit if limits is None else np.asarray(limits, dtype=float)
         if lim.shape != (self.n_act,) or not np.all(lim > 0):
-            raise ConfigError(f"limits must be {self.n_act} numbers > 0, got {np.asarray(lim).tolist()}")
+            raise ConfigError(
+                f"limits must be {self.n_act} numbers > 0, got {np.asarray(lim).tolist()}"
+            )
         w = np.ones(self.n_act) if weights is None else np.asarray(weights, dtype=float)
         if w.shape != (self.n_act,) or np.any(w <= 0) or not np.all(np.isfinite(w)):
             raise ConfigError(f"weights must be {self.n_act} finite numbers > 0")
@@ -797,7 +860,9 @@ def resolve_robot_path(name_or_path: str | Path) -> Path:
     cand = robot_directory() / f"{s}.urdf"
     if cand.is_file():
         return cand
-    raise UrdfError(f"unknown robot {s!r}; shipped robots: {', '.join(available_robots())} (or give a .urdf path)")
+    raise UrdfError(
+        f"unknown robot {s!r}; shipped robots: {', '.join(available_robots())} (or give a .urdf path)"
+    )
 
 
 def load_robot(name_or_path: str | Path = "planar_4rrr") -> RobotModel:

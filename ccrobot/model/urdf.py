@@ -99,16 +99,29 @@ def _name(elem: ET.Element, what: str, path: str) -> str:
     if not name:
         raise UrdfError(f"{path}: a <{what}> has no name attribute")
     if name != name.strip() or any(ch.isspace() for ch in name):
-        raise UrdfError(f"{path}: <{what}> name {name!r} contains whitespace; use names without spaces")
+        raise UrdfError(
+            f"{path}: <{what}> name {name!r} contains whitespace; use names without spaces"
+        )
     return name
 
 
 def _origin(elem: ET.Element | None, where: str, path: str) -> np.ndarray:
     """4x4 homogeneous transform of an ``xyz``/``rpy`` pair (URDF convention)."""
-    xyz = _floats(elem.get("xyz", "0 0 0") if elem is not None else "0 0 0", 3, f"{where} xyz", path)
-    rpy = _floats(elem.get("rpy", "0 0 0") if elem is not None else "0 0 0", 3, f"{where} rpy", path)
+    xyz = _floats(
+        elem.get("xyz", "0 0 0") if elem is not None else "0 0 0", 3, f"{where} xyz", path
+    )
+    rpy = _floats(
+        elem.get("rpy", "0 0 0") if elem is not None else "0 0 0", 3, f"{where} rpy", path
+    )
     r, p, y = rpy
-    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
+    cr, sr, cp, sp, cy, sy = (
+        math.cos(r),
+        math.sin(r),
+        math.cos(p),
+        math.sin(p),
+        math.cos(y),
+        math.sin(y),
+    )
     rot = np.array(
         [
             [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
@@ -157,7 +170,9 @@ def read_robot_description(path: str | Path) -> RobotDescription:
     p = Path(path)
     spath = str(p)
     if not p.is_file():
-        raise UrdfError(f"{spath}: no such URDF file (give a shipped robot name or an existing .urdf path)")
+        raise UrdfError(
+            f"{spath}: no such URDF file (give a shipped robot name or an existing .urdf path)"
+        )
     try:
         text = p.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
@@ -170,7 +185,9 @@ def parse_robot_description(text: str, path: str = "<string>") -> RobotDescripti
     try:
         root = ET.fromstring(text)
     except ET.ParseError as exc:
-        raise UrdfError(f"{path}: not well-formed XML ({exc}); a URDF is an XML <robot> document") from None
+        raise UrdfError(
+            f"{path}: not well-formed XML ({exc}); a URDF is an XML <robot> document"
+        ) from None
     if root.tag != "robot":
         raise UrdfError(f"{path}: root element is <{root.tag}>, a URDF needs <robot>")
     name = root.get("name") or Path(path).stem
@@ -202,65 +219,124 @@ def parse_robot_description(text: str, path: str = "<string>") -> RobotDescripti
         child = child_e.get("link") if child_e is not None else None
         for role, lk in (("parent", parent), ("child", child)):
             if not lk or lk not in links:
-                raise UrdfError(f"{path}: joint {jname!r} names {role} link {lk!r}, which is not a <link> of the robot")
+                raise UrdfError(
+                    f"{path}: joint {jname!r} names {role} link {lk!r}, which is not a <link> of the robot"
+                )
         assert parent is not None and child is not None
         if child in children:
-            raise UrdfError(f"{path}: link {child!r} is the child of two joints; the tree must be a tree (cut loops with <loop_joint>)")
+            raise UrdfError(
+                f"{path}: link {child!r} is the child of two joints; the tree must be a tree (cut loops with <loop_joint>)"
+            )
         children.add(child)
         _origin(j.find("origin"), f"joint {jname!r} origin", path)
         dyn = j.find("dynamics")
         lim = j.find("limit")
-        damping = _float_attr(dyn, "damping", 0.0, f"joint {jname!r} dynamics", path) if dyn is not None else 0.0
-        friction = _float_attr(dyn, "friction", 0.0, f"joint {jname!r} dynamics", path) if dyn is not None else 0.0
+        damping = (
+            _float_attr(dyn, "damping", 0.0, f"joint {jname!r} dynamics", path)
+            if dyn is not None
+            else 0.0
+        )
+        friction = (
+            _float_attr(dyn, "friction", 0.0, f"joint {jname!r} dynamics", path)
+            if dyn is not None
+            else 0.0
+        )
         if damping < 0 or friction < 0:
-            raise UrdfError(f"{path}: joint {jname!r} dynamics damping/friction must be >= 0, got {damping}, {friction}")
-        effort = _float_attr(lim, "effort", 0.0, f"joint {jname!r} limit", path) if lim is not None else 0.0
+            raise UrdfError(
+                f"{path}: joint {jname!r} dynamics damping/friction must be >= 0, got {damping}, {friction}"
+            )
+        effort = (
+            _float_attr(lim, "effort", 0.0, f"joint {jname!r} limit", path)
+            if lim is not None
+            else 0.0
+        )
         if jtype == "revolute":
             if lim is None:
-                raise UrdfError(f"{path}: revolute joint {jname!r} needs a <limit lower upper effort velocity/> element")
+                raise UrdfError(
+                    f"{path}: revolute joint {jname!r} needs a <limit lower upper effort velocity/> element"
+                )
             if effort < 0:
                 raise UrdfError(f"{path}: joint {jname!r} limit effort must be >= 0, got {effort}")
             ax = j.find("axis")
-            axis = _floats(ax.get("xyz", "1 0 0") if ax is not None else "1 0 0", 3, f"joint {jname!r} axis", path)
+            axis = _floats(
+                ax.get("xyz", "1 0 0") if ax is not None else "1 0 0",
+                3,
+                f"joint {jname!r} axis",
+                path,
+            )
             if np.linalg.norm(axis) < 1e-12:
                 raise UrdfError(f"{path}: joint {jname!r} axis is zero; give a unit direction")
         joints[jname] = JointSpec(jname, jtype, parent, child, damping, friction, effort)
     roots = [lk for lk in links if lk not in children]
     if len(roots) != 1:
-        raise UrdfError(f"{path}: the tree must have exactly one root link, found {len(roots)}: {roots}")
+        raise UrdfError(
+            f"{path}: the tree must have exactly one root link, found {len(roots)}: {roots}"
+        )
 
     loops: list[LoopJoint] = []
     loop_names: set[str] = set()
     for lj in root.findall("loop_joint"):
         lname = _name(lj, "loop_joint", path)
         if lname in loop_names or lname in joints:
-            raise UrdfError(f"{path}: duplicate joint name {lname!r} (loop joint); joint names must be unique")
+            raise UrdfError(
+                f"{path}: duplicate joint name {lname!r} (loop joint); joint names must be unique"
+            )
         loop_names.add(lname)
         ltype = lj.get("type", "")
         if ltype != "revolute":
-            raise UrdfError(f"{path}: loop_joint {lname!r} has type {ltype!r}; only type=\"revolute\" is supported")
+            raise UrdfError(
+                f'{path}: loop_joint {lname!r} has type {ltype!r}; only type="revolute" is supported'
+            )
         ends = []
         for tag in ("link1", "link2"):
             e = lj.find(tag)
             if e is None:
-                raise UrdfError(f"{path}: loop_joint {lname!r} needs a <{tag} link=... xyz=... rpy=.../> child")
+                raise UrdfError(
+                    f"{path}: loop_joint {lname!r} needs a <{tag} link=... xyz=... rpy=.../> child"
+                )
             lk = e.get("link")
             if not lk or lk not in links:
-                raise UrdfError(f"{path}: loop_joint {lname!r} <{tag}> names link {lk!r}, which is not a <link> of the robot")
+                raise UrdfError(
+                    f"{path}: loop_joint {lname!r} <{tag}> names link {lk!r}, which is not a <link> of the robot"
+                )
             ends.append((lk, _origin(e, f"loop_joint {lname!r} {tag}", path)))
         if ends[0][0] == ends[1][0]:
             raise UrdfError(f"{path}: loop_joint {lname!r} connects link {ends[0][0]!r} to itself")
         ax = lj.find("axis")
-        axis = np.array(_floats(ax.get("xyz", "0 0 1") if ax is not None else "0 0 1", 3, f"loop_joint {lname!r} axis", path))
+        axis = np.array(
+            _floats(
+                ax.get("xyz", "0 0 1") if ax is not None else "0 0 1",
+                3,
+                f"loop_joint {lname!r} axis",
+                path,
+            )
+        )
         if np.linalg.norm(axis) < 1e-12:
             raise UrdfError(f"{path}: loop_joint {lname!r} axis is zero; give a unit direction")
         dyn = lj.find("dynamics")
-        damping = _float_attr(dyn, "damping", 0.0, f"loop_joint {lname!r} dynamics", path) if dyn is not None else 0.0
-        friction = _float_attr(dyn, "friction", 0.0, f"loop_joint {lname!r} dynamics", path) if dyn is not None else 0.0
+        damping = (
+            _float_attr(dyn, "damping", 0.0, f"loop_joint {lname!r} dynamics", path)
+            if dyn is not None
+            else 0.0
+        )
+        friction = (
+            _float_attr(dyn, "friction", 0.0, f"loop_joint {lname!r} dynamics", path)
+            if dyn is not None
+            else 0.0
+        )
         if damping < 0 or friction < 0:
             raise UrdfError(f"{path}: loop_joint {lname!r} dynamics damping/friction must be >= 0")
         loops.append(
-            LoopJoint(lname, ends[0][0], ends[1][0], ends[0][1], ends[1][1], axis / np.linalg.norm(axis), damping, friction)
+            LoopJoint(
+                lname,
+                ends[0][0],
+                ends[1][0],
+                ends[0][1],
+                ends[1][1],
+                axis / np.linalg.norm(axis),
+                damping,
+                friction,
+            )
         )
 
     actuated: list[str] = []
@@ -273,26 +349,38 @@ def parse_robot_description(text: str, path: str = "<string>") -> RobotDescripti
                     f"(valid: {', '.join(n for n, s in joints.items() if s.type == 'revolute')})"
                 )
             if joints[jn].type != "revolute":
-                raise UrdfError(f"{path}: transmission {tr.get('name')!r} actuates {jn!r}, a {joints[jn].type} joint; only revolute joints can be actuated")
+                raise UrdfError(
+                    f"{path}: transmission {tr.get('name')!r} actuates {jn!r}, a {joints[jn].type} joint; only revolute joints can be actuated"
+                )
             if jn in actuated:
                 raise UrdfError(f"{path}: joint {jn!r} appears in two transmissions")
             actuated.append(jn)
 
     tasks = root.findall("task")
     if len(tasks) != 1:
-        raise UrdfError(f"{path}: need exactly one <task link=... coordinates=\"x y yaw\"/> element, found {len(tasks)}")
+        raise UrdfError(
+            f'{path}: need exactly one <task link=... coordinates="x y yaw"/> element, found {len(tasks)}'
+        )
     te = tasks[0]
     tlink = te.get("link")
     if not tlink or tlink not in links:
         raise UrdfError(f"{path}: <task> names link {tlink!r}, which is not a <link> of the robot")
     coords = tuple((te.get("coordinates") or "x y yaw").split())
-    if not coords or any(c not in TASK_COORDINATES for c in coords) or len(set(coords)) != len(coords):
-        raise UrdfError(f"{path}: <task> coordinates={' '.join(coords)!r}; use distinct names from {' '.join(TASK_COORDINATES)}")
+    if (
+        not coords
+        or any(c not in TASK_COORDINATES for c in coords)
+        or len(set(coords)) != len(coords)
+    ):
+        raise UrdfError(
+            f"{path}: <task> coordinates={' '.join(coords)!r}; use distinct names from {' '.join(TASK_COORDINATES)}"
+        )
     coords = tuple(c for c in TASK_COORDINATES if c in coords)
     home = te.get("home")
     home_vals = tuple(_floats(home, len(coords), "<task> home", path)) if home is not None else None
     task = TaskSpec(tlink, coords, home_vals, _origin(te, "<task>", path))
-    return RobotDescription(path, name, text, tuple(links), joints, tuple(loops), tuple(actuated), task)
+    return RobotDescription(
+        path, name, text, tuple(links), joints, tuple(loops), tuple(actuated), task
+    )
 
 
 def _check_inertial(link: ET.Element, lname: str, path: str) -> None:
@@ -304,7 +392,9 @@ def _check_inertial(link: ET.Element, lname: str, path: str) -> None:
         raise UrdfError(f"{path}: link {lname!r} <inertial> needs <mass value=.../>")
     mass = _floats(m.get("value", ""), 1, f"link {lname!r} mass", path)[0]
     if mass <= 0.0:
-        raise UrdfError(f"{path}: link {lname!r} has mass {mass}; mass must be > 0 (omit <inertial> for a massless link)")
+        raise UrdfError(
+            f"{path}: link {lname!r} has mass {mass}; mass must be > 0 (omit <inertial> for a massless link)"
+        )
     ie = inertial.find("inertia")
     if ie is None:
         raise UrdfError(f"{path}: link {lname!r} <inertial> needs an <inertia .../> element")

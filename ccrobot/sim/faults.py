@@ -52,13 +52,21 @@ class ActuatorFault:
 
     def __post_init__(self) -> None:
         if self.kind not in ACTUATOR_FAULT_KINDS:
-            raise ConfigError(f"fault kind {self.kind!r}: valid are {', '.join(ACTUATOR_FAULT_KINDS)}")
-        if isinstance(self.actuator, bool) or not isinstance(self.actuator, (int, np.integer)) or self.actuator < 0:
+            raise ConfigError(
+                f"fault kind {self.kind!r}: valid are {', '.join(ACTUATOR_FAULT_KINDS)}"
+            )
+        if (
+            isinstance(self.actuator, bool)
+            or not isinstance(self.actuator, (int, np.integer))
+            or self.actuator < 0
+        ):
             raise ConfigError(f"fault actuator {self.actuator!r} must be an index >= 0")
         if not (math.isfinite(self.time) and self.time >= 0):
             raise ConfigError(f"fault time {self.time} must be finite and >= 0 [s]")
         if not math.isfinite(self.value) or (self.kind == "limit" and self.value <= 0):
-            raise ConfigError(f"fault value {self.value}: a reduced limit must be > 0, a stuck torque finite")
+            raise ConfigError(
+                f"fault value {self.value}: a reduced limit must be > 0, a stuck torque finite"
+            )
 
 
 @dataclass(frozen=True)
@@ -69,8 +77,15 @@ class SensorDropout:
     duration: float
 
     def __post_init__(self) -> None:
-        if not (math.isfinite(self.time) and self.time >= 0 and math.isfinite(self.duration) and self.duration > 0):
-            raise ConfigError(f"sensor dropout time={self.time}, duration={self.duration}: need time >= 0, duration > 0")
+        if not (
+            math.isfinite(self.time)
+            and self.time >= 0
+            and math.isfinite(self.duration)
+            and self.duration > 0
+        ):
+            raise ConfigError(
+                f"sensor dropout time={self.time}, duration={self.duration}: need time >= 0, duration > 0"
+            )
 
     def active(self, t: float) -> bool:
         return self.time - 1e-12 <= t < self.time + self.duration - 1e-12
@@ -86,7 +101,9 @@ class FaultConfig:
     def check(self, n_act: int) -> None:
         for f in self.actuators:
             if f.actuator >= n_act:
-                raise ConfigError(f"fault actuator index {f.actuator} >= number of actuators {n_act}")
+                raise ConfigError(
+                    f"fault actuator index {f.actuator} >= number of actuators {n_act}"
+                )
 
     def apply_torque(self, t: float, tau: FloatArray) -> tuple[FloatArray, FloatArray | None]:
         """Faulty torque and the reduced limits (None when no limit fault is active)."""

@@ -7,9 +7,9 @@ Each file breaks exactly one rule; EXPECTED maps file name -> (exit code of
 from __future__ import annotations
 
 import re
+from pathlib import Path
 
 import numpy as np
-from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 SRC = (HERE.parents[1] / "urdf" / "planar_4rrr.urdf").read_text()
@@ -18,7 +18,7 @@ EXPECTED = {
     "not_xml.urdf": (2, "not well-formed XML"),
     "truncated.urdf": (2, "not well-formed XML"),
     "loop_missing_link.urdf": (2, "leg9_distal"),
-    "loop_prismatic.urdf": (2, "only type=\"revolute\""),
+    "loop_prismatic.urdf": (2, 'only type="revolute"'),
     "duplicate_link.urdf": (2, "duplicate link name"),
     "duplicate_joint.urdf": (2, "duplicate joint name"),
     "zero_mass.urdf": (2, "mass must be > 0"),
@@ -46,21 +46,38 @@ def build() -> dict[str, str]:
         "not_xml.urdf": "this is not a robot description\n",
         "truncated.urdf": SRC[: len(SRC) // 2],
         "loop_missing_link.urdf": _sub(r'<link1 link="leg2_distal"', '<link1 link="leg9_distal"'),
-        "loop_prismatic.urdf": _sub(r'<loop_joint name="leg3_platform" type="revolute"', '<loop_joint name="leg3_platform" type="prismatic"'),
+        "loop_prismatic.urdf": _sub(
+            r'<loop_joint name="leg3_platform" type="revolute"',
+            '<loop_joint name="leg3_platform" type="prismatic"',
+        ),
         "duplicate_link.urdf": _sub(r'<link name="leg2_distal">', '<link name="leg2_proximal">'),
         "duplicate_joint.urdf": _sub(r'<joint name="leg3_elbow"', '<joint name="leg2_elbow"'),
         "zero_mass.urdf": _sub(r'<mass value="0.3"/>', '<mass value="0"/>', 1),
         "negative_mass.urdf": _sub(r'<mass value="0.5"/>', '<mass value="-0.5"/>'),
         "inertia_not_pd.urdf": _sub(r'izz="0.001"', 'izz="-0.001"'),
         "task_missing_link.urdf": _sub(r'<task link="platform"', '<task link="end_effector"'),
-        "transmission_missing_joint.urdf": _sub(r'<joint name="leg4_actuator"><hardwareInterface>', '<joint name="leg7_actuator"><hardwareInterface>'),
-        "continuous_joint.urdf": _sub(r'<joint name="leg2_elbow" type="revolute">', '<joint name="leg2_elbow" type="continuous">'),
-        "loops_not_closed.urdf": _sub(r'<link1 link="leg3_distal" xyz="0.3 0.0 0.0"', '<link1 link="leg3_distal" xyz="0.31 0.0 0.0"'),
+        "transmission_missing_joint.urdf": _sub(
+            r'<joint name="leg4_actuator"><hardwareInterface>',
+            '<joint name="leg7_actuator"><hardwareInterface>',
+        ),
+        "continuous_joint.urdf": _sub(
+            r'<joint name="leg2_elbow" type="revolute">',
+            '<joint name="leg2_elbow" type="continuous">',
+        ),
+        "loops_not_closed.urdf": _sub(
+            r'<link1 link="leg3_distal" xyz="0.3 0.0 0.0"',
+            '<link1 link="leg3_distal" xyz="0.31 0.0 0.0"',
+        ),
         "non_planar.urdf": _sub(r'<axis xyz="0 0 1"/>', '<axis xyz="1 0 0"/>'),
     }
     ua = SRC
     for k in (3, 4):
-        ua = re.sub(rf'  <transmission name="leg{k}_actuator_transmission">.*?</transmission>\n', "", ua, flags=re.S)
+        ua = re.sub(
+            rf'  <transmission name="leg{k}_actuator_transmission">.*?</transmission>\n',
+            "",
+            ua,
+            flags=re.S,
+        )
     files["under_actuated.urdf"] = ua
     # Pin the middle of every proximal link to the base: closed at home, but
     # 6 + 8 independent constraints on 9 tree joints lock the mechanism.

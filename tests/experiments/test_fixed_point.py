@@ -5,7 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ccrobot.experiments.fixed_point import omega_reaction, predicted_motion, run_fixed_point, section2_terms
+from ccrobot.experiments.fixed_point import (
+    omega_reaction,
+    predicted_motion,
+    run_fixed_point,
+    section2_terms,
+)
 from ccrobot.symbolic.section2 import Section2SingularError
 
 
@@ -28,7 +33,9 @@ def test_fixed_point_vn_gives_exact_force_tracking(fp_runs):
 def test_fixed_point_motion_is_the_environment_response(fp_runs):
     """Between control instants the held torque lets F drift: the error is O(T) (ZOH), so 4x the rate gives ~4x less."""
     e1 = np.max(np.abs(fp_runs["fixed_point"].x - predicted_motion(fp_runs["fixed_point"])))
-    e4 = np.max(np.abs(fp_runs["fixed_point_fast"].x - predicted_motion(fp_runs["fixed_point_fast"])))
+    e4 = np.max(
+        np.abs(fp_runs["fixed_point_fast"].x - predicted_motion(fp_runs["fixed_point_fast"]))
+    )
     assert e1 < 5e-4
     assert 3.0 < e1 / e4 < 5.0
 
@@ -45,10 +52,18 @@ def test_fixed_point_satisfies_vn_equals_delta():
     A = rng.normal(size=(3, 3))
     Mbar = A @ A.T + 0.5 * np.eye(3)
     Me, Be, Ke = 0.5 * np.eye(3), np.eye(3), 10 * np.eye(3)
-    kw = dict(Fd=rng.normal(size=3), e=rng.normal(size=3), e_dot=rng.normal(size=3), xd_ddot=rng.normal(size=3),
-              delta=rng.normal(size=3), delta_dot=rng.normal(size=3))
+    kw = dict(
+        Fd=rng.normal(size=3),
+        e=rng.normal(size=3),
+        e_dot=rng.normal(size=3),
+        xd_ddot=rng.normal(size=3),
+        delta=rng.normal(size=3),
+        delta_dot=rng.normal(size=3),
+    )
     base = section2_terms(Mbar, Me, Be, Ke, 200 * np.eye(3), 10 * np.eye(3), vn=np.zeros(3), **kw)
-    at = section2_terms(Mbar, Me, Be, Ke, 200 * np.eye(3), 10 * np.eye(3), vn=base.vn_fixed_point, **kw)
+    at = section2_terms(
+        Mbar, Me, Be, Ke, 200 * np.eye(3), 10 * np.eye(3), vn=base.vn_fixed_point, **kw
+    )
     np.testing.assert_allclose(at.delta, base.vn_fixed_point, rtol=1e-10, atol=1e-10)
     np.testing.assert_allclose(at.force_predicted, kw["Fd"], rtol=1e-10, atol=1e-10)
     # Ω is SPD under the reaction convention

@@ -16,13 +16,29 @@ make_broken = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(make_broken)
 
 EXPECTED_SHIPPED = {
-    "planar_4rrr": dict(n_tree_dof=9, n_loops=3, n_constraints=6, mobility=3, n_actuated=4, redundancy=1),
-    "planar_3rrr": dict(n_tree_dof=7, n_loops=2, n_constraints=4, mobility=3, n_actuated=3, redundancy=0),
-    "five_bar": dict(n_tree_dof=4, n_loops=1, n_constraints=2, mobility=2, n_actuated=2, redundancy=0),
+    "planar_4rrr": dict(
+        n_tree_dof=9, n_loops=3, n_constraints=6, mobility=3, n_actuated=4, redundancy=1
+    ),
+    "planar_3rrr": dict(
+        n_tree_dof=7, n_loops=2, n_constraints=4, mobility=3, n_actuated=3, redundancy=0
+    ),
+    "five_bar": dict(
+        n_tree_dof=4, n_loops=1, n_constraints=2, mobility=2, n_actuated=2, redundancy=0
+    ),
 }
 KEYS = {
-    "name", "n_tree_dof", "n_loops", "n_constraints", "mobility", "n_actuated", "redundancy",
-    "task_coordinates", "home_pose", "residual_at_home_m", "actuation_condition_at_home", "problems",
+    "name",
+    "n_tree_dof",
+    "n_loops",
+    "n_constraints",
+    "mobility",
+    "n_actuated",
+    "redundancy",
+    "task_coordinates",
+    "home_pose",
+    "residual_at_home_m",
+    "actuation_condition_at_home",
+    "problems",
 }
 
 
@@ -47,7 +63,9 @@ def test_check_shipped_robot(capsys, name):
 
 def test_broken_files_are_up_to_date():
     for fname, text in make_broken.build().items():
-        assert (DATA / "broken" / fname).read_text() == text, f"run python tests/data/make_broken.py ({fname})"
+        assert (DATA / "broken" / fname).read_text() == text, (
+            f"run python tests/data/make_broken.py ({fname})"
+        )
 
 
 @pytest.mark.parametrize("fname", sorted(make_broken.EXPECTED))

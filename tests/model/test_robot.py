@@ -12,7 +12,12 @@ import pytest
 from scipy.optimize import lsq_linear
 
 import ccrobot
-from ccrobot.errors import ConfigError, InconsistentActuation, SingularConfiguration, UnreachablePose
+from ccrobot.errors import (
+    ConfigError,
+    InconsistentActuation,
+    SingularConfiguration,
+    UnreachablePose,
+)
 
 ROBOTS = ["planar_4rrr", "planar_3rrr", "five_bar"]
 
@@ -81,9 +86,22 @@ def test_five_bar_ik_fk_jacobian_match_closed_form(five_bar):
     for x in random_poses(five_bar, 20, seed=1, span=(0.06, 0.06)):
         q = five_bar.inverse_kinematics(x)
         np.testing.assert_allclose(q, five_bar_ik_closed_form(x), atol=1e-10)
-        np.testing.assert_allclose(five_bar.forward_kinematics(q[five_bar.actuated_index])[five_bar.actuated_index], q[five_bar.actuated_index], atol=1e-10)
-        np.testing.assert_allclose(five_bar.task_pose(five_bar.forward_kinematics(q[five_bar.actuated_index])), five_bar_fk_closed_form(q[five_bar.actuated_index]), atol=1e-10)
-        np.testing.assert_allclose(five_bar.jacobian_actuated_from_task(q), five_bar_jacobian_closed_form(x), rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(
+            five_bar.forward_kinematics(q[five_bar.actuated_index])[five_bar.actuated_index],
+            q[five_bar.actuated_index],
+            atol=1e-10,
+        )
+        np.testing.assert_allclose(
+            five_bar.task_pose(five_bar.forward_kinematics(q[five_bar.actuated_index])),
+            five_bar_fk_closed_form(q[five_bar.actuated_index]),
+            atol=1e-10,
+        )
+        np.testing.assert_allclose(
+            five_bar.jacobian_actuated_from_task(q),
+            five_bar_jacobian_closed_form(x),
+            rtol=1e-9,
+            atol=1e-9,
+        )
 
 
 # ----------------------------------------------------------------------------- all robots
@@ -110,10 +128,14 @@ def test_jacobians_match_finite_differences_of_ik(robots, name):
         for k in range(robot.n_task):
             dx = np.zeros(robot.n_task)
             dx[k] = h
-            S_fd[:, k] = (robot.inverse_kinematics(x + dx, q) - robot.inverse_kinematics(x - dx, q)) / (2 * h)
+            S_fd[:, k] = (
+                robot.inverse_kinematics(x + dx, q) - robot.inverse_kinematics(x - dx, q)
+            ) / (2 * h)
         # central differences: truncation O(h^2) ~ 1e-12, rounding ~ 1e-10 / h
         assert np.max(np.abs(S - S_fd)) <= 1e-6 * np.max(np.abs(S))
-        np.testing.assert_allclose(robot.jacobian_actuated_from_task(q), S[robot.actuated_index], atol=0)
+        np.testing.assert_allclose(
+            robot.jacobian_actuated_from_task(q), S[robot.actuated_index], atol=0
+        )
 
 
 @pytest.mark.parametrize("name", ROBOTS)
@@ -156,7 +178,9 @@ def test_task_dynamics_matches_pinocchio_constraint_dynamics(robots, name):
         J = robot.jacobian_actuated_from_task(q)
         xdd = np.linalg.solve(Mbar, J.T @ tau_a - hbar)
         xdd_pin = _pinocchio_task_acceleration(robot, q, xdot, tau_a)
-        np.testing.assert_allclose(xdd, xdd_pin, rtol=0, atol=1e-8 * max(1.0, np.max(np.abs(xdd_pin))))
+        np.testing.assert_allclose(
+            xdd, xdd_pin, rtol=0, atol=1e-8 * max(1.0, np.max(np.abs(xdd_pin)))
+        )
 
 
 def test_task_dynamics_home_values(robot4):
@@ -232,7 +256,9 @@ def test_preload_without_redundancy_is_an_error(robot3):
 
 def test_two_failed_actuators_cannot_produce_a_wrench(robot4):
     with pytest.raises(SingularConfiguration):
-        robot4.resolve_redundancy(robot4.q_home, np.ones(3), active=np.array([True, False, False, True]))
+        robot4.resolve_redundancy(
+            robot4.q_home, np.ones(3), active=np.array([True, False, False, True])
+        )
 
 
 # ----------------------------------------------------------------------------- errors and singularity
@@ -300,9 +326,15 @@ def test_bounded_redundancy_shares_load_within_limits(robot4):
     # optimality against an independent solver: scipy SLSQP on the same QP
     from scipy.optimize import minimize
 
-    res = minimize(lambda t: 0.5 * t @ t, tau_mn, jac=lambda t: t, method="SLSQP",
-                   constraints=[{"type": "eq", "fun": lambda t: J.T @ t - F, "jac": lambda t: J.T}],
-                   bounds=[(-lim, lim) for lim in limits], options={"ftol": 1e-14, "maxiter": 200})
+    res = minimize(
+        lambda t: 0.5 * t @ t,
+        tau_mn,
+        jac=lambda t: t,
+        method="SLSQP",
+        constraints=[{"type": "eq", "fun": lambda t: J.T @ t - F, "jac": lambda t: J.T}],
+        bounds=[(-lim, lim) for lim in limits],
+        options={"ftol": 1e-14, "maxiter": 200},
+    )
     assert res.success
     np.testing.assert_allclose(tau, res.x, atol=1e-6)
 
