@@ -38,7 +38,7 @@ import numpy as np
 
 from ccrobot.control.nn import INPUT_MODES
 from ccrobot.engine.layout import Layout
-from ccrobot.engine.linalg import ldl_factor, ldl_solve_factored, sparse
+from ccrobot.engine.linalg import block_solve, ldl_factor, ldl_solve_factored, sparse
 from ccrobot.engine.plant import max_abs
 from ccrobot.errors import ConfigError
 from ccrobot.model.robot import IK_TOLERANCE, RANK_RTOL, RobotModel
@@ -47,11 +47,9 @@ from ccrobot.symbolic.dynamics import SymbolicRobot
 SX = ca.SX
 
 #: Conditional Newton steps of the q(x) tracker per tick (numpy: until 1e-12, typically 1-2).
-TRACKER_ITERATIONS = 3
+TRACKER_ITERATIONS = 2
 #: Step clamp of RobotModel's Newton [rad].
 _NEWTON_STEP_LIMIT = 0.3
-#: Estimator filter settling before the first RLS update, in units of 1/λ (estimator module).
-_WARMUP = 10.0
 
 
 @dataclass(frozen=True)
@@ -292,7 +290,7 @@ class SymbolicController:
             c, tq, A = kin(q)
             Fv = ca.vertcat(c, tq - x)
             res = max_abs(Fv)
-            dq = ca.solve(A, -Fv)
+            dq = block_solve(A, -Fv)
             step = max_abs(dq)
             dq = ca.if_else(step > _NEWTON_STEP_LIMIT, dq * (_NEWTON_STEP_LIMIT / step), dq)
             q = ca.if_else(res > IK_TOLERANCE, q + dq, q)
@@ -301,9 +299,29 @@ class SymbolicController:
         rhs = SX.zeros(sym.n_tree, self.n)
         for j in range(self.n):
             rhs[nc + j, j] = 1.0
-        Smap = ca.solve(A, sparse(rhs))
+        Smap = block_solve(A, sparse(rhs))
         out["trk_q"], out["trk_S"], out["trk_x"] = q, ca.densify(Smap), x
+        self._A = A
         return q, Smap, res <= IK_TOLERANCE
+
+    def task_dynamics(self, q: SX, A: SX, Smap: SX, xdot: SX) -> tuple[SX, SX]:
+        """``M̄, h̄`` at the tracked ``q`` (RobotModel.task_dynamics / SymbolicRobot's reduction).
+
+        The formulas of :class:`SymbolicRobot` (``M̄ = SᵀMS``, ``h̄ = Sᵀ(M a₀ + h(q, Sẋ))``,
+        ``a₀ = −A⁻¹[J̇_c q̇; J̇_t q̇]``) with its ``M``, ``h`` and drift functions; the
+        linear solves reuse the tracker's block factorization of ``A`` instead of
+        ``casadi.solve`` (4x fewer operations).
+        """
+        sym = self.sym
+        v = ca.mtimes(Smap, xdot)
+        dc, dt = sym.drift_fn(q, v)
+        a0 = -block_solve(A, ca.vertcat(dc, dt))
+        M = sym.mass_matrix_fn(q)
+        h = sym.bias_fn(q, v)
+        Mbar = ca.mtimes([Smap.T, M, Smap])
+        Mbar = 0.5 * (Mbar + Mbar.T)
+        hbar = ca.mtimes(Smap.T, ca.mtimes(M, a0) + h)
+        return Mbar, hbar
 
     def distribute(self, t: SX, J: SX, F: SX, P: dict[str, SX]) -> tuple[SX, SX]:
         """``τ = W⁻¹ J (Jᵀ W⁻¹ J)⁻¹ F`` over the active actuators, and the Cholesky singularity test."""
@@ -399,7 +417,7 @@ class SymbolicController:
             e = xc - x
             e_dot = xc_dot - xdot
             v = xc_ddot + P["kv"] * e_dot + P["kp"] * e
-            Mbar, hbar = self.sym.task_dynamics_fn(q, xdot)
+            Mbar, hbar = self.task_dynamics(q, self._A, Smap, xdot)
             Ft = ca.mtimes(Mbar, v) + hbar
             Ft = ca.if_else(P["force_ff"] > 0.5, Ft + F, Ft)
             res.update(e=e, F_task=Ft)

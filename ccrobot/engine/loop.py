@@ -43,6 +43,7 @@ import numpy as np
 
 from ccrobot.engine.controller import ControllerSpec, SymbolicController, controller_parameters, controller_state, signal_names
 from ccrobot.engine.layout import Layout
+from ccrobot.engine.linalg import block_solve
 from ccrobot.engine.plant import (
     FAIL_ACTUATION,
     FAIL_KKT,
@@ -61,7 +62,7 @@ from ccrobot.symbolic.dynamics import SymbolicRobot
 SX, MX = ca.SX, ca.MX
 
 #: Compiler flags of the engine library (``-O3``; ``-fno-math-errno`` lets sqrt inline).
-ENGINE_FLAGS: tuple[str, ...] = ("-O3", "-fno-math-errno", "-fPIC", "-shared")
+ENGINE_FLAGS: tuple[str, ...] = ("-O2", "-march=native", "-fno-math-errno", "-fPIC", "-shared")
 
 #: Bump when the generated engine changes meaning (part of the cache key).
 ENGINE_FORMAT = "ccrobot-engine-1"
@@ -83,6 +84,24 @@ class EngineSpec:
 
     def key(self) -> str:
         return repr(dataclasses.astuple(self))
+
+
+def cpu_key() -> str:
+    """The CPU the library is built for (``-march=native`` makes the binary CPU specific)."""
+    import platform
+
+    info = ""
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8", errors="replace") as fh:
+            for line in fh:
+                if line.startswith(("model name", "flags", "Features", "CPU part")):
+                    info += line.strip() + ";"
+                    if info.count(";") >= 2:
+                        break
+    except OSError:
+        pass
+    raw = f"{platform.machine()} {platform.processor()} {info}"
+    return "cpu=" + hashlib.sha256(raw.encode()).hexdigest()[:16]
 
 
 def robot_key(robot: RobotModel) -> str:
@@ -152,7 +171,7 @@ class Engine:
         self.post_fn = self._post_function()
         self.check_fn = self._check_function()
         self.tick = self._tick_function()
-        self.key_extra = f"{ENGINE_FORMAT} {robot_key(robot)} {spec.key()} {P.describe()} {S.describe()} {R.describe()}"
+        self.key_extra = f"{ENGINE_FORMAT} {cpu_key()} {robot_key(robot)} {spec.key()} {P.describe()} {S.describe()} {R.describe()}"
         self._compiled: dict[str, CompileResult] = {}
 
     # ------------------------------------------------------------------ SX pieces
@@ -166,7 +185,7 @@ class Engine:
         rhs = SX.zeros(sym.n_tree, nt)
         for j in range(nt):
             rhs[nc + j, j] = 1.0
-        J = ca.solve(A, ca.sparsify(rhs))[[int(i) for i in robot.actuated_index], :]
+        J = block_solve(A, ca.sparsify(rhs))[[int(i) for i in robot.actuated_index], :]
         if "yaw" in robot.task_coordinates:
             j = robot.task_coordinates.index("yaw")
             cols = [J[:, i] for i in range(nt)]
@@ -415,24 +434,51 @@ class Engine:
         return ca.Function("ccrobot_tick", [s, p], [s_next, row], ["s", "p"], ["s_next", "row"])
 
     # ------------------------------------------------------------------ compiled variants
+    def batch_function(self, batch: int, rows: bool) -> ca.Function:
+        """``batch`` ticks per call: nested unrolled calls of the tick (≤ 10 per level).
+
+        ``p`` is passed by reference to every tick (no per-tick copies, unlike
+        ``mapaccum`` with a mapped parameter input). With ``rows`` the log rows
+        come back as a ``(row, batch)`` matrix.
+        """
+        if batch < 1:
+            raise ConfigError(f"batch must be >= 1, got {batch}")
+        factors = []
+        b = batch
+        while b > 1:
+            d = next((d for d in (10, 9, 8, 7, 6, 5, 4, 3, 2) if b % d == 0), b)
+            factors.append(d)
+            b //= d
+        f = self.tick
+        size = 1
+        for m in factors:
+            s = MX.sym("s", self.S.size)
+            p = MX.sym("p", self.P.size)
+            st = s
+            parts = []
+            for _ in range(m):
+                o = f.call([st, p])
+                st = o[0]
+                if rows:
+                    parts.append(o[1])
+            size *= m
+            if rows:
+                f = ca.Function(f"ccrobot_map{size}", [s, p], [st, ca.horzcat(*parts)], ["s", "p"], ["s_next", "rows"])
+            else:
+                f = ca.Function(f"ccrobot_fold{size}", [s, p], [st], ["s", "p"], ["s_next"])
+        return f
+
     def compiled(self, mode: str = "tick", batch: int = 1) -> CompileResult:
-        """Compiled ``tick`` (``mode="tick"``), ``fold`` over ``batch`` ticks or ``mapaccum`` (log rows)."""
+        """Compiled ``tick`` (``mode="tick"``), ``fold`` (metrics only) or ``map`` (log rows) over ``batch`` ticks."""
         key = f"{mode}:{batch}"
         if key in self._compiled:
-            return self._compiled[key]
-        if mode == "tick":
+            return dataclasses.replace(self._compiled[key], status="hit", reason="loaded in this process")
+        if mode == "tick" or batch == 1:
             f = self.tick
-        elif mode == "fold":
-            f = ca.Function(f"ccrobot_fold{batch}", [self.tick.mx_in(0), self.tick.mx_in(1)],
-                            [self.tick.fold(batch)(self.tick.mx_in(0), ca.repmat(self.tick.mx_in(1), 1, batch))[0]],
-                            ["s", "p"], ["s_next"])
-        elif mode == "mapaccum":
-            F = self.tick.mapaccum(f"ccrobot_acc{batch}", batch)
-            s, p = self.tick.mx_in(0), self.tick.mx_in(1)
-            S_all, rows = F(s, ca.repmat(p, 1, batch))
-            f = ca.Function(f"ccrobot_map{batch}", [s, p], [S_all[:, -1], rows], ["s", "p"], ["s_next", "rows"])
+        elif mode in ("fold", "map"):
+            f = self.batch_function(batch, rows=mode == "map")
         else:
-            raise ConfigError(f"mode {mode!r}: valid are 'tick', 'fold', 'mapaccum'")
+            raise ConfigError(f"mode {mode!r}: valid are 'tick', 'fold', 'map'")
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             info = compile_function_info(f, self.key_extra, flags=ENGINE_FLAGS)

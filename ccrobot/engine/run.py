@@ -325,7 +325,7 @@ def run_prepared(prep: Prepared, *, log: bool = True, batch: int | None = None, 
     if batch is None:
         batch = LOG_BATCH if log else FOLD_BATCH
     batch = max(1, min(batch, n_ticks)) if n_ticks else 1
-    mode = "tick" if batch == 1 else ("mapaccum" if log else "fold")
+    mode = "tick" if batch == 1 else ("map" if log else "fold")
     full = eng.caller(mode, batch)
     tail = n_ticks % batch
     rest = eng.caller("tick", 1) if tail and batch > 1 else None
@@ -414,7 +414,7 @@ def run_scenario_compiled(
     mode_batch = batch if batch is not None else (LOG_BATCH if log else FOLD_BATCH)
     t_build = time.perf_counter() - t_prep
     t_c = time.perf_counter()
-    bmode = "tick" if min(mode_batch, max(prep.n_ticks, 1)) <= 1 else ("mapaccum" if log else "fold")
+    bmode = "tick" if min(mode_batch, max(prep.n_ticks, 1)) <= 1 else ("map" if log else "fold")
     info = eng.compiled(bmode, max(1, min(mode_batch, max(prep.n_ticks, 1))))
     t_compile = time.perf_counter() - t_c
     for w in getattr(eng, "compile_warnings", []):
