@@ -14,7 +14,7 @@ import json
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -42,6 +42,9 @@ class SessionInfo:
     git: str | None
     animations: dict[str, str]  # run name → relative path of its animation HTML
     animation_note: str | None = None
+    earlier_sessions: list[dict[str, Any]] = field(
+        default_factory=list
+    )  # manifest "sessions" before this one
 
 
 def fmt(v: Any, digits: int = 3) -> str:
@@ -253,6 +256,19 @@ def _workspace(specs: list[RunSpec], R: Results, n_grid: int) -> list:
     return [Fig("workspace", cap + note, F.png_bytes(fig))]
 
 
+def _history(info: SessionInfo) -> list[Para]:
+    """Earlier sessions that computed runs (their wall times are the ones that measure the set)."""
+    rows = [
+        f"{time.strftime('%Y-%m-%d %H:%M:%S', time.localtime(x['started_unix']))}: {x.get('written', x.get('executed'))} runs "
+        f"computed in {x['runs_wall_s']:.1f} s (total {x.get('wall_time_s', float('nan')):.1f} s) on {x.get('executor')}"
+        for x in info.earlier_sessions
+        if x.get("executed") and x.get("runs_wall_s") is not None
+    ]
+    if not rows:
+        return []
+    return [Para("Earlier sessions in this directory: " + "; ".join(rows[-5:]) + ".")]
+
+
 def build_document(
     specs: list[RunSpec],
     R: Results,
@@ -280,6 +296,7 @@ def build_document(
                     + f"; this session computed {info.executed} and resumed {info.resumed}. Executor: {info.executor}; "
                     f"{info.engine_note}. Wall time of this session's runs: {info.runs_wall_s:.1f} s (the command prints the total)."
                 ),
+                *_history(info),
                 Para(
                     f"Claims: {verdicts['PASS']} PASS, {verdicts['PARTIAL']} PARTIAL, {verdicts['FAIL']} FAIL. Thresholds are fixed in ccrobot/report/claims.py and stated in every claim; verdicts follow mechanically."
                 ),

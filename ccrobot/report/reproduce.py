@@ -262,6 +262,7 @@ def _write_session(plan: _Plan) -> ReproduceSummary:
         git=_git_hash(),
         animations=links,
         animation_note=anim_note,
+        earlier_sessions=list(manifest.data["sessions"][:-1]),
     )
     doc = build_document(specs, R, claims, info, d.section2_instances, d.workspace_grid)
 

@@ -173,6 +173,29 @@ class InlineExecutor(_NoResources):
                 yield failed_payload(t, f"{type(exc).__name__}: {exc}")
 
 
+def _die_with_parent(parent_pid: int) -> None:
+    """Worker initializer: on Linux, get SIGTERM when the client process dies.
+
+    Without it a killed client leaves its workers blocked on a full result
+    pipe forever.
+    """
+    import signal
+    import sys
+
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        PR_SET_PDEATHSIG = 1
+        libc.prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+        if os.getppid() != parent_pid:  # the parent died before prctl took effect
+            os._exit(1)
+    except (OSError, AttributeError):
+        pass
+
+
 class ProcessExecutor(_NoResources):
     """Local worker processes (``concurrent.futures``, ``spawn`` context).
 
@@ -196,6 +219,8 @@ class ProcessExecutor(_NoResources):
         pool = ProcessPoolExecutor(
             max_workers=min(self.workers, len(tasks)),
             mp_context=multiprocessing.get_context("spawn"),
+            initializer=_die_with_parent,
+            initargs=(os.getpid(),),
         )
         clean = False
         try:
