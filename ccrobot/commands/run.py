@@ -1,4 +1,4 @@
-"""``ccrobot run SCENARIO [--duration S] [--set K=V ...] [--out DIR] [--force] [--json] [--quiet]``."""
+"""``ccrobot run SCENARIO [--duration S] [--set K=V ...] [--out DIR] [--force] [--json] [--quiet] [--engine numpy|compiled]``."""
 
 from __future__ import annotations
 
@@ -27,6 +27,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--json", action="store_true", help="print only the metrics JSON object")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument(
+        "--engine",
+        help="numpy (reference) or compiled (generated C); default compiled when a C compiler is available",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -35,7 +39,13 @@ def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from ccrobot.experiments.config import load_scenario, parse_set_options
-    from ccrobot.experiments.runner import _clean, prepare_output_dir, run_scenario, write_run
+    from ccrobot.engine import ENGINES, default_engine, run_with_engine
+    from ccrobot.errors import ConfigError
+    from ccrobot.experiments.runner import _clean, prepare_output_dir, write_run
+
+    engine = args.engine if args.engine is not None else default_engine()
+    if engine not in ENGINES:
+        raise ConfigError(f"--engine {engine!r} is unknown; valid: {', '.join(ENGINES)}")
 
     overrides = parse_set_options(args.set)
     if args.duration is not None:
@@ -47,7 +57,7 @@ def run(args: argparse.Namespace) -> int:
         else Path("runs") / f"{cfg.name}-{time.strftime('%Y%m%d-%H%M%S')}"
     )
     prepare_output_dir(out, args.force)  # fail before the run, not after it
-    result = run_scenario(cfg, progress=not (args.quiet or args.json))
+    result = run_with_engine(cfg, engine, progress=not (args.quiet or args.json))
     write_run(result, out, force=args.force)
     m = result.metrics
     if args.json:

@@ -173,6 +173,8 @@ class Engine:
         self.tick = self._tick_function()
         self.key_extra = f"{ENGINE_FORMAT} {cpu_key()} {robot_key(robot)} {spec.key()} {P.describe()} {S.describe()} {R.describe()}"
         self._compiled: dict[str, CompileResult] = {}
+        #: Warnings of the compilations not yet reported (the VM fallback notice).
+        self.compile_warnings: list[str] = []
 
     # ------------------------------------------------------------------ SX pieces
     def _cond_function(self) -> ca.Function:
@@ -482,7 +484,7 @@ class Engine:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             info = compile_function_info(f, self.key_extra, flags=ENGINE_FLAGS)
-        self.compile_warnings = [str(w.message) for w in caught]
+        self.compile_warnings.extend(str(w.message) for w in caught)
         self._compiled[key] = info
         return info
 

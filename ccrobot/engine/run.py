@@ -50,6 +50,7 @@ from ccrobot.experiments.runner import (
     run_scenario,
 )
 from ccrobot.model.robot import RobotModel
+from ccrobot.symbolic.codegen import FastCall
 
 #: Ticks per compiled call in the full-log mode.
 LOG_BATCH = 100
@@ -317,18 +318,39 @@ def _fail_message(code: int, k: int, T: float) -> str:
     return f"{name} at t = {k * T:.4f} s: {text} (compiled engine)"
 
 
+def _plan(n_ticks: int, log: bool, batch: int | None) -> tuple[str, int]:
+    """``(mode, ticks per call)`` of the bulk of a run (the remainder runs tick by tick)."""
+    if batch is None:
+        batch = LOG_BATCH if log else FOLD_BATCH
+    if batch <= 1 or n_ticks < batch:
+        return "tick", 1
+    return ("map" if log else "fold"), batch
+
+
 def run_prepared(prep: Prepared, *, log: bool = True, batch: int | None = None, progress: bool = False) -> dict[str, Any]:
-    """Run the compiled loop; returns ``{"state", "rows" (or None), "wall", "n_logged", "fail", "fail_k"}``."""
+    """Run the compiled loop from ``prep.state``.
+
+    Full batches of ``batch`` ticks (fixed sizes, so one library per mode
+    serves every duration), the remainder one tick per call.
+
+    Returns:
+        ``{"state", "rows" (None without log), "wall", "n_logged", "fail", "fail_k", "compile"}``.
+    """
     eng = prep.engine
     S = eng.S
     n_ticks = prep.n_ticks
-    if batch is None:
-        batch = LOG_BATCH if log else FOLD_BATCH
-    batch = max(1, min(batch, n_ticks)) if n_ticks else 1
-    mode = "tick" if batch == 1 else ("map" if log else "fold")
-    full = eng.caller(mode, batch)
-    tail = n_ticks % batch
-    rest = eng.caller("tick", 1) if tail and batch > 1 else None
+    mode, size = _plan(n_ticks, log, batch)
+    infos = []
+    t_c = time.perf_counter()
+    bulk = None
+    if mode != "tick":
+        infos.append(eng.compiled(mode, size))
+        bulk = FastCall(infos[-1].function)
+    single = None
+    if n_ticks % size or mode == "tick":
+        infos.append(eng.compiled("tick", 1))
+        single = FastCall(infos[-1].function)
+    t_compile = time.perf_counter() - t_c
     s = prep.state.copy()
     rows = np.empty((n_ticks, eng.R.size)) if log else None
     fk = S.slots["fail"].offset
@@ -337,14 +359,15 @@ def run_prepared(prep: Prepared, *, log: bool = True, batch: int | None = None, 
         from tqdm import tqdm
 
         bar = tqdm(total=n_ticks, unit="tick", mininterval=0.5, file=sys.stderr, leave=False)
-    full.args[1][:] = prep.params
-    if rest is not None:
-        rest.args[1][:] = prep.params
+    for fc in (bulk, single):
+        if fc is not None:
+            fc.args[1][:] = prep.params
     t_wall = time.perf_counter()
     k = 0
     while k < n_ticks:
-        fc = full if n_ticks - k >= batch else rest
-        m = batch if fc is full else 1
+        use_bulk = bulk is not None and n_ticks - k >= size
+        fc = bulk if use_bulk else single
+        m = size if use_bulk else 1
         fc.args[0][:] = s
         out = fc.call()
         s = out[0].copy()
@@ -361,9 +384,17 @@ def run_prepared(prep: Prepared, *, log: bool = True, batch: int | None = None, 
         bar.close()
     fail = int(s[fk])
     fail_k = int(S.get(s, "fail_k")[0]) if fail else None
-    n_logged = int(S.get(s, "k")[0]) if not fail else fail_k + (0 if fail == 5 else 1)
-    n_logged = min(n_logged, n_ticks)
-    return {"state": s, "rows": rows[:n_logged] if log else None, "wall": wall, "n_logged": n_logged, "fail": fail, "fail_k": fail_k}
+    n_logged = n_ticks if not fail else min(n_ticks, fail_k + (0 if fail == 5 else 1))
+    return {
+        "state": s,
+        "rows": rows[:n_logged] if log else None,
+        "wall": wall,
+        "n_logged": n_logged,
+        "fail": fail,
+        "fail_k": fail_k,
+        "compile": {"status": [i.status for i in infos], "libraries": [str(i.library) for i in infos if i.library],
+                    "seconds": t_compile, "mode": mode, "ticks_per_call": size},
+    }
 
 
 def _log_from_rows(eng: Engine, rows: np.ndarray, T: float, fd: np.ndarray) -> dict[str, np.ndarray]:
@@ -378,10 +409,6 @@ def _log_from_rows(eng: Engine, rows: np.ndarray, T: float, fd: np.ndarray) -> d
         out[f"signal.{sig}"] = v[:, 0] if sig == "z_norm" else v
     out["format_version"] = np.array(LOG_FORMAT_VERSION)
     return out
-
-
-def _t_of_rows(n: int, T: float) -> np.ndarray:
-    return np.array([k * T for k in range(n)], dtype=float)
 
 
 def run_scenario_compiled(
@@ -411,15 +438,11 @@ def run_scenario_compiled(
     t_prep = time.perf_counter()
     prep = prepare(cfg, check=check)
     eng = prep.engine
-    mode_batch = batch if batch is not None else (LOG_BATCH if log else FOLD_BATCH)
     t_build = time.perf_counter() - t_prep
-    t_c = time.perf_counter()
-    bmode = "tick" if min(mode_batch, max(prep.n_ticks, 1)) <= 1 else ("map" if log else "fold")
-    info = eng.compiled(bmode, max(1, min(mode_batch, max(prep.n_ticks, 1))))
-    t_compile = time.perf_counter() - t_c
-    for w in getattr(eng, "compile_warnings", []):
+    out = run_prepared(prep, log=log, batch=batch, progress=progress)
+    for w in eng.compile_warnings:
         print(f"notice: {w}", file=sys.stderr)
-    out = run_prepared(prep, log=log, batch=mode_batch, progress=progress)
+    eng.compile_warnings.clear()
     s = out["state"]
     S = eng.S
     T = prep.period
@@ -468,11 +491,12 @@ def run_scenario_compiled(
     prov = provenance(cfg)
     prov["engine"] = {
         "name": "compiled",
-        "status": info.status,
-        "library": str(info.library) if info.library else None,
-        "compile_s": t_compile,
+        "cache": out["compile"]["status"],
+        "libraries": out["compile"]["libraries"],
+        "compile_s": out["compile"]["seconds"],
         "build_s": t_build,
-        "ticks_per_call": mode_batch,
+        "mode": out["compile"]["mode"],
+        "ticks_per_call": out["compile"]["ticks_per_call"],
         "substeps": eng.spec.substeps,
         "max_projection_residual_m": float(S.get(s, "max_proj_res")[0]),
         "tracker_unconverged_ticks": int(S.get(s, "unconverged")[0]),
