@@ -299,3 +299,41 @@ def test_duplicate_execution_gives_one_record(cluster, tmp_path):
     assert [p.name for p in (out / "runs").iterdir()] == [spec.name]
     prov = json.loads((out / "runs" / spec.name / "provenance.json").read_text())
     assert prov["reproduce"]["execution_id"] == first["execution_id"]
+
+
+# ----------------------------------------------------------------------------- optional parts
+def test_fixed_point_demo_is_used_when_available(monkeypatch):
+    import types
+
+    from ccrobot.report.document import _fixed_point
+    from ccrobot.report.html import Fig, Table
+
+    def draw(fig):
+        ax = fig.subplots()
+        ax.plot([0, 1], [1, 0])
+
+    fake = types.ModuleType("ccrobot.symbolic.omega_delta")
+    fake.fixed_point_demo = lambda quick: {
+        "summary": {"iterations": 7, "force_error_N": 1e-9, "verdict": "F -> Fd"},
+        "figure": draw,
+    }
+    monkeypatch.setitem(__import__("sys").modules, "ccrobot.symbolic.omega_delta", fake)
+    blocks = _fixed_point(True)
+    assert isinstance(blocks[0], Table) and ["iterations", "7"] in blocks[0].rows
+    assert (
+        isinstance(blocks[1], Fig)
+        and blocks[1].png.startswith(b"\x89PNG")
+        and "F -> Fd" in blocks[1].caption
+    )
+
+
+def test_own_workspace_map(robot4):
+    import numpy as np
+
+    from ccrobot.report.figures import workspace_map
+
+    pts = np.array([[x, 0.4 + x, np.pi / 2] for x in np.linspace(-0.1, 0.1, 5)])
+    fig, summary = workspace_map(robot4, {"x_d": pts}, n_grid=7)
+    assert 0.0 < summary["reachable_fraction"] < 1.0
+    assert summary["min_condition_number"] >= 1.0
+    assert fig.axes
