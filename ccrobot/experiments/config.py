@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from ccrobot.errors import ConfigError
+from ccrobot.errors import CcrobotError, ConfigError
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -281,6 +281,28 @@ SCHEMA: dict[str, Key] = {
 }
 
 
+_FINGERPRINT: list[str] = []
+
+
+def code_fingerprint() -> str:
+    """SHA-256 over the package's source, scenario and URDF files (computed once per process)."""
+    if not _FINGERPRINT:
+        from ccrobot.model.robot import robot_directory
+
+        root = Path(__file__).resolve().parents[1]
+        h = hashlib.sha256()
+        files = sorted(p for ext in ("*.py", "*.toml") for p in root.rglob(ext))
+        try:
+            files += sorted(robot_directory().glob("*.urdf"))
+        except CcrobotError:
+            pass
+        for p in files:
+            h.update(str(p.relative_to(p.parents[1])).encode())
+            h.update(p.read_bytes())
+        _FINGERPRINT.append(h.hexdigest())
+    return _FINGERPRINT[0]
+
+
 def _flatten(d: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
     out: dict[str, Any] = {}
     for k, v in d.items():
@@ -468,10 +490,18 @@ class ScenarioConfig:
         return tomli_w.dumps(self.to_nested())
 
     def config_hash(self) -> str:
-        """SHA-256 of the canonical values and the ccrobot version."""
+        """SHA-256 of the canonical values, the ccrobot version and a fingerprint of its code.
+
+        The code fingerprint (every ``.py``, ``.toml`` and ``.urdf`` file of the
+        installed package) makes ``reproduce`` recompute results produced by
+        different code even when the version number did not change.
+        """
         from ccrobot import __version__
 
-        blob = json.dumps({"values": self.values, "version": __version__}, sort_keys=True)
+        blob = json.dumps(
+            {"values": self.values, "version": __version__, "code": code_fingerprint()},
+            sort_keys=True,
+        )
         return hashlib.sha256(blob.encode()).hexdigest()
 
     @property

@@ -290,9 +290,13 @@ def fixed_point_demo(quick: bool = False) -> dict[str, Any]:
     pred = predicted_motion(fp)
     motion_err = float(np.max(np.linalg.norm(fp.x[:, :2] - pred[:, :2], axis=1)))
     summary = {
-        "fixed_point": fp.summary,
-        "zero_vn": zero.summary,
-        "fixed_point_motion_vs_environment_response_m": motion_err,
+        **{f"fixed point vn: {k}": v for k, v in fp.summary.items() if k != "mode"},
+        **{
+            f"vn = 0: {k}": v
+            for k, v in zero.summary.items()
+            if k not in ("mode", "duration_s", "rate_hz")
+        },
+        "fixed point vn: motion vs environment response to Fd [m]": motion_err,
         "verdict": (
             "fixed-point vn tracks Fd exactly (force error at the control instants "
             f"{fp.summary['max_force_tracking_error_N']:.1e} N) and the motion follows the environment's response to Fd; "

@@ -3,7 +3,7 @@
 Captions state what the paper reported and what we measured; numbers come
 from the runs (:class:`~ccrobot.report.results.Results`) and the claims.
 Optional parts written by other modules are used when importable:
-``ccrobot.symbolic.omega_delta.fixed_point_demo`` (fixed-point vn
+``ccrobot.experiments.fixed_point.fixed_point_demo`` (fixed-point vn
 demonstration), ``ccrobot.viz.workspace.workspace_figure`` (workspace map;
 otherwise :func:`ccrobot.report.figures.workspace_map`).
 """
@@ -184,11 +184,11 @@ def _section2(quick: bool, n_instances: int) -> list:
 
 def _fixed_point(quick: bool) -> list:
     try:
-        from ccrobot.symbolic.omega_delta import fixed_point_demo
+        from ccrobot.experiments.fixed_point import fixed_point_demo
     except ImportError:
         return [
             Para(
-                "Fixed-point vn force-tracking demonstration: not available in this build (ccrobot.symbolic.omega_delta is not installed)."
+                "Fixed-point vn force-tracking demonstration: not available in this build (ccrobot.experiments.fixed_point is not installed)."
             )
         ]
     try:
@@ -206,8 +206,8 @@ def _fixed_point(quick: bool) -> list:
         Table(["quantity", "value"], rows),
         Fig(
             "fixed_point_vn",
-            "Paper Sec. 2, eq. (17): an appropriate vn approaching Δ forces F → Fd. Measured (fixed-point iteration on "
-            f"the corrected Δ): {verdict}",
+            "Paper Sec. 2, eq. (17): an appropriate vn approaching Δ forces F → Fd. Measured on the plant with the "
+            f"closed-form fixed point vn = Δ(vn) of the corrected Δ (reaction convention, environment (44)): {verdict}",
             png,
         ),
     ]
