@@ -435,6 +435,48 @@ class Engine:
         s_next, row = self.post_fn(s, p, carry, q, v, st["x"], st["xdot"], st["residual"], fail, proj_res, cond)
         return ca.Function("ccrobot_tick", [s, p], [s_next, row], ["s", "p"], ["s_next", "row"])
 
+    def plant_function(self) -> ca.Function:
+        """The plant alone over one control period: ``(y, tau, p) -> (y_next, residual, fail)``.
+
+        ``y = [q; v; t]``; the same stage, RK4 sub-steps, projection and
+        checks as in the tick, with the torque given (no controller, no
+        faults; saturated at the effort limit). For benchmarks and for plant
+        accuracy comparisons.
+        """
+        plant, n = self.plant, self.robot.n_tree
+        y = MX.sym("y", 2 * n + 1)
+        tau_in = MX.sym("tau", self.robot.n_act)
+        p = MX.sym("p", self.P.size)
+        Pd = self.P.sx(p)
+        q, v, t0 = y[:n], y[n : 2 * n], y[2 * n]
+        tau = ca.fmin(ca.fmax(tau_in, -Pd["limit"]), Pd["limit"])
+        h = Pd["h"]
+        hh, h6 = 0.5 * h, h / 6.0
+        fail, proj_res = MX(0), MX(0)
+        for i in range(self.spec.substeps):
+            ti = t0 + i * h if i else t0
+            if i == 0:
+                st = plant.stage_full(q=q, v=v, t=ti, p=p)
+                a1, ok = st["qdd0"] + ca.mtimes(st["Z"], tau), st["ok"]
+            else:
+                o = plant.accel(q=q, v=v, t=ti, tau=tau, p=p)
+                a1, ok = o["qdd"], o["ok"]
+            q2, v2 = q + hh * v, v + hh * a1
+            o2 = plant.accel(q=q2, v=v2, t=ti + hh, tau=tau, p=p)
+            q3, v3 = q + hh * v2, v + hh * o2["qdd"]
+            o3 = plant.accel(q=q3, v=v3, t=ti + hh, tau=tau, p=p)
+            q4, v4 = q + h * v3, v + h * o3["qdd"]
+            o4 = plant.accel(q=q4, v=v4, t=ti + h, tau=tau, p=p)
+            q_rk = q + h6 * (v + 2.0 * (v2 + v3) + v4)
+            v_rk = v + h6 * (a1 + 2.0 * (o2["qdd"] + o3["qdd"]) + o4["qdd"])
+            pr = plant.project(q=q_rk, v=v_rk, p=p)
+            fail = self.check_fn(q_rk, v_rk, pr["q_new"], pr["v_new"], pr["residual"], ok * o2["ok"] * o3["ok"] * o4["ok"], fail)
+            proj_res = ca.fmax(proj_res, pr["residual"])
+            q, v = pr["q_new"], pr["v_new"]
+        y_next = ca.vertcat(q, v, t0 + Pd["period"])
+        return ca.Function("ccrobot_plant", [y, tau_in, p], [y_next, proj_res, fail], ["y", "tau", "p"],
+                           ["y_next", "residual", "fail"])
+
     # ------------------------------------------------------------------ compiled variants
     def batch_function(self, batch: int, rows: bool) -> ca.Function:
         """``batch`` ticks per call: nested unrolled calls of the tick (≤ 10 per level).
@@ -475,12 +517,14 @@ class Engine:
         key = f"{mode}:{batch}"
         if key in self._compiled:
             return dataclasses.replace(self._compiled[key], status="hit", reason="loaded in this process")
-        if mode == "tick" or batch == 1:
+        if mode == "plant":
+            f = self.plant_function()
+        elif mode == "tick" or batch == 1:
             f = self.tick
         elif mode in ("fold", "map"):
             f = self.batch_function(batch, rows=mode == "map")
         else:
-            raise ConfigError(f"mode {mode!r}: valid are 'tick', 'fold', 'map'")
+            raise ConfigError(f"mode {mode!r}: valid are 'tick', 'fold', 'map', 'plant'")
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             info = compile_function_info(f, self.key_extra, flags=ENGINE_FLAGS)

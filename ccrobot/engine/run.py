@@ -364,21 +364,27 @@ def run_prepared(prep: Prepared, *, log: bool = True, batch: int | None = None, 
             fc.args[1][:] = prep.params
     t_wall = time.perf_counter()
     k = 0
+    check_every = max(1, 100 // size)
+    calls = 0
     while k < n_ticks:
-        use_bulk = bulk is not None and n_ticks - k >= size
-        fc = bulk if use_bulk else single
-        m = size if use_bulk else 1
+        if bulk is not None and n_ticks - k >= size:
+            fc, m = bulk, size
+        else:
+            fc, m = single, 1
         fc.args[0][:] = s
         out = fc.call()
-        s = out[0].copy()
+        s = out[0]
         if log:
             r = out[1]
             rows[k : k + m] = r.T if r.ndim == 2 else r
         k += m
+        calls += 1
         if bar is not None:
             bar.update(m)
-        if s[fk] > 0:
+        # failures are sticky in the state, so checking now and then loses nothing
+        if calls % check_every == 0 and s[fk] > 0:
             break
+    s = s.copy()
     wall = time.perf_counter() - t_wall
     if bar is not None:
         bar.close()

@@ -1,0 +1,27 @@
+"""``ccrobot bench [--json] [--quick] [--no-sweep]``: compiled engine vs numpy/Pinocchio and MuJoCo."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+NAME = "bench"
+HELP = "Benchmark the compiled engine against the numpy/Pinocchio plant, Pinocchio and MuJoCo (plant, controller, closed loop, sweep, accuracy)."
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--json", action="store_true", help="print one JSON object with every figure")
+    parser.add_argument("--quick", action="store_true", help="shorter runs (a few seconds of measurements)")
+    parser.add_argument("--no-sweep", action="store_true", help="skip the multi-process sweep throughput")
+
+
+def run(args: argparse.Namespace) -> int:
+    from ccrobot.engine.bench import format_report, run_bench
+    from ccrobot.experiments.runner import _clean
+
+    res = run_bench(quick=args.quick, sweep=not args.no_sweep)
+    if args.json:
+        print(json.dumps(_clean(res)))
+    else:
+        print(format_report(res), end="")
+    return 0
