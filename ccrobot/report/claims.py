@@ -473,6 +473,32 @@ def measure_c8(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
     return measured, ev
 
 
+def measure_c9(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
+    """Tracking before / after the failure of actuator 2 (``faults`` group)."""
+    measured: dict[str, Number] = {"aware_qp.after_rms_mm": None, "aware_qp.diverged": None}
+    names = ["fault_4rrr_aware", "fault_4rrr_aware_qp", "fault_4rrr_unaware", "fault_3rrr_unaware"]
+    ev: dict[str, Any] = {"runs": _runs(R, names)}
+    for name in names:
+        o = R[name]
+        log = R.log(name) if o is not None and o.metrics is not None else None
+        key = name.replace("fault_4rrr_", "").replace("fault_", "")
+        if o is None or log is None:
+            continue
+        tf = float(o.config["faults.time"])
+        t0 = float(o.config["metrics.eval_start"])
+        t0 = t0 if t0 < tf else 0.0
+        t_end = float(log["t"][-1]) + 1e-9 if log["t"].size else tf
+        before, after = _window_rms(log, t0, tf), _window_rms(log, tf, t_end)
+        ev[f"{key}.before_rms_mm"] = _mm(before)
+        ev[f"{key}.after_rms_mm"] = _mm(after)
+        ev[f"{key}.saturation_events"] = o.metrics.get("saturation_events") if o.metrics else None
+        ev[f"{key}.diverged"] = o.status == "diverged"
+        if key == "aware_qp":
+            measured["aware_qp.after_rms_mm"] = _mm(after)
+            measured["aware_qp.diverged"] = 1.0 if o.status == "diverged" else 0.0
+    return measured, ev
+
+
 # ----------------------------------------------------------------------------- the table
 @dataclass(frozen=True)
 class Rule:
@@ -599,6 +625,21 @@ CLAIMS: tuple[ClaimSpec, ...] = (
             Rule("start_error_nn_over_frozen", "in", list(START_BAND)),
             Rule("last_over_first_window", "<", 1.0),
             Rule("last_window_nn_over_frozen", "<", 1.0),
+        ),
+    ),
+    ClaimSpec(
+        "C9",
+        f"Tracking survives the loss of one actuator: on the redundant 4RRR, actuator 2 free-wheels halfway through "
+        f"the run; with fault-aware, torque-limit-aware redistribution over the remaining three the RMS position error "
+        f"after the failure stays within the tracking threshold ({TRACK_MM:g} mm) and the run does not diverge. "
+        f"Evidence also reports min-norm redistribution, no redistribution, and the non-redundant 3RRR. "
+        + _RULE_TEXT,
+        "Not in the paper (ccrobot's extension): a 4-actuator robot controlling 3 DOF can survive the loss of one actuator.",
+        "RMS ||(x, y) - (x_c, y_c)|| from the failure time to the end of the run; diverged (0/1)",
+        measure_c9,
+        (
+            Rule("aware_qp.after_rms_mm", "<=", TRACK_MM),
+            Rule("aware_qp.diverged", "==", 0.0),
         ),
     ),
 )

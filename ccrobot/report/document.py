@@ -488,6 +488,22 @@ def build_document(
             ),
         )
     )
+    c9 = _claim(claims, "C9")
+    doc.sections.append(
+        Section(
+            "Loss of an actuator (beyond the paper)",
+            _fig(
+                "faults",
+                F.faults(R),
+                "Redundant actuation as fault tolerance: actuator 2 free-wheels halfway through. Measured RMS error after the "
+                f"failure: aware + torque-limit QP {fmt(c9['evidence'].get('aware_qp.after_rms_mm'))} mm, aware + min-norm "
+                f"{fmt(c9['evidence'].get('aware.after_rms_mm'))} mm, not aware {fmt(c9['evidence'].get('unaware.after_rms_mm'))} mm, "
+                f"3RRR {fmt(c9['evidence'].get('3rrr_unaware.after_rms_mm'))} mm (before: "
+                f"{fmt(c9['evidence'].get('aware_qp.before_rms_mm'))} mm); C9 {c9['verdict']}.",
+                "no fault run has a result",
+            ),
+        )
+    )
     doc.sections.append(
         Section(
             "Section 2: the derivation, checked",

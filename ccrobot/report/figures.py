@@ -291,6 +291,38 @@ def free_to_contact(R: Results) -> Figure | None:
     return fig
 
 
+def faults(R: Results) -> Figure | None:
+    """Position error of the actuator-failure runs, failure time marked."""
+    names = {
+        "fault_4rrr_aware_qp": "4RRR, aware, torque-limit QP",
+        "fault_4rrr_aware": "4RRR, aware, min-norm",
+        "fault_4rrr_unaware": "4RRR, not aware",
+        "fault_3rrr_unaware": "3RRR (no redundancy)",
+    }
+    logs = {k: R.log(k) for k in names}
+    if all(v is None for v in logs.values()):
+        return None
+    fig = Figure(figsize=(7.5, 4))
+    ax = fig.subplots()
+    tf = None
+    for k, label in names.items():
+        log = logs[k]
+        if log is None or not log["t"].size:
+            continue
+        ax.semilogy(log["t"], np.maximum(_pos_err_mm(log), 1e-3), lw=0.8, label=label)
+        o = R[k]
+        tf = float(o.config["faults.time"]) if o is not None else tf
+    if tf is not None:
+        ax.axvline(tf, color="k", ls=":", lw=1, label="actuator 2 fails")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("‖(x, y) − (x_c, y_c)‖ [mm]")
+    ax.set_title("Loss of one actuator: redistribution over the remaining ones")
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3, which="both")
+    fig.tight_layout()
+    return fig
+
+
 def workspace_map(
     robot, trajectories: dict[str, np.ndarray], n_grid: int, yaw: float = math.pi / 2
 ) -> tuple[Figure, dict[str, float]]:

@@ -16,7 +16,10 @@ Groups (paper section in brackets):
   and 0.8 (both readings of "reduced by 80 %"), for PD and NN, each with a
   nominal twin of the same duration;
 * ``environment`` – grid over Me, Be, Ke on ``nn_position``;
-* ``free_to_contact`` – free motion into a wall with the same controller.
+* ``free_to_contact`` – free motion into a wall with the same controller;
+* ``faults`` – actuator 2 free-wheels halfway through (``actuator_failure``):
+  4RRR with fault-aware redistribution (min-norm and torque-limit-aware QP),
+  without it, and the non-redundant 3RRR under the same failure.
 
 Budget rule: a sweep run whose plant needs more than
 :data:`STIFF_SUBSTEPS` RK4 sub-steps per control period (a stiff
@@ -135,7 +138,16 @@ GROUPS: tuple[str, ...] = (
     "robustness",
     "environment",
     "free_to_contact",
+    "faults",
 )
+
+#: Fault runs: name → overrides of the shipped ``actuator_failure`` scenario (issue 8, claim C9).
+FAULTS: dict[str, dict[str, Any]] = {
+    "fault_4rrr_aware": {},
+    "fault_4rrr_aware_qp": {"redundancy.method": "bounded_qp"},
+    "fault_4rrr_unaware": {"faults.controller_aware": False},
+    "fault_3rrr_unaware": {"robot": "planar_3rrr", "faults.controller_aware": False},
+}
 
 
 @dataclass(frozen=True)
@@ -264,6 +276,17 @@ def paper_run_set(quick: bool = False, budget: bool = True) -> list[RunSpec]:
                 tuple(ov.items()),
                 "environment",
                 params={"Me": me, "Be": be, "Ke": ke},
+            )
+        )
+    for name, ov in FAULTS.items():
+        over = {"duration": d.sweep_s, "faults.time": d.sweep_s / 2, **ov, **ev}
+        specs.append(
+            RunSpec(
+                name,
+                "actuator_failure",
+                tuple(over.items()),
+                "faults",
+                params={"fault_time": d.sweep_s / 2},
             )
         )
     if budget:

@@ -95,7 +95,7 @@ def test_claims_validate_and_verdicts_follow_from_numbers(quick):
     out = quick[0]
     claims = json.loads((out / "claims.json").read_text())
     validate_claims(claims)
-    assert [c["id"] for c in claims] == [f"C{i}" for i in range(1, 9)]
+    assert [c["id"] for c in claims] == [f"C{i}" for i in range(1, 10)]
     for c in claims:
         assert c["verdict"] == verdict(c["measured"], c["threshold"], c["op"]), c["id"]
         for part, pv in c["part_verdicts"].items():
@@ -312,12 +312,16 @@ def test_fixed_point_demo_is_used_when_available(monkeypatch):
         ax = fig.subplots()
         ax.plot([0, 1], [1, 0])
 
-    fake = types.ModuleType("ccrobot.symbolic.omega_delta")
-    fake.fixed_point_demo = lambda quick: {
-        "summary": {"iterations": 7, "force_error_N": 1e-9, "verdict": "F -> Fd"},
-        "figure": draw,
-    }
-    monkeypatch.setitem(__import__("sys").modules, "ccrobot.symbolic.omega_delta", fake)
+    import ccrobot.experiments.fixed_point as fp
+
+    monkeypatch.setattr(
+        fp,
+        "fixed_point_demo",
+        lambda quick: {
+            "summary": {"iterations": 7, "force_error_N": 1e-9, "verdict": "F -> Fd"},
+            "figure": draw,
+        },
+    )
     blocks = _fixed_point(True)
     assert isinstance(blocks[0], Table) and ["iterations", "7"] in blocks[0].rows
     assert (
