@@ -303,7 +303,6 @@ def test_duplicate_execution_gives_one_record(cluster, tmp_path):
 
 # ----------------------------------------------------------------------------- optional parts
 def test_fixed_point_demo_is_used_when_available(monkeypatch):
-    import types
 
     from ccrobot.report.document import _fixed_point
     from ccrobot.report.html import Fig, Table
