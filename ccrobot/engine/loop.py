@@ -550,4 +550,9 @@ def get_engine(robot: RobotModel, spec: EngineSpec) -> Engine:
     return eng
 
 
-__all__ = ["ENGINE_FLAGS", "Engine", "EngineSpec", "get_engine", "robot_key"]
+def clear_engines() -> None:
+    """Forget the engines built in this process (the next :func:`get_engine` rebuilds and reloads)."""
+    _ENGINES.clear()
+
+
+__all__ = ["ENGINE_FLAGS", "Engine", "EngineSpec", "clear_engines", "cpu_key", "get_engine", "robot_key"]

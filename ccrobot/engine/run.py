@@ -50,6 +50,7 @@ from ccrobot.experiments.runner import (
     run_scenario,
 )
 from ccrobot.model.robot import RobotModel
+from ccrobot.sim.plant import NEWTON_TOLERANCE
 from ccrobot.symbolic.codegen import FastCall
 
 #: Ticks per compiled call in the full-log mode.
@@ -477,6 +478,15 @@ def run_scenario_compiled(
         st = plant.get_state()
         plant.set_state(dataclasses.replace(st, q=q_end, v=v_end, t=float(S.get(s, "t")[0])))
         energy = abs(plant.energy() - prep.energy0) / prep.energy0
+    unconverged = int(S.get(s, "unconverged")[0])
+    proj = float(S.get(s, "max_proj_res")[0])
+    if err is None and (unconverged or proj > NEWTON_TOLERANCE):
+        print(
+            f"notice: compiled engine: {cfg.name}: the fixed Newton steps did not reach {NEWTON_TOLERANCE:g} "
+            f"(q(x) tracker on {unconverged} ticks, projection residual up to {proj:.2g} m); "
+            "results may deviate from the numpy engine there",
+            file=sys.stderr,
+        )
     wall = out["wall"]
     metrics.update(
         {

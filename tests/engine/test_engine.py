@@ -1,0 +1,246 @@
+"""Tests of ccrobot.engine: the compiled closed loop reproduces the numpy engine.
+
+Tolerances (measured values in comments): positions (``q``, ``x``) agree to
+1e-9 m / rad or better — the runs below agree to ~1e-15 (rounding; same
+equations, integrator and discretizations) — torques to 1e-7 N m (~1e-11),
+and every metric except the wall-clock ones to 1e-9 relative.
+
+Compilation: the engine libraries go to the default cache
+(``$CCROBOT_CACHE_DIR`` or ``~/.cache/ccrobot``), so only the first session
+compiles (about 3 s per library on this machine: one per controller
+structure, ~5 structures); the cache tests use their own temporary
+directories.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import os
+
+import numpy as np
+import pytest
+
+from ccrobot.cli import main
+from ccrobot.engine import ENGINES, compiler_available, default_engine, run_with_engine
+from ccrobot.engine.loop import Engine, clear_engines
+from ccrobot.engine.run import prepare, run_prepared, run_scenario_compiled, unsupported_features
+from ccrobot.errors import ConfigError
+from ccrobot.experiments.config import load_scenario, scenario_names
+from ccrobot.experiments.runner import run_scenario
+
+HAVE_CC = compiler_available()[0]
+needs_cc = pytest.mark.skipif(not HAVE_CC, reason="no C compiler on this machine")
+
+POSITION_TOL = 1e-9
+TORQUE_TOL = 1e-7
+METRIC_RTOL = 1e-9
+WALL_KEYS = {"wall_time_s", "realtime_factor"}
+
+
+def assert_same_run(a, b, *, pos_tol: float = POSITION_TOL) -> dict[str, float]:
+    """Same log keys and shapes, positions/torques/metrics within tolerance; returns the max deviations."""
+    assert set(a.log) == set(b.log)
+    dev = {}
+    for k, va in a.log.items():
+        vb = b.log[k]
+        assert va.shape == vb.shape, k
+        if va.dtype.kind != "f" or not va.size:
+            continue
+        both_nan = np.isnan(va) & np.isnan(vb)
+        assert np.array_equal(np.isnan(va), np.isnan(vb)), k
+        dev[k] = float(np.max(np.abs(np.where(both_nan, 0.0, va - vb))))
+    for k in ("q", "x", "xc", "xd"):
+        assert dev[k] <= pos_tol, (k, dev[k])
+    assert dev["tau"] <= TORQUE_TOL and dev["tau_cmd"] <= TORQUE_TOL, (dev["tau"], dev["tau_cmd"])
+    assert set(a.metrics) <= set(b.metrics)
+    for k, x in a.metrics.items():
+        if k in WALL_KEYS:
+            continue
+        y = b.metrics[k]
+        if isinstance(x, float) and isinstance(y, float):
+            assert y == pytest.approx(x, rel=METRIC_RTOL, abs=1e-15), k
+        else:
+            assert x == y, k
+    assert a.error is None and b.error is None
+    return dev
+
+
+@needs_cc
+@pytest.mark.parametrize("name", scenario_names())
+def test_every_shipped_scenario_agrees(name):
+    cfg = load_scenario(name, {"duration": 0.4})
+    assert unsupported_features(cfg) == []
+    a = run_scenario(cfg)
+    b = run_scenario_compiled(cfg)
+    assert b.provenance["engine"]["name"] == "compiled"
+    dev = assert_same_run(a, b)
+    assert dev["q"] < 1e-13  # measured 1e-16 .. 2e-15
+
+
+@needs_cc
+def test_nn_position_one_second_agrees():
+    cfg = load_scenario("nn_position", {"duration": 1.0})
+    dev = assert_same_run(run_scenario(cfg), run_scenario_compiled(cfg))
+    assert dev["x"] < 1e-12  # measured 7e-16
+
+
+@needs_cc
+@pytest.mark.slow
+def test_nn_position_five_seconds_agrees():
+    """The issue's acceptance run: 5 s of nn_position, positions within 1e-9 m (measured 1.5e-15 m)."""
+    cfg = load_scenario("nn_position", {"duration": 5.0})
+    dev = assert_same_run(run_scenario(cfg), run_scenario_compiled(cfg))
+    assert dev["q"] <= 1e-9 and dev["x"] <= 1e-9
+
+
+@needs_cc
+@pytest.mark.parametrize(
+    "overrides",
+    [
+        {"faults.time": 0.1},  # free-wheeling actuator 2, controller redistributes (min-norm over 3)
+        {"faults.time": 0.1, "faults.kind": "stuck", "faults.value": 0.5, "faults.controller_aware": False},
+        {"faults.time": 0.1, "faults.kind": "limit", "faults.value": 0.3},
+        {"disturbance.kind": "sine", "plant.mass_scale": 0.8, "sensors.force_offset": [0.1, 0.0, 0.0]},
+        {"redundancy.weights": [1.0, 2.0, 3.0, 4.0], "controller.partitioned": True, "controller.angle_features": True},
+        {"controller.preprocess": "paper", "trajectory.ramp_s": 0.1, "plant.initial": "rest"},
+    ],
+    ids=["fault-free", "fault-stuck", "fault-limit", "disturbance-mass-offset", "weights-partitioned", "paper-ramp-rest"],
+)
+def test_features_agree(overrides):
+    cfg = load_scenario("actuator_failure", {"duration": 0.3, **overrides})
+    assert_same_run(run_scenario(cfg), run_scenario_compiled(cfg))
+
+
+@needs_cc
+def test_fixed_newton_steps_reach_the_tolerance():
+    """Two conditional projection steps and two tracker steps suffice: residual ≤ 1e-12 m, no unconverged tick."""
+    res = run_scenario_compiled(load_scenario("nn_force", {"duration": 1.0}))
+    eng = res.provenance["engine"]
+    assert eng["max_projection_residual_m"] <= 1e-12
+    assert eng["tracker_unconverged_ticks"] == 0
+    assert res.metrics["max_constraint_residual_m"] < 2e-12
+
+
+@needs_cc
+def test_per_tick_batched_and_metrics_only_modes_agree():
+    cfg = load_scenario("nn_position", {"duration": 0.35})  # 3 batches of 100 plus a 50-tick tail
+    batched = run_scenario_compiled(cfg)
+    per_tick = run_scenario_compiled(cfg, batch=1)
+    for k in batched.log:
+        np.testing.assert_array_equal(batched.log[k], per_tick.log[k])
+    metrics_only = run_scenario_compiled(cfg, log=False)
+    assert metrics_only.log == {}
+    for k, v in batched.metrics.items():
+        if k in WALL_KEYS:
+            continue
+        if isinstance(v, float):
+            assert metrics_only.metrics[k] == pytest.approx(v, rel=1e-12, abs=1e-15), k
+        else:
+            assert metrics_only.metrics[k] == v, k
+
+
+@needs_cc
+def test_divergence_is_reported_like_numpy():
+    cfg = load_scenario(
+        "passive",
+        {"duration": 0.05, "disturbance.kind": "constant", "disturbance.amplitude": [3000.0, -3000.0, 3000.0, 3000.0]},
+    )
+    a = run_scenario(cfg, check=False)
+    b = run_scenario_compiled(cfg, check=False)
+    assert a.diverged and b.diverged
+    assert a.error.split(":")[0] == b.error.split(":")[0] == "SimulationDiverged at t = 0.0040 s"
+    assert a.metrics["simulated_s"] == b.metrics["simulated_s"]
+    assert len(a.log["t"]) == len(b.log["t"])
+    np.testing.assert_allclose(a.log["q"], b.log["q"], rtol=0, atol=1e-12)
+
+
+def test_unsupported_feature_falls_back_to_numpy(capsys):
+    cfg = load_scenario("pd", {"duration": 0.02, "sensors.position_noise_std": 1e-4})
+    assert unsupported_features(cfg) == ["sensor noise (sensors.position_noise_std)"]
+    res = run_scenario_compiled(cfg)
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "notice" in err and "numpy engine" in err
+    assert res.provenance["engine"]["name"] == "numpy"
+    ref = run_scenario(cfg)
+    np.testing.assert_array_equal(res.log["x"], ref.log["x"])  # same seed, same numbers
+
+
+def test_run_with_engine_names():
+    assert ENGINES == ("numpy", "compiled")
+    with pytest.raises(ConfigError, match="valid: numpy, compiled"):
+        run_with_engine(load_scenario("pd", {"duration": 0.01}), "fortran")
+
+
+def run_cli(argv: list[str]) -> tuple[int, str, str]:
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = main(argv)
+    return code, out.getvalue(), err.getvalue()
+
+
+@needs_cc
+def test_cli_engine_option(tmp_path):
+    runs = {}
+    for engine in ("numpy", "compiled"):
+        code, out, err = run_cli(["run", "pd", "--duration", "0.05", "--engine", engine, "--out", str(tmp_path / engine), "--json"])
+        assert code == 0, err
+        runs[engine] = json.loads(out)
+    for k, v in runs["numpy"].items():
+        if k not in WALL_KEYS and isinstance(v, float):
+            assert runs["compiled"][k] == pytest.approx(v, rel=1e-9), k
+    prov = json.loads((tmp_path / "compiled" / "provenance.json").read_text())
+    assert prov["engine"]["name"] == "compiled"
+    code, _, err = run_cli(["run", "pd", "--duration", "0.05", "--engine", "fortran", "--out", str(tmp_path / "x")])
+    assert code == 2 and "valid: numpy, compiled" in err
+    assert not (tmp_path / "x").exists()
+
+
+# ---------------------------------------------------------------------------- cache and compiler
+def _fresh_engine(cfg):
+    prep = prepare(cfg, check=False)
+    return prep, Engine(prep.engine.robot, prep.engine.spec)
+
+
+@needs_cc
+def test_cache_miss_hit_and_corrupted_entry(tmp_path, monkeypatch):
+    monkeypatch.setenv("CCROBOT_CACHE_DIR", str(tmp_path / "cache"))
+    cfg = load_scenario("passive", {"duration": 0.02})
+    prep, eng = _fresh_engine(cfg)
+    first = eng.compiled("tick")
+    assert first.status == "compiled" and first.library.parent == tmp_path / "cache"
+    assert eng.compiled("tick").status == "hit"  # same process
+    second = Engine(eng.robot, eng.spec).compiled("tick")
+    assert second.status == "hit" and second.library == first.library
+    prep.engine = eng
+    reference = run_prepared(prep, batch=1)["rows"]
+    # replace (never overwrite in place: the library is mapped into this process)
+    bad = first.library.with_name("corrupt.tmp")
+    bad.write_bytes(b"\x7fELF corrupted")
+    os.replace(bad, first.library)
+    third_engine = Engine(eng.robot, eng.spec)
+    third = third_engine.compiled("tick")
+    assert third.status == "compiled" and "checksum" in third.reason
+    prep.engine = third_engine
+    np.testing.assert_array_equal(run_prepared(prep, batch=1)["rows"], reference)
+
+
+def test_no_compiler_falls_back(tmp_path, monkeypatch, capsys):
+    """CC pointing at a missing binary: the CLI default is numpy (notice); forcing compiled uses the CasADi VM."""
+    monkeypatch.setenv("CC", str(tmp_path / "no-such-cc"))
+    monkeypatch.setenv("CCROBOT_CACHE_DIR", str(tmp_path / "cache"))
+    assert compiler_available()[0] is False
+    assert default_engine() == "numpy"
+    assert "no C compiler" in capsys.readouterr().err
+    clear_engines()
+    try:
+        cfg = load_scenario("pd", {"duration": 0.01})
+        vm = run_scenario_compiled(cfg)
+        err = capsys.readouterr().err
+        assert err.count("notice:") == 1 and "virtual machine" in err
+        assert vm.provenance["engine"]["cache"] == ["vm"]
+        ref = run_scenario(cfg)
+        assert_same_run(ref, vm)
+    finally:
+        clear_engines()
