@@ -14,8 +14,14 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     from ccrobot.cli import main as cli
 
-    return cli(["bench", *(["--json"] if args.json else []), *(["--quick"] if args.quick else []),
-                *(["--no-sweep"] if args.no_sweep else [])])
+    return cli(
+        [
+            "bench",
+            *(["--json"] if args.json else []),
+            *(["--quick"] if args.quick else []),
+            *(["--no-sweep"] if args.no_sweep else []),
+        ]
+    )
 
 
 if __name__ == "__main__":

@@ -10,9 +10,15 @@ HELP = "Benchmark the compiled engine against the numpy/Pinocchio plant, Pinocch
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--json", action="store_true", help="print one JSON object with every figure")
-    parser.add_argument("--quick", action="store_true", help="shorter runs (a few seconds of measurements)")
-    parser.add_argument("--no-sweep", action="store_true", help="skip the multi-process sweep throughput")
+    parser.add_argument(
+        "--json", action="store_true", help="print one JSON object with every figure"
+    )
+    parser.add_argument(
+        "--quick", action="store_true", help="shorter runs (a few seconds of measurements)"
+    )
+    parser.add_argument(
+        "--no-sweep", action="store_true", help="skip the multi-process sweep throughput"
+    )
 
 
 def run(args: argparse.Namespace) -> int:

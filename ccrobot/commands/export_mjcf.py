@@ -11,11 +11,21 @@ _INTEGRATORS = ("Euler", "RK4", "implicit", "implicitfast")
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("robot", help="shipped robot name (planar_4rrr, planar_3rrr, five_bar) or a URDF path")
+    parser.add_argument(
+        "robot", help="shipped robot name (planar_4rrr, planar_3rrr, five_bar) or a URDF path"
+    )
     parser.add_argument("--out", help="output file (default: print to stdout)")
-    parser.add_argument("--no-friction", action="store_true", help="omit joint damping and frictionloss")
-    parser.add_argument("--timestep", type=float, default=1e-3, help="MuJoCo timestep [s] (default 0.001)")
-    parser.add_argument("--integrator", default="RK4", help=f"MuJoCo integrator: {', '.join(_INTEGRATORS)} (default RK4)")
+    parser.add_argument(
+        "--no-friction", action="store_true", help="omit joint damping and frictionloss"
+    )
+    parser.add_argument(
+        "--timestep", type=float, default=1e-3, help="MuJoCo timestep [s] (default 0.001)"
+    )
+    parser.add_argument(
+        "--integrator",
+        default="RK4",
+        help=f"MuJoCo integrator: {', '.join(_INTEGRATORS)} (default RK4)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -31,10 +41,16 @@ def run(args: argparse.Namespace) -> int:
         raise ConfigError(f"--integrator {args.integrator!r}: valid are {', '.join(_INTEGRATORS)}")
     robot = load_robot(args.robot)
     text = export_mjcf(
-        robot, args.out, friction=not args.no_friction, timestep=args.timestep, integrator=args.integrator
+        robot,
+        args.out,
+        friction=not args.no_friction,
+        timestep=args.timestep,
+        integrator=args.integrator,
     )
     if args.out:
-        print(f"mjcf: {args.out} ({robot.name}: {robot.n_tree} joints, {robot.n_loops} connect constraints, {robot.n_act} motors)")
+        print(
+            f"mjcf: {args.out} ({robot.name}: {robot.n_tree} joints, {robot.n_loops} connect constraints, {robot.n_act} motors)"
+        )
     else:
         print(text, end="")
     return 0

@@ -38,9 +38,9 @@ def run(args: argparse.Namespace) -> int:
     import time
     from pathlib import Path
 
-    from ccrobot.experiments.config import load_scenario, parse_set_options
     from ccrobot.engine import ENGINES, default_engine, run_with_engine
     from ccrobot.errors import ConfigError
+    from ccrobot.experiments.config import load_scenario, parse_set_options
     from ccrobot.experiments.runner import _clean, prepare_output_dir, write_run
 
     engine = args.engine if args.engine is not None else default_engine()

@@ -68,15 +68,26 @@ def _cpu_best(fn: Callable[[], Any], number: int, repeat: int) -> float:
 
 def _paper_plant_config(duration: float = 1.0, friction: bool = True, env: bool = True) -> Any:
     from ccrobot.experiments.config import load_scenario
-
     from ccrobot.model.robot import load_robot
 
     home = [float(v) for v in load_robot("planar_4rrr").home_pose]
-    over: dict[str, Any] = {"duration": duration, "plant.friction": friction, "controller.type": "none",
-                            "trajectory.kind": "constant", "trajectory.center": home, "robot": "planar_4rrr"}
+    over: dict[str, Any] = {
+        "duration": duration,
+        "plant.friction": friction,
+        "controller.type": "none",
+        "trajectory.kind": "constant",
+        "trajectory.center": home,
+        "robot": "planar_4rrr",
+    }
     if env:
-        over.update({"environment.kind": "mass_spring_damper", "environment.Me": 0.5, "environment.Be": 1.0,
-                     "environment.Ke": 10.0})
+        over.update(
+            {
+                "environment.kind": "mass_spring_damper",
+                "environment.Me": 0.5,
+                "environment.Be": 1.0,
+                "environment.Ke": 10.0,
+            }
+        )
     else:
         over["environment.kind"] = "none"
     return load_scenario("nn_position", over)
@@ -85,7 +96,9 @@ def _paper_plant_config(duration: float = 1.0, friction: bool = True, env: bool 
 def _torques(n_ms: int, n_act: int, scale: float = 0.5) -> np.ndarray:
     """The open-loop torque sequence of :func:`ccrobot.sim.bench.bench_plant` (N m), shape (n_ms, n_act)."""
     k = np.arange(n_act)
-    return np.array([scale * np.sin(2 * np.pi * (1.0 + 0.3 * k) * i * 1e-3 + k) for i in range(n_ms)])
+    return np.array(
+        [scale * np.sin(2 * np.pi * (1.0 + 0.3 * k) * i * 1e-3 + k) for i in range(n_ms)]
+    )
 
 
 # ---------------------------------------------------------------------------- plants
@@ -148,8 +161,13 @@ def bench_compiled_plant(n_ms: int = 1000, repeat: int = 5) -> dict[str, Any]:
         if fail:
             raise ConfigError("the compiled plant benchmark diverged")
     worst = cp.prep.plant.robot.constraint_residual(cp.q)
-    return {"us_per_sim_ms": us, "substeps": cp.prep.engine.spec.substeps, "cache": cp.info.status,
-            "final_constraint_residual_m": worst, "n_ms": n_ms}
+    return {
+        "us_per_sim_ms": us,
+        "substeps": cp.prep.engine.spec.substeps,
+        "cache": cp.info.status,
+        "final_constraint_residual_m": worst,
+        "n_ms": n_ms,
+    }
 
 
 def bench_pinocchio_constraint_dynamics(number: int = 2000, repeat: int = 5) -> dict[str, Any]:
@@ -169,8 +187,14 @@ def bench_pinocchio_constraint_dynamics(number: int = 2000, repeat: int = 5) -> 
     q = r.inverse_kinematics(r.home_pose + np.array([0.01, -0.01, 0.02]))
     v = r.velocity_map_tree_from_task(q) @ np.array([0.1, 0.05, -0.2])
     tau = r.B.T @ np.array([0.3, -0.2, 0.5, 0.1])
-    us = 1e6 * _cpu_best(lambda: pin.constraintDynamics(m, d, q, v, tau, cms, cds, prox), number, repeat)
-    return {"us_per_call": us, "us_per_sim_ms_rk4": 4 * us, "note": "one evaluation; an RK4 ms needs 4"}
+    us = 1e6 * _cpu_best(
+        lambda: pin.constraintDynamics(m, d, q, v, tau, cms, cds, prox), number, repeat
+    )
+    return {
+        "us_per_call": us,
+        "us_per_sim_ms_rk4": 4 * us,
+        "note": "one evaluation; an RK4 ms needs 4",
+    }
 
 
 def _mujoco_model(timestep: float, friction: bool, integrator: str = "RK4") -> tuple[Any, Any, Any]:
@@ -180,7 +204,9 @@ def _mujoco_model(timestep: float, friction: bool, integrator: str = "RK4") -> t
     from ccrobot.model.robot import load_robot
 
     r = load_robot("planar_4rrr")
-    m = mujoco.MjModel.from_xml_string(mjcf_string(r, friction=friction, timestep=timestep, integrator=integrator))
+    m = mujoco.MjModel.from_xml_string(
+        mjcf_string(r, friction=friction, timestep=timestep, integrator=integrator)
+    )
     return m, mujoco.MjData(m), r
 
 
@@ -201,7 +227,12 @@ def bench_mujoco(n_ms: int = 1000, repeat: int = 5, timestep: float = 1e-3) -> d
             mujoco.mj_step(m, d, nsub)
 
     us = 1e6 * _cpu_best(run, 1, repeat) / n_ms
-    return {"us_per_sim_ms": us, "timestep": timestep, "integrator": "RK4", "version": mujoco.__version__}
+    return {
+        "us_per_sim_ms": us,
+        "timestep": timestep,
+        "integrator": "RK4",
+        "version": mujoco.__version__,
+    }
 
 
 # ---------------------------------------------------------------------------- accuracy
@@ -209,7 +240,9 @@ def _task_xy_yaw(r: Any, q: np.ndarray) -> np.ndarray:
     return r.task_pose(q)
 
 
-def plant_accuracy(duration: float = 0.5, mujoco_timesteps: tuple[float, ...] = (1e-3, 2.5e-4)) -> dict[str, Any]:
+def plant_accuracy(
+    duration: float = 0.5, mujoco_timesteps: tuple[float, ...] = (1e-3, 2.5e-4)
+) -> dict[str, Any]:
     """Loop residual and task deviation of every plant on the same torque sequence (free space, no friction).
 
     Reference: the numpy plant with a 0.1 ms RK4 step (ten sub-steps per tick).
@@ -233,7 +266,11 @@ def plant_accuracy(duration: float = 0.5, mujoco_timesteps: tuple[float, ...] = 
         return np.array(X), res
 
     ref, _ = numpy_run(1e-4)
-    out: dict[str, Any] = {"duration_s": duration, "reference": "numpy plant, RK4 at 0.1 ms", "plants": {}}
+    out: dict[str, Any] = {
+        "duration_s": duration,
+        "reference": "numpy plant, RK4 at 0.1 ms",
+        "plants": {},
+    }
 
     def dev(X: np.ndarray) -> float:
         return float(np.max(np.linalg.norm(X[:, :2] - ref[:, :2], axis=1)))
@@ -249,7 +286,10 @@ def plant_accuracy(duration: float = 0.5, mujoco_timesteps: tuple[float, ...] = 
         q = cp.q
         Xc.append(r.task_pose(q))
         rc = max(rc, r.constraint_residual(q))
-    out["plants"]["ccrobot_compiled"] = {"max_loop_residual_m": rc, "max_task_deviation_m": dev(np.array(Xc))}
+    out["plants"]["ccrobot_compiled"] = {
+        "max_loop_residual_m": rc,
+        "max_task_deviation_m": dev(np.array(Xc)),
+    }
     try:
         import mujoco
     except ImportError:
@@ -269,8 +309,11 @@ def plant_accuracy(duration: float = 0.5, mujoco_timesteps: tuple[float, ...] = 
             qm = np.array(d.qpos)
             Xm.append(r.task_pose(qm))
             rm = max(rm, r.constraint_residual(qm))
-        out["plants"][f"mujoco_{ts * 1e3:g}ms"] = {"max_loop_residual_m": rm, "max_task_deviation_m": dev(np.array(Xm)),
-                                                   "timestep": ts}
+        out["plants"][f"mujoco_{ts * 1e3:g}ms"] = {
+            "max_loop_residual_m": rm,
+            "max_task_deviation_m": dev(np.array(Xm)),
+            "timestep": ts,
+        }
     return out
 
 
@@ -278,7 +321,12 @@ def plant_accuracy(duration: float = 0.5, mujoco_timesteps: tuple[float, ...] = 
 def bench_controller_tick(number: int = 2000, repeat: int = 5) -> dict[str, Any]:
     """NN impedance controller tick: numpy ``controller.step`` vs the compiled controller function."""
     from ccrobot.engine.run import prepare
-    from ccrobot.experiments.build import controller_from_config, plant_from_config, robots_for, trajectory_from_config
+    from ccrobot.experiments.build import (
+        controller_from_config,
+        plant_from_config,
+        robots_for,
+        trajectory_from_config,
+    )
     from ccrobot.experiments.config import load_scenario
     from ccrobot.symbolic.codegen import FastCall, compile_function_info
 
@@ -306,12 +354,18 @@ def bench_controller_tick(number: int = 2000, repeat: int = 5) -> dict[str, Any]
     fc = FastCall(info.function)
     fc.args[0][:] = prep.state
     fc.args[1][:] = prep.params
-    st = eng.plant.stage_full(S_get(eng, prep.state, "q"), S_get(eng, prep.state, "v"), 0.0, prep.params)
+    st = eng.plant.stage_full(
+        S_get(eng, prep.state, "q"), S_get(eng, prep.state, "v"), 0.0, prep.params
+    )
     for i, val in enumerate(st):
         fc.args[2 + i][...] = np.array(val).reshape(fc.args[2 + i].shape, order="F")
     us_c = 1e6 * _cpu_best(fc.call, number, repeat)
-    return {"numpy_us": us_np, "compiled_us": us_c, "compiled_instructions": eng.pre_fn.n_instructions(),
-            "what": "nn_position: measurement, impedance filter, Lewis NN with weight update, q(x) tracker, redundancy"}
+    return {
+        "numpy_us": us_np,
+        "compiled_us": us_c,
+        "compiled_instructions": eng.pre_fn.n_instructions(),
+        "what": "nn_position: measurement, impedance filter, Lewis NN with weight update, q(x) tracker, redundancy",
+    }
 
 
 def S_get(eng: Any, s: np.ndarray, key: str) -> np.ndarray:
@@ -330,9 +384,16 @@ def bench_closed_loop(duration: float = 2.0, numpy_duration: float = 0.5) -> dic
     rt_np = numpy_duration / (time.process_time() - t0)
     cfgc = load_scenario("nn_position", {"duration": duration})
     prep = prepare(cfgc, check=False)
-    out: dict[str, Any] = {"numpy_realtime_factor": rt_np, "numpy_realtime_factor_wall": res.metrics["realtime_factor"]}
-    for label, log, batch in (("per_tick", False, 1), ("per_tick_with_log", True, 1), ("batched", False, FOLD_BATCH),
-                              ("batched_with_log", True, 100)):
+    out: dict[str, Any] = {
+        "numpy_realtime_factor": rt_np,
+        "numpy_realtime_factor_wall": res.metrics["realtime_factor"],
+    }
+    for label, log, batch in (
+        ("per_tick", False, 1),
+        ("per_tick_with_log", True, 1),
+        ("batched", False, FOLD_BATCH),
+        ("batched_with_log", True, 100),
+    ):
         run_prepared(prep, log=log, batch=batch)  # compile / warm up
         best = math.inf
         for _ in range(3):
@@ -371,10 +432,16 @@ def _sweep_worker(args: tuple[int, float, int]) -> dict[str, Any]:
         S = prep.engine.S
         m = float(S.get(s, "m_n")[0])
         rms.append(math.sqrt(float(S.get(s, "m_ep2")[0]) / m) if m else float("nan"))
-    return {"cpu_s": [t[0] for t in times], "wall_s": [t[1] for t in times], "rms_position_error_m": rms}
+    return {
+        "cpu_s": [t[0] for t in times],
+        "wall_s": [t[1] for t in times],
+        "rms_position_error_m": rms,
+    }
 
 
-def bench_sweep(episodes_per_worker: int = 4, duration: float = 10.0, workers: int | None = None) -> dict[str, Any]:
+def bench_sweep(
+    episodes_per_worker: int = 4, duration: float = 10.0, workers: int | None = None
+) -> dict[str, Any]:
     """10 s metrics-only episodes per hour with one worker process per core."""
     import concurrent.futures as cf
     import multiprocessing as mp
@@ -383,7 +450,11 @@ def bench_sweep(episodes_per_worker: int = 4, duration: float = 10.0, workers: i
     ctx = mp.get_context("spawn")
     t0 = time.perf_counter()
     with cf.ProcessPoolExecutor(workers, mp_context=ctx) as ex:
-        results = list(ex.map(_sweep_worker, [(episodes_per_worker, duration, 100 + i) for i in range(workers)]))
+        results = list(
+            ex.map(
+                _sweep_worker, [(episodes_per_worker, duration, 100 + i) for i in range(workers)]
+            )
+        )
     wall = time.perf_counter() - t0
     per_episode_wall = [w for r in results for w in r["wall_s"]]
     per_episode_cpu = [c for r in results for c in r["cpu_s"]]
@@ -396,10 +467,12 @@ def bench_sweep(episodes_per_worker: int = 4, duration: float = 10.0, workers: i
         "episodes_per_hour_cpu": workers * 3600.0 / float(np.mean(per_episode_cpu)),
         "mean_episode_wall_s": mean_wall,
         "wall_including_startup_s": wall,
-        "rms_position_error_m_range": [float(np.nanmin([x for r in results for x in r["rms_position_error_m"]])),
-                                       float(np.nanmax([x for r in results for x in r["rms_position_error_m"]]))],
+        "rms_position_error_m_range": [
+            float(np.nanmin([x for r in results for x in r["rms_position_error_m"]])),
+            float(np.nanmax([x for r in results for x in r["rms_position_error_m"]])),
+        ],
         "note": "gains/environment varied per episode as runtime inputs (no recompilation); "
-                "episodes/hour from the per-episode wall time with all workers busy",
+        "episodes/hour from the per-episode wall time with all workers busy",
     }
 
 
@@ -414,7 +487,12 @@ def bench_model(number: int = 2000, repeat: int = 5) -> dict[str, Any]:
     xdot = np.array([0.1, -0.1, 0.2])
     ik = 1e6 * _cpu_best(lambda: r.inverse_kinematics(x2, q), number // 4, repeat)
     td = 1e6 * _cpu_best(lambda: r.task_dynamics(q, xdot), number // 4, repeat)
-    return {"inverse_kinematics_warm_us": ik, "task_dynamics_us": td, "goal_ik_us": 50.0, "goal_task_dynamics_us": 100.0}
+    return {
+        "inverse_kinematics_warm_us": ik,
+        "task_dynamics_us": td,
+        "goal_ik_us": 50.0,
+        "goal_task_dynamics_us": 100.0,
+    }
 
 
 # ---------------------------------------------------------------------------- all
@@ -434,18 +512,28 @@ def run_bench(quick: bool = False, *, sweep: bool = True) -> dict[str, Any]:
     t0 = time.perf_counter()
     plant: dict[str, Any] = {"compiled": bench_compiled_plant(n_ms, rep)}
     npb = bench_plant(max(50, n_ms // 4) if quick else n_ms)
-    plant["numpy"] = {"us_per_sim_ms": npb["us_per_sim_ms"], "us_per_evaluation": npb["us_per_evaluation"]}
-    plant["pinocchio_constraint_dynamics"] = bench_pinocchio_constraint_dynamics(500 if quick else 2000, rep)
+    plant["numpy"] = {
+        "us_per_sim_ms": npb["us_per_sim_ms"],
+        "us_per_evaluation": npb["us_per_evaluation"],
+    }
+    plant["pinocchio_constraint_dynamics"] = bench_pinocchio_constraint_dynamics(
+        500 if quick else 2000, rep
+    )
     try:
         import mujoco  # noqa: F401
 
         plant["mujoco"] = bench_mujoco(n_ms, rep)
     except ImportError:
-        notices.append("mujoco not installed: MuJoCo figures skipped (pip install 'ccrobot[bench]')")
+        notices.append(
+            "mujoco not installed: MuJoCo figures skipped (pip install 'ccrobot[bench]')"
+        )
         plant["mujoco"] = None
     c = plant["compiled"]["us_per_sim_ms"]
-    ratios = {"compiled_vs_numpy": plant["numpy"]["us_per_sim_ms"] / c,
-              "compiled_vs_pinocchio_rk4": plant["pinocchio_constraint_dynamics"]["us_per_sim_ms_rk4"] / c}
+    ratios = {
+        "compiled_vs_numpy": plant["numpy"]["us_per_sim_ms"] / c,
+        "compiled_vs_pinocchio_rk4": plant["pinocchio_constraint_dynamics"]["us_per_sim_ms_rk4"]
+        / c,
+    }
     if plant["mujoco"]:
         ratios["compiled_vs_mujoco"] = plant["mujoco"]["us_per_sim_ms"] / c
     plant["ratios"] = ratios
@@ -474,43 +562,69 @@ def format_report(r: dict[str, Any]) -> str:
     """The side-by-side text report of :func:`run_bench`."""
     L: list[str] = []
     p = r["plant"]
-    L.append(f"ccrobot bench{' (quick)' if r['quick'] else ''}: 4RRR, 1 kHz tick, {r['cpu_count']} cores")
+    L.append(
+        f"ccrobot bench{' (quick)' if r['quick'] else ''}: 4RRR, 1 kHz tick, {r['cpu_count']} cores"
+    )
     L.append("plant step per simulated ms (paper environment, friction)       [us]")
-    L.append(f"  ccrobot compiled (one call per ms from Python)  {_f(p['compiled']['us_per_sim_ms'])}   target <= 1.5")
+    L.append(
+        f"  ccrobot compiled (one call per ms from Python)  {_f(p['compiled']['us_per_sim_ms'])}   target <= 1.5"
+    )
     L.append(f"  ccrobot numpy/Pinocchio                         {_f(p['numpy']['us_per_sim_ms'])}")
     pc = p["pinocchio_constraint_dynamics"]
-    L.append(f"  Pinocchio constraintDynamics alone              {_f(pc['us_per_call'])} per call, {_f(pc['us_per_sim_ms_rk4'])} per RK4 ms")
+    L.append(
+        f"  Pinocchio constraintDynamics alone              {_f(pc['us_per_call'])} per call, {_f(pc['us_per_sim_ms_rk4'])} per RK4 ms"
+    )
     if p["mujoco"]:
-        L.append(f"  MuJoCo {p['mujoco']['version']} mj_step (1 ms, RK4)              {_f(p['mujoco']['us_per_sim_ms'])}")
+        L.append(
+            f"  MuJoCo {p['mujoco']['version']} mj_step (1 ms, RK4)              {_f(p['mujoco']['us_per_sim_ms'])}"
+        )
     ra = p["ratios"]
     if "compiled_vs_mujoco" in ra:
-        L.append(f"  compiled plant is {ra['compiled_vs_mujoco']:.1f}x faster than MuJoCo per simulated ms (target >= 5x)")
-    L.append(f"  compiled plant is {ra['compiled_vs_numpy']:.0f}x faster than the numpy plant, "
-             f"{ra['compiled_vs_pinocchio_rk4']:.0f}x faster than 4 constraintDynamics calls")
+        L.append(
+            f"  compiled plant is {ra['compiled_vs_mujoco']:.1f}x faster than MuJoCo per simulated ms (target >= 5x)"
+        )
+    L.append(
+        f"  compiled plant is {ra['compiled_vs_numpy']:.0f}x faster than the numpy plant, "
+        f"{ra['compiled_vs_pinocchio_rk4']:.0f}x faster than 4 constraintDynamics calls"
+    )
     m = r["model"]
-    L.append(f"model: inverse_kinematics (warm) {_f(m['inverse_kinematics_warm_us'])} us (goal 50), "
-             f"task_dynamics {_f(m['task_dynamics_us'])} us (goal 100)")
+    L.append(
+        f"model: inverse_kinematics (warm) {_f(m['inverse_kinematics_warm_us'])} us (goal 50), "
+        f"task_dynamics {_f(m['task_dynamics_us'])} us (goal 100)"
+    )
     fl = r["flpd"]
-    L.append(f"FL-PD: compiled FastCall {_f(fl['fastcall_us'])} us, in place {_f(fl['fastcall_inplace_us'])} us, "
-             f"CasADi VM {_f(fl['vm_us'])} us, numpy {_f(fl['numeric_us'])} us")
+    L.append(
+        f"FL-PD: compiled FastCall {_f(fl['fastcall_us'])} us, in place {_f(fl['fastcall_inplace_us'])} us, "
+        f"CasADi VM {_f(fl['vm_us'])} us, numpy {_f(fl['numeric_us'])} us"
+    )
     ct = r["controller_tick"]
-    L.append(f"controller tick (NN impedance, all terms): numpy {_f(ct['numpy_us'])} us (target <= 80), "
-             f"compiled {_f(ct['compiled_us'])} us (target <= 3)")
+    L.append(
+        f"controller tick (NN impedance, all terms): numpy {_f(ct['numpy_us'])} us (target <= 80), "
+        f"compiled {_f(ct['compiled_us'])} us (target <= 3)"
+    )
     cl = r["closed_loop"]
-    L.append(f"closed loop realtime factor: numpy {_f(cl['numpy_realtime_factor'])}x (target >= 8), compiled per tick "
-             f"{_f(cl['per_tick_realtime_factor'])}x (target >= 200), batched {_f(cl['batched_realtime_factor'])}x "
-             f"(target >= 300); with logs: {_f(cl['per_tick_with_log_realtime_factor'])}x / {_f(cl['batched_with_log_realtime_factor'])}x")
+    L.append(
+        f"closed loop realtime factor: numpy {_f(cl['numpy_realtime_factor'])}x (target >= 8), compiled per tick "
+        f"{_f(cl['per_tick_realtime_factor'])}x (target >= 200), batched {_f(cl['batched_realtime_factor'])}x "
+        f"(target >= 300); with logs: {_f(cl['per_tick_with_log_realtime_factor'])}x / {_f(cl['batched_with_log_realtime_factor'])}x"
+    )
     if "sweep" in r:
         sw = r["sweep"]
-        L.append(f"sweep: {sw['episodes_per_hour']:.0f} ten-second episodes per hour on {sw['workers']} workers "
-                 f"(target >= 120000; CPU-time based {sw['episodes_per_hour_cpu']:.0f})")
+        L.append(
+            f"sweep: {sw['episodes_per_hour']:.0f} ten-second episodes per hour on {sw['workers']} workers "
+            f"(target >= 120000; CPU-time based {sw['episodes_per_hour_cpu']:.0f})"
+        )
     acc = r["accuracy"]
-    L.append(f"accuracy over {acc['duration_s']:g} s (free space, no friction; reference {acc['reference']}):")
+    L.append(
+        f"accuracy over {acc['duration_s']:g} s (free space, no friction; reference {acc['reference']}):"
+    )
     for name, a in acc["plants"].items():
         if "skipped" in a:
             L.append(f"  {name:<20} skipped: {a['skipped']}")
         else:
-            L.append(f"  {name:<20} loop residual {a['max_loop_residual_m']:.2e} m, task deviation {a['max_task_deviation_m']:.2e} m")
+            L.append(
+                f"  {name:<20} loop residual {a['max_loop_residual_m']:.2e} m, task deviation {a['max_task_deviation_m']:.2e} m"
+            )
     for n in r.get("notices", []):
         L.append(f"notice: {n}")
     return "\n".join(L) + "\n"

@@ -163,7 +163,14 @@ def _elems(v: SX) -> list[SX]:
 class SymbolicController:
     """Builds ``control(meas, cstate, t, p) -> (tau_cmd, cstate_next, xd, xc, signals, ok)``."""
 
-    def __init__(self, robot: RobotModel, sym: SymbolicRobot, spec: ControllerSpec, params: Layout, state: Layout):
+    def __init__(
+        self,
+        robot: RobotModel,
+        sym: SymbolicRobot,
+        spec: ControllerSpec,
+        params: Layout,
+        state: Layout,
+    ):
         self.robot, self.sym, self.spec = robot, sym, spec
         self.params, self.state = params, state
         self.n = robot.n_task
@@ -192,7 +199,17 @@ class SymbolicController:
         c = P["traj_center"]
         return c + s * g, ds * g + s * dg, dds * g + 2 * ds * dg + s * ddg
 
-    def estimator(self, i: int, delta: SX, delta_dot: SX, F: SX, dt: SX, P: dict[str, SX], S: dict[str, SX], out: dict[str, SX]) -> SX:
+    def estimator(
+        self,
+        i: int,
+        delta: SX,
+        delta_dot: SX,
+        F: SX,
+        dt: SX,
+        P: dict[str, SX],
+        S: dict[str, SX],
+        out: dict[str, SX],
+    ) -> SX:
         """One :meth:`StiffnessEstimator.update`; writes the next state into ``out``, returns the estimate."""
         pre = f"est{i}_"
         d = P["est_disc"]
@@ -241,7 +258,16 @@ class SymbolicController:
         return ca.fmax(out[pre + "theta"][0], P["est_lower"])
 
     def impedance_filter(
-        self, xd: SX, xd_dot: SX, xd_ddot: SX, F: SX, x_env: SX, k_hat: dict[int, SX], P: dict[str, SX], S: dict[str, SX], out: dict[str, SX]
+        self,
+        xd: SX,
+        xd_dot: SX,
+        xd_ddot: SX,
+        F: SX,
+        x_env: SX,
+        k_hat: dict[int, SX],
+        P: dict[str, SX],
+        S: dict[str, SX],
+        out: dict[str, SX],
     ) -> tuple[SX, SX, SX]:
         """:meth:`ImpedanceFilter.step` (deviation discretization) for the structural force axes."""
         n = self.n
@@ -274,7 +300,12 @@ class SymbolicController:
         xsv, xsdv, xsddv = ca.vertcat(*xs), ca.vertcat(*xs_dot), ca.vertcat(*xs_ddot)
         xc = xsv + ev
         xc_dot = xsdv + edv
-        xc_ddot = ca.mtimes(P["imp_Minv"], wv) - ca.mtimes(P["imp_MinvB"], edv) - ca.mtimes(P["imp_MinvK"], ev) + xsddv
+        xc_ddot = (
+            ca.mtimes(P["imp_Minv"], wv)
+            - ca.mtimes(P["imp_MinvB"], edv)
+            - ca.mtimes(P["imp_MinvK"], ev)
+            + xsddv
+        )
         zz = ca.vertcat(ev, edv)
         out["imp_z"] = ca.mtimes(P["imp_Phi"], zz) + ca.mtimes(P["imp_Gamma"], wv)
         out["imp_held"] = ca.vertcat(*[SX(1.0 if i in force else 0.0) for i in range(n)])
@@ -337,7 +368,17 @@ class SymbolicController:
         ok = ca.mmin(Dv) > RANK_RTOL * ca.mmax(ca.diag(G))
         return tau, ok
 
-    def nn(self, e: SX, e_dot: SX, xc: SX, xc_dot: SX, xc_ddot: SX, P: dict[str, SX], S: dict[str, SX], out: dict[str, SX]) -> tuple[SX, ...]:
+    def nn(
+        self,
+        e: SX,
+        e_dot: SX,
+        xc: SX,
+        xc_dot: SX,
+        xc_ddot: SX,
+        P: dict[str, SX],
+        S: dict[str, SX],
+        out: dict[str, SX],
+    ) -> tuple[SX, ...]:
         """Lewis NN task force and the weight update (NNImpedanceController.task_force)."""
         spec, n = self.spec, self.n
         lam = P["nn_Lambda"]
@@ -346,14 +387,27 @@ class SymbolicController:
         non_ang = [i for i in range(n) if i not in ang]
 
         def pose(v: SX) -> list[SX]:
-            return [v[i] for i in non_ang] + [ca.sin(v[i]) for i in ang] + [ca.cos(v[i]) for i in ang]
+            return (
+                [v[i] for i in non_ang] + [ca.sin(v[i]) for i in ang] + [ca.cos(v[i]) for i in ang]
+            )
 
         if spec.nn_mode == "paper":
             y = [*_elems(e), *_elems(e_dot), *pose(xc), *_elems(xc_dot), *_elems(xc_ddot)]
         elif spec.nn_mode == "preprocessed":
-            y = [*_elems(lam * e + xc_dot), *_elems(lam * e_dot + xc_ddot), *pose(xc), *_elems(xc_dot), *_elems(xc_ddot)]
+            y = [
+                *_elems(lam * e + xc_dot),
+                *_elems(lam * e_dot + xc_ddot),
+                *pose(xc),
+                *_elems(xc_dot),
+                *_elems(xc_ddot),
+            ]
         else:
-            y = [*_elems(lam * e_dot + xc_ddot), *_elems(lam * e + xc_dot), *pose(xc), *_elems(xc_dot)]
+            y = [
+                *_elems(lam * e_dot + xc_ddot),
+                *_elems(lam * e + xc_dot),
+                *pose(xc),
+                *_elems(xc_dot),
+            ]
         dt = P["period"]
         f_hat = SX.zeros(n)
         sq = SX(0)
@@ -390,7 +444,9 @@ class SymbolicController:
         return r, f_hat, robust, z
 
     # ------------------------------------------------------------------ law
-    def build(self, x: SX, xdot: SX, F: SX, x_env: SX, t: SX, P: dict[str, SX], S: dict[str, SX]) -> dict[str, SX]:
+    def build(
+        self, x: SX, xdot: SX, F: SX, x_env: SX, t: SX, P: dict[str, SX], S: dict[str, SX]
+    ) -> dict[str, SX]:
         """Everything of one controller tick; returns a dict of expressions.
 
         Keys: ``tau`` (commanded torques), ``ok`` (actuation not singular),
@@ -408,7 +464,9 @@ class SymbolicController:
         for i in spec.force_axes:
             k_hat[i] = self.estimator(i, x[i] - x_env[i], xdot[i], F[i], P["period"], P, S, out)
         if spec.impedance:
-            xc, xc_dot, xc_ddot = self.impedance_filter(xd, xd_dot, xd_ddot, F, x_env, k_hat, P, S, out)
+            xc, xc_dot, xc_ddot = self.impedance_filter(
+                xd, xd_dot, xd_ddot, F, x_env, k_hat, P, S, out
+            )
         else:
             xc, xc_dot, xc_ddot = xd, xd_dot, xd_ddot
         q, Smap, converged = self.track(x, S, out)
@@ -429,7 +487,9 @@ class SymbolicController:
             Ft = sc * (f_hat + P["nn_Kv"] * r + robust)
             res.update(r=r, e=e, f_hat=f_hat, robust=robust, z_norm=z, F_task=Ft)
             if spec.force_axes:
-                res["k_hat"] = ca.vertcat(*[k_hat[i] if i in k_hat else SX(np.nan) for i in range(n)])
+                res["k_hat"] = ca.vertcat(
+                    *[k_hat[i] if i in k_hat else SX(np.nan) for i in range(n)]
+                )
         tau, ok = self.distribute(t, J, Ft, P)
         res.update(tau=tau, ok=ok, converged=converged, xc=xc)
         for key, val in out.items():

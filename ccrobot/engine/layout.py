@@ -72,7 +72,9 @@ class Layout:
         for k, s in self.slots.items():
             e = parts[k]
             if e.shape != (s.rows, s.cols):
-                raise ConfigError(f"{self.name}: slot {k!r} needs shape {(s.rows, s.cols)}, got {e.shape}")
+                raise ConfigError(
+                    f"{self.name}: slot {k!r} needs shape {(s.rows, s.cols)}, got {e.shape}"
+                )
             cols.append(ca.vec(e))
         return ca.vertcat(*cols) if cols else ca.SX(0, 1)
 
@@ -82,11 +84,17 @@ class Layout:
         for k, v in values.items():
             s = self.slots.get(k)
             if s is None:
-                raise ConfigError(f"{self.name}: unknown slot {k!r}; valid: {', '.join(self.slots)}")
+                raise ConfigError(
+                    f"{self.name}: unknown slot {k!r}; valid: {', '.join(self.slots)}"
+                )
             a = np.asarray(v, dtype=float)
             if a.size != s.size:
-                raise ConfigError(f"{self.name}: slot {k!r} needs {s.size} values {(s.rows, s.cols)}, got {a.shape}")
-            vec[s.offset : s.stop] = a.reshape((s.rows, s.cols)).ravel(order="F") if s.cols > 1 else a.ravel()
+                raise ConfigError(
+                    f"{self.name}: slot {k!r} needs {s.size} values {(s.rows, s.cols)}, got {a.shape}"
+                )
+            vec[s.offset : s.stop] = (
+                a.reshape((s.rows, s.cols)).ravel(order="F") if s.cols > 1 else a.ravel()
+            )
         return vec
 
     def get(self, vec: FloatArray, key: str) -> FloatArray:

@@ -86,8 +86,14 @@ def _small_solve(A: SX, B: SX) -> SX:
         return ca.mtimes(adj, B) / det
     if n == 3:
         m = [[A[i, j] for j in range(3)] for i in range(3)]
-        cof = [[m[(j + 1) % 3][(i + 1) % 3] * m[(j + 2) % 3][(i + 2) % 3] - m[(j + 1) % 3][(i + 2) % 3] * m[(j + 2) % 3][(i + 1) % 3]
-                for j in range(3)] for i in range(3)]
+        cof = [
+            [
+                m[(j + 1) % 3][(i + 1) % 3] * m[(j + 2) % 3][(i + 2) % 3]
+                - m[(j + 1) % 3][(i + 2) % 3] * m[(j + 2) % 3][(i + 1) % 3]
+                for j in range(3)
+            ]
+            for i in range(3)
+        ]
         adj = ca.vertcat(*[ca.horzcat(*row) for row in cof])  # adj[i][j] = cofactor(j, i)
         det = m[0][0] * cof[0][0] + m[0][1] * cof[1][0] + m[0][2] * cof[2][0]
         return ca.mtimes(adj, B) / det

@@ -39,9 +39,14 @@ from dataclasses import dataclass
 from typing import Any
 
 import casadi as ca
-import numpy as np
 
-from ccrobot.engine.controller import ControllerSpec, SymbolicController, controller_parameters, controller_state, signal_names
+from ccrobot.engine.controller import (
+    ControllerSpec,
+    SymbolicController,
+    controller_parameters,
+    controller_state,
+    signal_names,
+)
 from ccrobot.engine.layout import Layout
 from ccrobot.engine.linalg import block_solve
 from ccrobot.engine.plant import (
@@ -124,7 +129,9 @@ class Engine:
 
     def __init__(self, robot: RobotModel, spec: EngineSpec):
         if robot.n_constraint_rows + robot.n_task != robot.n_tree:
-            raise ConfigError(f"{robot.name}: the compiled engine needs a square [Jc; Jt] (n_c + n_task = n_tree)")
+            raise ConfigError(
+                f"{robot.name}: the compiled engine needs a square [Jc; Jt] (n_c + n_task = n_tree)"
+            )
         if robot.n_task not in (2, 3):
             raise ConfigError(f"{robot.name}: the compiled engine supports 2 or 3 task coordinates")
         self.robot = robot
@@ -149,8 +156,25 @@ class Engine:
         S.add("fail", 1)
         S.add("fail_k", 1)
         controller_state(S, robot, spec.controller)
-        for k in ("sat", "max_res", "max_tau", "max_proj_res", "max_cond", "sing_n", "sing_t", "sing_c", "unconverged",
-                  "m_n", "m_ep2", "m_epmax", "m_ed2", "m_ey2", "m_eyd2", "m_ef2", "m_f"):
+        for k in (
+            "sat",
+            "max_res",
+            "max_tau",
+            "max_proj_res",
+            "max_cond",
+            "sing_n",
+            "sing_t",
+            "sing_c",
+            "unconverged",
+            "m_n",
+            "m_ep2",
+            "m_epmax",
+            "m_ed2",
+            "m_ey2",
+            "m_eyd2",
+            "m_ef2",
+            "m_f",
+        ):
             S.add(k, 1)
         self.S = S
         R = Layout("row")
@@ -212,17 +236,22 @@ class Engine:
             lmax = ca.if_else(iso, qm, lmax)
             lmin = ca.if_else(iso, qm, lmin)
         cond = ca.if_else(lmin <= 1e-300 * ca.fmax(lmax, 1.0), ca.inf, ca.sqrt(lmax / lmin))
-        return ca.Function("actuation_condition", [sym.q, p], [cond], ["q", "p"], ["cond"], {"cse": True})
+        return ca.Function(
+            "actuation_condition", [sym.q, p], [cond], ["q", "p"], ["cond"], {"cse": True}
+        )
 
     def _pre_function(self) -> tuple[ca.Function, Layout]:
         """Measurement, controller, faults and saturation at the start of a tick."""
         robot = self.robot
-        na, nt = robot.n_act, robot.n_task
+        na = robot.n_act
         p = self.plant.p
         Pd = self.P.sx(p)
         s = SX.sym("s", self.S.size)
         Sd = self.S.sx(s)
-        st_in = [SX.sym(nm, *self.plant.stage_full.sparsity_out(i).shape) for i, nm in enumerate(self.plant.stage_full.name_out())]
+        st_in = [
+            SX.sym(nm, *self.plant.stage_full.sparsity_out(i).shape)
+            for i, nm in enumerate(self.plant.stage_full.name_out())
+        ]
         st = dict(zip(self.plant.stage_full.name_out(), st_in, strict=True))
         # measurement (Plant.measure with the torque held by the last step)
         xdd = ca.mtimes(st["Jt"], st["qdd0"] + ca.mtimes(st["Z"], Sd["tau_prev"])) + st["dtt"]
@@ -236,7 +265,9 @@ class Engine:
         law = self.controller.build(xm, xdm, Fm, xem, t_ctrl, Pd, Sd)
         tau_cmd = law["tau"]
         lim = Pd["limit"]
-        tau_log = ca.fmin(ca.fmax(tau_cmd, -ca.if_else(lim > 0, lim, ca.inf)), ca.if_else(lim > 0, lim, ca.inf))
+        tau_log = ca.fmin(
+            ca.fmax(tau_cmd, -ca.if_else(lim > 0, lim, ca.inf)), ca.if_else(lim > 0, lim, ca.inf)
+        )
         # plant side: faults (from the plant time), then saturation, then a reduced limit
         t_pl = Sd["t"]
         on = t_pl + 1e-12 >= Pd["fault_time"]
@@ -251,7 +282,9 @@ class Engine:
             clipped = ca.logic_or(clipped, a != b)
         tau_sat = ca.vertcat(*tau_sat_el)
         red = ca.logic_and(on, kind == 3)
-        tau_app = ca.if_else(red, ca.fmin(ca.fmax(tau_sat, -Pd["fault_value"]), Pd["fault_value"]), tau_sat)
+        tau_app = ca.if_else(
+            red, ca.fmin(ca.fmax(tau_sat, -Pd["fault_value"]), Pd["fault_value"]), tau_sat
+        )
         carry = Layout("carry")
         parts: dict[str, SX] = {}
 
@@ -277,7 +310,12 @@ class Engine:
             if f"state:{key}" in law:
                 put(f"cs.{key}", ca.reshape(law[f"state:{key}"], slot.rows, slot.cols))
         f = ca.Function(
-            "pre", [s, p, *st_in], [carry.assemble(parts)], ["s", "p", *[f"st_{n}" for n in st]], ["carry"], {"cse": True}
+            "pre",
+            [s, p, *st_in],
+            [carry.assemble(parts)],
+            ["s", "p", *[f"st_{n}" for n in st]],
+            ["carry"],
+            {"cse": True},
         )
         return f, carry
 
@@ -303,8 +341,13 @@ class Engine:
             ),
         )
         out = ca.if_else(fail > 0, fail, code)
-        return ca.Function("check", [q_rk, v_rk, q_new, v_new, res, ok, fail], [out],
-                           ["q_rk", "v_rk", "q_new", "v_new", "res", "ok", "fail"], ["fail_out"])
+        return ca.Function(
+            "check",
+            [q_rk, v_rk, q_new, v_new, res, ok, fail],
+            [out],
+            ["q_rk", "v_rk", "q_new", "v_new", "res", "ok", "fail"],
+            ["fail_out"],
+        )
 
     def _post_function(self) -> ca.Function:
         """Next state (metric accumulators, failure code) and the log row."""
@@ -342,7 +385,7 @@ class Engine:
         fa = self.spec.controller.force_axes
         fval = Cd["F_true"][fa[0]] if fa else SX(0)
         nxt: dict[str, SX] = {}
-        for key, slot in S.slots.items():
+        for key in S.slots:
             nxt[key] = Sd[key]
         nxt["q"], nxt["v"] = q_new, v_new
         nxt["t"] = Sd["t"] + Pd["period"]
@@ -382,14 +425,42 @@ class Engine:
         acc("m_ef2", (fval - Pd["fd_metric"]) ** 2)
         acc("m_f", fval)
         row = {
-            "q": Sd["q"], "x": x, "xdot": xdot, "xd": xd, "xc": xc, "x_env": Cd["x_env"], "F": Cd["F_true"],
-            "F_meas": Cd["F_meas"], "tau_cmd": Cd["tau_cmd"], "tau": Cd["tau_log"], "residual": residual,
+            "q": Sd["q"],
+            "x": x,
+            "xdot": xdot,
+            "xd": xd,
+            "xc": xc,
+            "x_env": Cd["x_env"],
+            "F": Cd["F_true"],
+            "F_meas": Cd["F_meas"],
+            "tau_cmd": Cd["tau_cmd"],
+            "tau": Cd["tau_log"],
+            "residual": residual,
         }
         for sig in self.signals:
             row[f"signal.{sig}"] = Cd[f"signal.{sig}"]
         inputs = [s, p, cv, q_new, v_new, x, xdot, residual, fail_plant, proj_res, cond]
-        names = ["s", "p", "carry", "q_new", "v_new", "x", "xdot", "residual", "fail_plant", "proj_res", "cond"]
-        return ca.Function("post", inputs, [S.assemble(nxt), self.R.assemble(row)], names, ["s_next", "row"], {"cse": True})
+        names = [
+            "s",
+            "p",
+            "carry",
+            "q_new",
+            "v_new",
+            "x",
+            "xdot",
+            "residual",
+            "fail_plant",
+            "proj_res",
+            "cond",
+        ]
+        return ca.Function(
+            "post",
+            inputs,
+            [S.assemble(nxt), self.R.assemble(row)],
+            names,
+            ["s_next", "row"],
+            {"cse": True},
+        )
 
     # ------------------------------------------------------------------ tick
     def _tick_function(self) -> ca.Function:
@@ -432,7 +503,9 @@ class Engine:
             q, v = pr["q_new"], pr["v_new"]
         every = float(self.spec.singularity_every)
         cond = ca.if_else(ca.fmod(Sd["k"], every) == 0, self.cond_fn(Sd["q"], p), 0, True)
-        s_next, row = self.post_fn(s, p, carry, q, v, st["x"], st["xdot"], st["residual"], fail, proj_res, cond)
+        s_next, row = self.post_fn(
+            s, p, carry, q, v, st["x"], st["xdot"], st["residual"], fail, proj_res, cond
+        )
         return ca.Function("ccrobot_tick", [s, p], [s_next, row], ["s", "p"], ["s_next", "row"])
 
     def plant_function(self) -> ca.Function:
@@ -470,12 +543,25 @@ class Engine:
             q_rk = q + h6 * (v + 2.0 * (v2 + v3) + v4)
             v_rk = v + h6 * (a1 + 2.0 * (o2["qdd"] + o3["qdd"]) + o4["qdd"])
             pr = plant.project(q=q_rk, v=v_rk, p=p)
-            fail = self.check_fn(q_rk, v_rk, pr["q_new"], pr["v_new"], pr["residual"], ok * o2["ok"] * o3["ok"] * o4["ok"], fail)
+            fail = self.check_fn(
+                q_rk,
+                v_rk,
+                pr["q_new"],
+                pr["v_new"],
+                pr["residual"],
+                ok * o2["ok"] * o3["ok"] * o4["ok"],
+                fail,
+            )
             proj_res = ca.fmax(proj_res, pr["residual"])
             q, v = pr["q_new"], pr["v_new"]
         y_next = ca.vertcat(q, v, t0 + Pd["period"])
-        return ca.Function("ccrobot_plant", [y, tau_in, p], [y_next, proj_res, fail], ["y", "tau", "p"],
-                           ["y_next", "residual", "fail"])
+        return ca.Function(
+            "ccrobot_plant",
+            [y, tau_in, p],
+            [y_next, proj_res, fail],
+            ["y", "tau", "p"],
+            ["y_next", "residual", "fail"],
+        )
 
     # ------------------------------------------------------------------ compiled variants
     def batch_function(self, batch: int, rows: bool) -> ca.Function:
@@ -507,7 +593,13 @@ class Engine:
                     parts.append(o[1])
             size *= m
             if rows:
-                f = ca.Function(f"ccrobot_map{size}", [s, p], [st, ca.horzcat(*parts)], ["s", "p"], ["s_next", "rows"])
+                f = ca.Function(
+                    f"ccrobot_map{size}",
+                    [s, p],
+                    [st, ca.horzcat(*parts)],
+                    ["s", "p"],
+                    ["s_next", "rows"],
+                )
             else:
                 f = ca.Function(f"ccrobot_fold{size}", [s, p], [st], ["s", "p"], ["s_next"])
         return f
@@ -516,7 +608,9 @@ class Engine:
         """Compiled ``tick`` (``mode="tick"``), ``fold`` (metrics only) or ``map`` (log rows) over ``batch`` ticks."""
         key = f"{mode}:{batch}"
         if key in self._compiled:
-            return dataclasses.replace(self._compiled[key], status="hit", reason="loaded in this process")
+            return dataclasses.replace(
+                self._compiled[key], status="hit", reason="loaded in this process"
+            )
         if mode == "plant":
             f = self.plant_function()
         elif mode == "tick" or batch == 1:
@@ -555,4 +649,12 @@ def clear_engines() -> None:
     _ENGINES.clear()
 
 
-__all__ = ["ENGINE_FLAGS", "Engine", "EngineSpec", "clear_engines", "cpu_key", "get_engine", "robot_key"]
+__all__ = [
+    "ENGINE_FLAGS",
+    "Engine",
+    "EngineSpec",
+    "clear_engines",
+    "cpu_key",
+    "get_engine",
+    "robot_key",
+]

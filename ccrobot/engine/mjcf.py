@@ -40,7 +40,9 @@ LOOP_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
 
 
 def _fmt(a: np.ndarray | list[float] | tuple[float, ...]) -> str:
-    return " ".join(repr(float(0.0 if abs(x) < 1e-300 else x)) for x in np.asarray(a, dtype=float).ravel())
+    return " ".join(
+        repr(float(0.0 if abs(x) < 1e-300 else x)) for x in np.asarray(a, dtype=float).ravel()
+    )
 
 
 def _quat(R: np.ndarray) -> np.ndarray:
@@ -60,7 +62,9 @@ def _joint_axes(model: pin.Model) -> list[np.ndarray]:
         col = pin.getJointJacobian(model, data, j, pin.ReferenceFrame.LOCAL)[:, jm.idx_v]
         lin, ang = col[:3], col[3:]
         if jm.nv != 1 or np.linalg.norm(ang) < 1e-12 or np.linalg.norm(lin) > 1e-12:
-            raise ModelProblem(f"joint {model.names[j]!r}: MJCF export supports 1-DOF revolute joints only")
+            raise ModelProblem(
+                f"joint {model.names[j]!r}: MJCF export supports 1-DOF revolute joints only"
+            )
         axes.append(ang / np.linalg.norm(ang))
     return axes
 
@@ -90,7 +94,11 @@ def mjcf_string(
     root = ET.Element("mujoco", model=robot.name)
     ET.SubElement(root, "compiler", angle="radian", inertiafromgeom="false", autolimits="true")
     opt = ET.SubElement(
-        root, "option", timestep=repr(float(timestep)), integrator=integrator, gravity=_fmt(model.gravity.linear)
+        root,
+        "option",
+        timestep=repr(float(timestep)),
+        integrator=integrator,
+        gravity=_fmt(model.gravity.linear),
     )
     ET.SubElement(opt, "flag", contact="disable")
     world = ET.SubElement(root, "worldbody")
@@ -100,7 +108,9 @@ def mjcf_string(
     for j in range(1, model.njoints):
         M = model.jointPlacements[j]
         parent = bodies[model.parents[j]]
-        body = ET.SubElement(parent, "body", name=names[j], pos=_fmt(M.translation), quat=_fmt(_quat(M.rotation)))
+        body = ET.SubElement(
+            parent, "body", name=names[j], pos=_fmt(M.translation), quat=_fmt(_quat(M.rotation))
+        )
         inertia = model.inertias[j]
         I = np.asarray(inertia.inertia)
         ET.SubElement(
@@ -123,16 +133,40 @@ def mjcf_string(
             if p > 0:
                 a = np.asarray(model.jointPlacements[j].translation)
                 if np.linalg.norm(a) > 1e-9:
-                    ET.SubElement(bodies[p], "geom", type="capsule", size="0.005", fromto=_fmt(np.r_[np.zeros(3), a]),
-                                  contype="0", conaffinity="0", mass="0", group="1")
-        for f1, f2 in robot.loop_frame_ids:
+                    ET.SubElement(
+                        bodies[p],
+                        "geom",
+                        type="capsule",
+                        size="0.005",
+                        fromto=_fmt(np.r_[np.zeros(3), a]),
+                        contype="0",
+                        conaffinity="0",
+                        mass="0",
+                        group="1",
+                    )
+        for f1, _f2 in robot.loop_frame_ids:
             fr = model.frames[f1]
             a = np.asarray(fr.placement.translation)
-            ET.SubElement(bodies[fr.parentJoint], "geom", type="capsule", size="0.005", fromto=_fmt(np.r_[np.zeros(3), a]),
-                          contype="0", conaffinity="0", mass="0", group="1")
+            ET.SubElement(
+                bodies[fr.parentJoint],
+                "geom",
+                type="capsule",
+                size="0.005",
+                fromto=_fmt(np.r_[np.zeros(3), a]),
+                contype="0",
+                conaffinity="0",
+                mass="0",
+                group="1",
+            )
     task = model.frames[robot.task_frame_id]
-    ET.SubElement(bodies[task.parentJoint], "site", name="task", pos=_fmt(task.placement.translation),
-                  quat=_fmt(_quat(task.placement.rotation)), size="0.01")
+    ET.SubElement(
+        bodies[task.parentJoint],
+        "site",
+        name="task",
+        pos=_fmt(task.placement.translation),
+        quat=_fmt(_quat(task.placement.rotation)),
+        size="0.01",
+    )
     if robot.loop_frame_ids:
         eq = ET.SubElement(root, "equality")
         for k, (f1, f2) in enumerate(robot.loop_frame_ids):

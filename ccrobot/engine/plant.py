@@ -73,7 +73,10 @@ FAIL_MESSAGES = {
     2: ("SimulationDiverged", f"loop residual above {DIVERGENCE_RESIDUAL:g} m after projection"),
     3: ("SimulationDiverged", f"joint speed exceeds {MAX_JOINT_SPEED:g} rad/s"),
     4: ("SimulationDiverged", "singular KKT matrix: the loop constraints lost rank"),
-    5: ("SingularConfiguration", "the active actuators cannot produce an arbitrary task wrench here"),
+    5: (
+        "SingularConfiguration",
+        "the active actuators cannot produce an arbitrary task wrench here",
+    ),
 }
 
 
@@ -150,7 +153,12 @@ class SymbolicPlant:
         self.sym = sym
         self.params = params
         self.G = constant_loop_rate_jacobian(robot)
-        self.n, self.na, self.nt, self.nc = robot.n_tree, robot.n_act, robot.n_task, robot.n_constraint_rows
+        self.n, self.na, self.nt, self.nc = (
+            robot.n_tree,
+            robot.n_act,
+            robot.n_task,
+            robot.n_constraint_rows,
+        )
         self.act = [int(i) for i in robot.actuated_index]
         coords = robot.task_coordinates
         self.yaw = coords.index("yaw") if "yaw" in coords else -1
@@ -260,12 +268,22 @@ class SymbolicPlant:
             outs = [u0, Z, x, xdot, Fr, ca.densify(Jt), dtt, self.residual3d(), ok]
             names = ["qdd0", "Z", "x", "xdot", "Fr", "Jt", "dtt", "residual", "ok"]
             return ca.Function(
-                "stage_full", [q, v, t, self.p], [ca.densify(o) for o in outs], [*name_in, "p"], names, {"cse": True}
+                "stage_full",
+                [q, v, t, self.p],
+                [ca.densify(o) for o in outs],
+                [*name_in, "p"],
+                names,
+                {"cse": True},
             )
         tau = self.tau
         qdd = solve_columns(Q + self._Bt(tau), dc)
         return ca.Function(
-            "accel", [q, v, t, tau, self.p], [ca.densify(qdd), ok], [*name_in, "tau", "p"], ["qdd", "ok"], {"cse": True}
+            "accel",
+            [q, v, t, tau, self.p],
+            [ca.densify(qdd), ok],
+            [*name_in, "tau", "p"],
+            ["qdd", "ok"],
+            {"cse": True},
         )
 
     # ------------------------------------------------------------------ projection
@@ -273,7 +291,13 @@ class SymbolicPlant:
         sym, P = self.sym, self.P
         q0, v = sym.q, sym.v
         if not self.nc:
-            f = ca.Function("project", [q0, v, self.p], [q0, v, SX(0)], ["q", "v", "p"], ["q_new", "v_new", "residual"])
+            f = ca.Function(
+                "project",
+                [q0, v, self.p],
+                [q0, v, SX(0)],
+                ["q", "v", "p"],
+                ["q_new", "v_new", "residual"],
+            )
             return f
         Jc = self._Jc
         c = sym.c
@@ -292,7 +316,11 @@ class SymbolicPlant:
         y = ldl_solve(ca.mtimes(Jc, X), ca.mtimes(Jc, v))
         vn = v - ca.mtimes(X, y)
         return ca.Function(
-            "project", [q0, v, self.p], [ca.densify(q), ca.densify(vn), res], ["q", "v", "p"], ["q_new", "v_new", "residual"],
+            "project",
+            [q0, v, self.p],
+            [ca.densify(q), ca.densify(vn), res],
+            ["q", "v", "p"],
+            ["q_new", "v_new", "residual"],
             {"cse": True},
         )
 

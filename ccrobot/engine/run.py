@@ -62,7 +62,11 @@ FOLD_BATCH = 1000
 def unsupported_features(cfg: ScenarioConfig, robot: RobotModel | None = None) -> list[str]:
     """Features of ``cfg`` the compiled engine does not implement (empty: it runs compiled)."""
     out = []
-    for key in ("sensors.position_noise_std", "sensors.velocity_noise_std", "sensors.force_noise_std"):
+    for key in (
+        "sensors.position_noise_std",
+        "sensors.velocity_noise_std",
+        "sensors.force_noise_std",
+    ):
         if cfg[key] > 0:
             out.append(f"sensor noise ({key})")
     if _has(cfg, "sensors.dropout_duration") and cfg["sensors.dropout_duration"] > 0:
@@ -72,12 +76,18 @@ def unsupported_features(cfg: ScenarioConfig, robot: RobotModel | None = None) -
     if cfg["redundancy.preload"] != 0:
         out.append("redundancy.preload")
     if _has(cfg, "faults.actuators"):
-        acts = cfg["faults.actuators"] if isinstance(cfg["faults.actuators"], list) else [cfg["faults.actuators"]]
+        acts = (
+            cfg["faults.actuators"]
+            if isinstance(cfg["faults.actuators"], list)
+            else [cfg["faults.actuators"]]
+        )
         if len(set(acts)) != len(acts):
             out.append("repeated faults.actuators")
     if robot is not None:
         if robot.n_constraint_rows + robot.n_task != robot.n_tree or robot.n_task not in (2, 3):
-            out.append(f"robot {robot.name} (the engine needs a square [Jc; Jt] and 2 or 3 task coordinates)")
+            out.append(
+                f"robot {robot.name} (the engine needs a square [Jc; Jt] and 2 or 3 task coordinates)"
+            )
     known = set(_KNOWN_KEYS)
     extra = [k for k in cfg.values if k not in known]
     for k in extra:
@@ -88,20 +98,76 @@ def unsupported_features(cfg: ScenarioConfig, robot: RobotModel | None = None) -
 
 
 _KNOWN_KEYS = (
-    "name", "description", "robot", "seed", "duration", "control.rate_hz", "plant.dt", "plant.initial",
-    "plant.mass_scale", "plant.friction", "environment.kind", "environment.Me", "environment.Be", "environment.Ke",
-    "environment.attached", "environment.rest_pose", "environment.wall_normal", "environment.wall_offset",
-    "environment.wall_stiffness", "environment.wall_damping", "disturbance.kind", "disturbance.amplitude",
-    "disturbance.frequency_hz", "sensors.position_noise_std", "sensors.velocity_noise_std", "sensors.force_noise_std",
-    "sensors.force_offset", "sensors.dropout_time", "sensors.dropout_duration", "faults.actuators", "faults.kind",
-    "faults.time", "faults.value", "faults.controller_aware", "trajectory.kind", "trajectory.center",
-    "trajectory.amplitude", "trajectory.frequency_hz", "trajectory.phase", "trajectory.ramp_s", "controller.type",
-    "controller.kp", "controller.kv", "controller.force_feedforward", "controller.lambda", "controller.rho",
-    "controller.zm", "controller.eta1", "controller.eta2", "controller.k", "controller.task_scale",
-    "controller.hidden", "controller.preprocess", "controller.angle_features", "controller.partitioned",
-    "impedance.enabled", "impedance.Md", "impedance.Bd", "impedance.Kd", "impedance.mode", "impedance.Fd",
-    "estimator.initial_stiffness", "estimator.lower_bound", "estimator.forgetting", "estimator.bandwidth",
-    "redundancy.weights", "redundancy.method", "redundancy.preload", "metrics.eval_start", "metrics.eval_end",
+    "name",
+    "description",
+    "robot",
+    "seed",
+    "duration",
+    "control.rate_hz",
+    "plant.dt",
+    "plant.initial",
+    "plant.mass_scale",
+    "plant.friction",
+    "environment.kind",
+    "environment.Me",
+    "environment.Be",
+    "environment.Ke",
+    "environment.attached",
+    "environment.rest_pose",
+    "environment.wall_normal",
+    "environment.wall_offset",
+    "environment.wall_stiffness",
+    "environment.wall_damping",
+    "disturbance.kind",
+    "disturbance.amplitude",
+    "disturbance.frequency_hz",
+    "sensors.position_noise_std",
+    "sensors.velocity_noise_std",
+    "sensors.force_noise_std",
+    "sensors.force_offset",
+    "sensors.dropout_time",
+    "sensors.dropout_duration",
+    "faults.actuators",
+    "faults.kind",
+    "faults.time",
+    "faults.value",
+    "faults.controller_aware",
+    "trajectory.kind",
+    "trajectory.center",
+    "trajectory.amplitude",
+    "trajectory.frequency_hz",
+    "trajectory.phase",
+    "trajectory.ramp_s",
+    "controller.type",
+    "controller.kp",
+    "controller.kv",
+    "controller.force_feedforward",
+    "controller.lambda",
+    "controller.rho",
+    "controller.zm",
+    "controller.eta1",
+    "controller.eta2",
+    "controller.k",
+    "controller.task_scale",
+    "controller.hidden",
+    "controller.preprocess",
+    "controller.angle_features",
+    "controller.partitioned",
+    "impedance.enabled",
+    "impedance.Md",
+    "impedance.Bd",
+    "impedance.Kd",
+    "impedance.mode",
+    "impedance.Fd",
+    "estimator.initial_stiffness",
+    "estimator.lower_bound",
+    "estimator.forgetting",
+    "estimator.bandwidth",
+    "redundancy.weights",
+    "redundancy.method",
+    "redundancy.preload",
+    "metrics.eval_start",
+    "metrics.eval_end",
 )
 
 
@@ -149,10 +215,14 @@ def engine_spec(cfg: ScenarioConfig, robot: RobotModel, plant: Any, controller: 
     """The structural options of ``cfg`` (what a sweep over numbers keeps fixed)."""
     kind = cfg["controller.type"]
     imp = bool(cfg["impedance.enabled"]) and kind != "none"
-    force_axes = tuple(i for i, m in enumerate(cfg["impedance.mode"]) if m == "force") if imp else ()
+    force_axes = (
+        tuple(i for i, m in enumerate(cfg["impedance.mode"]) if m == "force") if imp else ()
+    )
     if kind == "nn":
         nn = controller.config.nn
-        cspec = ControllerSpec("nn", imp, force_axes, nn.n_hidden, nn.input_mode, tuple(nn.angular_coordinates))
+        cspec = ControllerSpec(
+            "nn", imp, force_axes, nn.n_hidden, nn.input_mode, tuple(nn.angular_coordinates)
+        )
     else:
         cspec = ControllerSpec(kind, imp, force_axes)
     T = cfg.control_period
@@ -160,13 +230,19 @@ def engine_spec(cfg: ScenarioConfig, robot: RobotModel, plant: Any, controller: 
     return EngineSpec(cspec, nsub, SINGULARITY_CHECK_EVERY)
 
 
-def _plant_values(cfg: ScenarioConfig, plant: Any, robot: RobotModel, T: float, nsub: int) -> dict[str, Any]:
+def _plant_values(
+    cfg: ScenarioConfig, plant: Any, robot: RobotModel, T: float, nsub: int
+) -> dict[str, Any]:
     from ccrobot.sim import MassSpringDamper, Wall
 
     r = plant.robot
     n, na, nt = r.n_tree, r.n_act, r.n_task
     nl = r.n_loops
-    vals: dict[str, Any] = {"mass_scale": plant.mass_scale, "limit": r.effort_limit, "inv_ws": 1.0 / plant.friction_velocity_scale}
+    vals: dict[str, Any] = {
+        "mass_scale": plant.mass_scale,
+        "limit": r.effort_limit,
+        "inv_ws": 1.0 / plant.friction_velocity_scale,
+    }
     if plant.friction:
         vals["fc"] = np.concatenate([r.joint_friction, r.loop_friction])
         vals["b"] = np.concatenate([r.joint_damping, r.loop_damping])
@@ -180,7 +256,9 @@ def _plant_values(cfg: ScenarioConfig, plant: Any, robot: RobotModel, T: float, 
         vals["dist_phase"] = d.phase
     env = plant.environment_config
     zeros = np.zeros((nt, nt))
-    vals.update(Me=zeros, Be=zeros, Ke=zeros, rest=np.zeros(nt), wall_n=np.zeros(nt), wall_offset=-1.0)
+    vals.update(
+        Me=zeros, Be=zeros, Ke=zeros, rest=np.zeros(nt), wall_n=np.zeros(nt), wall_offset=-1.0
+    )
     vals["x_env_default"] = np.array(r.home_pose, dtype=float)
     if isinstance(env, MassSpringDamper):
         b = env.bind(r)
@@ -208,12 +286,19 @@ def _plant_values(cfg: ScenarioConfig, plant: Any, robot: RobotModel, T: float, 
     return vals
 
 
-def _controller_values(spec: ControllerSpec, controller: Any, traj: Any, T: float, robot: RobotModel) -> dict[str, Any]:
-    na, nt = robot.n_act, robot.n_task
+def _controller_values(
+    spec: ControllerSpec, controller: Any, traj: Any, T: float, robot: RobotModel
+) -> dict[str, Any]:
+    na = robot.n_act
     vals: dict[str, Any] = {
-        "traj_center": traj.center, "traj_amp": traj.amplitude, "traj_w": 2 * np.pi * traj.frequency_hz,
-        "traj_phase": traj.phase, "traj_ramp": traj.ramp_s,
-        "weights_inv": np.ones(na), "active_after": np.ones(na), "failed_from": math.inf,
+        "traj_center": traj.center,
+        "traj_amp": traj.amplitude,
+        "traj_w": 2 * np.pi * traj.frequency_hz,
+        "traj_phase": traj.phase,
+        "traj_ramp": traj.ramp_s,
+        "weights_inv": np.ones(na),
+        "active_after": np.ones(na),
+        "failed_from": math.inf,
     }
     if spec.kind == "none":
         return vals
@@ -230,25 +315,53 @@ def _controller_values(spec: ControllerSpec, controller: Any, traj: Any, T: floa
         Md, Bd, Kd = filt.matrices
         Minv = np.linalg.inv(Md)
         Phi, Gamma = filt.discrete_matrices
-        vals.update(imp_Md=Md, imp_Bd=Bd, imp_Kd=Kd, imp_Minv=Minv, imp_MinvB=Minv @ Bd, imp_MinvK=Minv @ Kd,
-                    imp_Phi=Phi, imp_Gamma=Gamma, imp_g=filt.config.force_error_gain, imp_Fd=cmd.Fd)
+        vals.update(
+            imp_Md=Md,
+            imp_Bd=Bd,
+            imp_Kd=Kd,
+            imp_Minv=Minv,
+            imp_MinvB=Minv @ Bd,
+            imp_MinvK=Minv @ Kd,
+            imp_Phi=Phi,
+            imp_Gamma=Gamma,
+            imp_g=filt.config.force_error_gain,
+            imp_Fd=cmd.Fd,
+        )
     if spec.force_axes:
         est = next(iter(cmd.estimators.values()))
         c = est.config
         # the estimator's own exact discretization (StiffnessEstimator._discretize) for dt = T
         est._discretize(T)  # noqa: SLF001 - reuse, do not re-derive, the numpy discretization
-        vals.update(est_disc=np.array(est._disc), est_lam=c.filter_bandwidth, est_mu=c.forgetting_factor,
-                    est_cov_max=c.covariance_max, est_warmup=est._warmup, est_lower=c.stiffness_lower_bound)
+        vals.update(
+            est_disc=np.array(est._disc),
+            est_lam=c.filter_bandwidth,
+            est_mu=c.forgetting_factor,
+            est_cov_max=c.covariance_max,
+            est_warmup=est._warmup,
+            est_lower=c.stiffness_lower_bound,
+        )
     if spec.kind == "pd":
-        vals.update(kp=controller.kp, kv=controller.kv, force_ff=float(controller.config.force_feedforward))
+        vals.update(
+            kp=controller.kp, kv=controller.kv, force_ff=float(controller.config.force_feedforward)
+        )
     else:
         nn = controller.config.nn
-        vals.update(nn_Lambda=controller.Lambda, nn_Kv=controller.Kv, nn_rho=controller.rho, nn_scale=controller.scale,
-                    nn_ZM=nn.ZM, nn_eta1=nn.eta1, nn_eta2=nn.eta2, nn_k=nn.k)
+        vals.update(
+            nn_Lambda=controller.Lambda,
+            nn_Kv=controller.Kv,
+            nn_rho=controller.rho,
+            nn_scale=controller.scale,
+            nn_ZM=nn.ZM,
+            nn_eta1=nn.eta1,
+            nn_eta2=nn.eta2,
+            nn_k=nn.k,
+        )
     return vals
 
 
-def _initial_state(engine: Engine, plant: Any, controller: Any, traj: Any, m0: Any, spec: ControllerSpec) -> np.ndarray:
+def _initial_state(
+    engine: Engine, plant: Any, controller: Any, traj: Any, m0: Any, spec: ControllerSpec
+) -> np.ndarray:
     vals: dict[str, Any] = {"q": plant.q, "v": plant.v, "t": plant.t, "tau_prev": plant.tau_applied}
     if spec.kind != "none":
         trk = controller.tracker
@@ -299,7 +412,11 @@ def prepare(cfg: ScenarioConfig, *, check: bool = True) -> Prepared:
     vals = _plant_values(cfg, plant, robot, T, spec.substeps)
     vals.update(_controller_values(spec.controller, controller, traj, T, robot))
     fd = vector(cfg["impedance.Fd"], n, "impedance.Fd") if cfg["impedance.enabled"] else np.zeros(n)
-    force_axes = [i for i, m in enumerate(cfg["impedance.mode"]) if m == "force"] if cfg["impedance.enabled"] else []
+    force_axes = (
+        [i for i, m in enumerate(cfg["impedance.mode"]) if m == "force"]
+        if cfg["impedance.enabled"]
+        else []
+    )
     t0w = float(cfg["metrics.eval_start"])
     t1w = float(cfg["metrics.eval_end"]) or float(cfg["duration"])
     t_last = (n_ticks - 1) * T
@@ -310,7 +427,9 @@ def prepare(cfg: ScenarioConfig, *, check: bool = True) -> Prepared:
     vals["char_length"] = plant.robot.characteristic_length
     params = engine.P.pack(vals)
     state = _initial_state(engine, plant, controller, traj, m0, spec.controller)
-    return Prepared(engine, params, state, n_ticks, T, plant, robot, force_axes, fd, plant.energy(), traj)
+    return Prepared(
+        engine, params, state, n_ticks, T, plant, robot, force_axes, fd, plant.energy(), traj
+    )
 
 
 # ---------------------------------------------------------------------------- running
@@ -328,7 +447,9 @@ def _plan(n_ticks: int, log: bool, batch: int | None) -> tuple[str, int]:
     return ("map" if log else "fold"), batch
 
 
-def run_prepared(prep: Prepared, *, log: bool = True, batch: int | None = None, progress: bool = False) -> dict[str, Any]:
+def run_prepared(
+    prep: Prepared, *, log: bool = True, batch: int | None = None, progress: bool = False
+) -> dict[str, Any]:
     """Run the compiled loop from ``prep.state``.
 
     Full batches of ``batch`` ticks (fixed sizes, so one library per mode
@@ -399,12 +520,19 @@ def run_prepared(prep: Prepared, *, log: bool = True, batch: int | None = None, 
         "n_logged": n_logged,
         "fail": fail,
         "fail_k": fail_k,
-        "compile": {"status": [i.status for i in infos], "libraries": [str(i.library) for i in infos if i.library],
-                    "seconds": t_compile, "mode": mode, "ticks_per_call": size},
+        "compile": {
+            "status": [i.status for i in infos],
+            "libraries": [str(i.library) for i in infos if i.library],
+            "seconds": t_compile,
+            "mode": mode,
+            "ticks_per_call": size,
+        },
     }
 
 
-def _log_from_rows(eng: Engine, rows: np.ndarray, T: float, fd: np.ndarray) -> dict[str, np.ndarray]:
+def _log_from_rows(
+    eng: Engine, rows: np.ndarray, T: float, fd: np.ndarray
+) -> dict[str, np.ndarray]:
     R = eng.R
     nrow = rows.shape[0]
     out: dict[str, np.ndarray] = {"t": np.arange(nrow) * T}
@@ -419,7 +547,12 @@ def _log_from_rows(eng: Engine, rows: np.ndarray, T: float, fd: np.ndarray) -> d
 
 
 def run_scenario_compiled(
-    cfg: ScenarioConfig, *, progress: bool = False, check: bool = True, log: bool = True, batch: int | None = None
+    cfg: ScenarioConfig,
+    *,
+    progress: bool = False,
+    check: bool = True,
+    log: bool = True,
+    batch: int | None = None,
 ) -> RunResult:
     """Run one scenario on the compiled engine (same log keys and metrics as ``run_scenario``).
 
@@ -438,7 +571,10 @@ def run_scenario_compiled(
     robot = robots_for(cfg)
     bad = unsupported_features(cfg, robot)
     if bad:
-        print(f"notice: compiled engine: {', '.join(bad)} not supported; running {cfg.name} on the numpy engine", file=sys.stderr)
+        print(
+            f"notice: compiled engine: {', '.join(bad)} not supported; running {cfg.name} on the numpy engine",
+            file=sys.stderr,
+        )
         res = run_scenario(cfg, progress=progress, check=check, log=log)
         res.provenance["engine"] = {"name": "numpy", "fallback_reason": ", ".join(bad)}
         return res
@@ -520,7 +656,9 @@ def run_scenario_compiled(
     return RunResult(cfg, logd, metrics, prov, err)
 
 
-def _metrics_from_state(cfg: ScenarioConfig, eng: Engine, s: np.ndarray, prep: Prepared, n_logged: int) -> dict[str, Any]:
+def _metrics_from_state(
+    cfg: ScenarioConfig, eng: Engine, s: np.ndarray, prep: Prepared, n_logged: int
+) -> dict[str, Any]:
     """:func:`compute_metrics` from the accumulated sums (metrics-only mode)."""
     S = eng.S
 
@@ -530,8 +668,15 @@ def _metrics_from_state(cfg: ScenarioConfig, eng: Engine, s: np.ndarray, prep: P
     t0, t1 = (float(v) for v in prep.params[eng.P.slots["win"].offset : eng.P.slots["win"].stop])
     out: dict[str, Any] = {"eval_window_s": [t0, t1]}
     m = g("m_n")
-    keys = ("rms_position_error_m", "max_position_error_m", "rms_position_error_desired_m", "rms_orientation_error_rad",
-            "rms_orientation_error_desired_rad", "rms_force_error_N", "mean_force_N")
+    keys = (
+        "rms_position_error_m",
+        "max_position_error_m",
+        "rms_position_error_desired_m",
+        "rms_orientation_error_rad",
+        "rms_orientation_error_desired_rad",
+        "rms_force_error_N",
+        "mean_force_N",
+    )
     if m <= 0:
         return {**out, **dict.fromkeys(keys)}
     out["rms_position_error_m"] = math.sqrt(g("m_ep2") / m)
@@ -550,4 +695,12 @@ def _metrics_from_state(cfg: ScenarioConfig, eng: Engine, s: np.ndarray, prep: P
     return out
 
 
-__all__ = ["FOLD_BATCH", "LOG_BATCH", "Prepared", "prepare", "run_prepared", "run_scenario_compiled", "unsupported_features"]
+__all__ = [
+    "FOLD_BATCH",
+    "LOG_BATCH",
+    "Prepared",
+    "prepare",
+    "run_prepared",
+    "run_scenario_compiled",
+    "unsupported_features",
+]

@@ -99,14 +99,36 @@ def test_nn_position_five_seconds_agrees():
 @pytest.mark.parametrize(
     "overrides",
     [
-        {"faults.time": 0.1},  # free-wheeling actuator 2, controller redistributes (min-norm over 3)
-        {"faults.time": 0.1, "faults.kind": "stuck", "faults.value": 0.5, "faults.controller_aware": False},
+        {
+            "faults.time": 0.1
+        },  # free-wheeling actuator 2, controller redistributes (min-norm over 3)
+        {
+            "faults.time": 0.1,
+            "faults.kind": "stuck",
+            "faults.value": 0.5,
+            "faults.controller_aware": False,
+        },
         {"faults.time": 0.1, "faults.kind": "limit", "faults.value": 0.3},
-        {"disturbance.kind": "sine", "plant.mass_scale": 0.8, "sensors.force_offset": [0.1, 0.0, 0.0]},
-        {"redundancy.weights": [1.0, 2.0, 3.0, 4.0], "controller.partitioned": True, "controller.angle_features": True},
+        {
+            "disturbance.kind": "sine",
+            "plant.mass_scale": 0.8,
+            "sensors.force_offset": [0.1, 0.0, 0.0],
+        },
+        {
+            "redundancy.weights": [1.0, 2.0, 3.0, 4.0],
+            "controller.partitioned": True,
+            "controller.angle_features": True,
+        },
         {"controller.preprocess": "paper", "trajectory.ramp_s": 0.1, "plant.initial": "rest"},
     ],
-    ids=["fault-free", "fault-stuck", "fault-limit", "disturbance-mass-offset", "weights-partitioned", "paper-ramp-rest"],
+    ids=[
+        "fault-free",
+        "fault-stuck",
+        "fault-limit",
+        "disturbance-mass-offset",
+        "weights-partitioned",
+        "paper-ramp-rest",
+    ],
 )
 def test_features_agree(overrides):
     cfg = load_scenario("actuator_failure", {"duration": 0.3, **overrides})
@@ -145,7 +167,11 @@ def test_per_tick_batched_and_metrics_only_modes_agree():
 def test_divergence_is_reported_like_numpy():
     cfg = load_scenario(
         "passive",
-        {"duration": 0.05, "disturbance.kind": "constant", "disturbance.amplitude": [3000.0, -3000.0, 3000.0, 3000.0]},
+        {
+            "duration": 0.05,
+            "disturbance.kind": "constant",
+            "disturbance.amplitude": [3000.0, -3000.0, 3000.0, 3000.0],
+        },
     )
     a = run_scenario(cfg, check=False)
     b = run_scenario_compiled(cfg, check=False)
@@ -184,7 +210,19 @@ def run_cli(argv: list[str]) -> tuple[int, str, str]:
 def test_cli_engine_option(tmp_path):
     runs = {}
     for engine in ("numpy", "compiled"):
-        code, out, err = run_cli(["run", "pd", "--duration", "0.05", "--engine", engine, "--out", str(tmp_path / engine), "--json"])
+        code, out, err = run_cli(
+            [
+                "run",
+                "pd",
+                "--duration",
+                "0.05",
+                "--engine",
+                engine,
+                "--out",
+                str(tmp_path / engine),
+                "--json",
+            ]
+        )
         assert code == 0, err
         runs[engine] = json.loads(out)
     for k, v in runs["numpy"].items():
@@ -192,7 +230,9 @@ def test_cli_engine_option(tmp_path):
             assert runs["compiled"][k] == pytest.approx(v, rel=1e-9), k
     prov = json.loads((tmp_path / "compiled" / "provenance.json").read_text())
     assert prov["engine"]["name"] == "compiled"
-    code, _, err = run_cli(["run", "pd", "--duration", "0.05", "--engine", "fortran", "--out", str(tmp_path / "x")])
+    code, _, err = run_cli(
+        ["run", "pd", "--duration", "0.05", "--engine", "fortran", "--out", str(tmp_path / "x")]
+    )
     assert code == 2 and "valid: numpy, compiled" in err
     assert not (tmp_path / "x").exists()
 
