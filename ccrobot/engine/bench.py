@@ -388,17 +388,18 @@ def bench_closed_loop(duration: float = 2.0, numpy_duration: float = 0.5) -> dic
         "numpy_realtime_factor": rt_np,
         "numpy_realtime_factor_wall": res.metrics["realtime_factor"],
     }
-    for label, log, batch in (
-        ("per_tick", False, 1),
-        ("per_tick_with_log", True, 1),
-        ("batched", False, FOLD_BATCH),
-        ("batched_with_log", True, 100),
+    for label, log, batch, mode in (
+        ("per_tick", False, 1, None),
+        ("per_tick_with_log", True, 1, None),
+        ("batched", False, FOLD_BATCH, None),
+        ("batched_with_log", True, 100, None),
+        ("batched_casadi_mapaccum", True, 100, "mapaccum"),
     ):
-        run_prepared(prep, log=log, batch=batch)  # compile / warm up
+        run_prepared(prep, log=log, batch=batch, mode=mode)  # compile / warm up
         best = math.inf
         for _ in range(3):
             c0 = time.process_time()
-            r = run_prepared(prep, log=log, batch=batch)
+            r = run_prepared(prep, log=log, batch=batch, mode=mode)
             best = min(best, time.process_time() - c0)
         if r["fail"]:
             raise ConfigError("the closed-loop benchmark diverged")
@@ -606,7 +607,8 @@ def format_report(r: dict[str, Any]) -> str:
     L.append(
         f"closed loop realtime factor: numpy {_f(cl['numpy_realtime_factor'])}x (target >= 8), compiled per tick "
         f"{_f(cl['per_tick_realtime_factor'])}x (target >= 200), batched {_f(cl['batched_realtime_factor'])}x "
-        f"(target >= 300); with logs: {_f(cl['per_tick_with_log_realtime_factor'])}x / {_f(cl['batched_with_log_realtime_factor'])}x"
+        f"(target >= 300); with logs: {_f(cl['per_tick_with_log_realtime_factor'])}x / {_f(cl['batched_with_log_realtime_factor'])}x "
+        f"(casadi mapaccum, p repeated per tick: {_f(cl['batched_casadi_mapaccum_realtime_factor'])}x)"
     )
     if "sweep" in r:
         sw = r["sweep"]

@@ -7,26 +7,34 @@ One **tick** is the MX function
 .. math:: (s_{k+1},\\ \\text{row}_k) = \\text{tick}(s_k, p)
 
 with ``s`` the whole closed-loop state (plant ``q, v, t``, held torque,
-controller state: tracked ``q``, ``S``, filter deviation, estimator and NN
-weights, metric accumulators, failure code) and ``p`` every runtime
-parameter (physics, friction, environment, disturbance, gains, trajectory,
-filter ``Φ, Γ``, ...). Its body calls the SX functions of
-:mod:`ccrobot.engine.plant` and :mod:`ccrobot.engine.controller`:
+controller state: tracked ``q``, ``S``, filter deviation and held flags,
+estimator states, NN weights; metric accumulators; failure code and tick)
+and ``p`` every runtime parameter (mass scale, friction, environment,
+disturbance, effort limits, faults, gains, trajectory, filter ``Φ, Γ``,
+estimator discretization, metric window...). Layouts of both vectors:
+:class:`~ccrobot.engine.layout.Layout` (``Engine.S``, ``Engine.P``, and
+``Engine.R`` for the log row). Its body calls SX functions generated from
+:class:`~ccrobot.symbolic.dynamics.SymbolicRobot`:
 
-``stage_full`` (the measurement's dynamics evaluation, reused as the first
-RK4 stage) → ``pre`` (measurement, controller, saturation, faults) → three
-``accel`` (RK4 stages 2-4) → ``project`` → ``post`` (failure code, metric
-accumulators, the log row); repeated sub-steps for ``plant.substep < T``.
-The actuation condition number is evaluated every
-:data:`ccrobot.experiments.runner.SINGULARITY_CHECK_EVERY` ticks in a
-short-circuit branch. Each SX function is generated once in the C file
-and called from the tick (small code, I-cache friendly).
+``stage_full`` (the measurement's dynamics evaluation at ``(q, v, t)``,
+reused as the first RK4 stage: ``q̈ = qdd0 + Z τ``) → ``pre``
+(measurement, controller, faults, saturation) → three ``accel`` (RK4
+stages 2-4) → ``project`` → ``check`` (failure code) per sub-step →
+``post`` (next state, metric sums, log row). The actuation condition
+number is evaluated every ``singularity_every`` ticks in a short-circuit
+branch. Each SX function appears once in the generated C file and is
+called from the tick (compact, I-cache friendly code; ~3 s to compile).
 
-``tick.fold(N)`` runs ``N`` ticks per call (metrics-only batch: only the
-final state comes back) and ``tick.mapaccum(N)`` returns ``N`` log rows.
-All three are compiled with :func:`ccrobot.symbolic.codegen.compile_function`
-(on-disk cache keyed by the function, the model and the compiler) and
-called through :class:`~ccrobot.symbolic.codegen.FastCall`.
+Batches: :meth:`Engine.batch_function` nests unrolled calls of the tick
+(≤ 10 per level: 1000 = 10·10·10) with ``p`` passed by reference —
+the same recursion as ``casadi.Function.mapaccum`` (whose ``base`` is 10),
+but ``mapaccum`` maps every non-accumulated input, so ``p`` would be
+repeated for every tick (mode ``"mapaccum"`` builds that variant for
+comparison). ``fold`` returns the final state only (metrics-only runs),
+``map`` also the ``(row, batch)`` log block. All variants are compiled
+with :func:`ccrobot.symbolic.codegen.compile_function` (on-disk cache keyed
+by the function, the model, the CPU and the compiler) and called through
+:class:`~ccrobot.symbolic.codegen.FastCall`.
 """
 
 from __future__ import annotations
@@ -617,8 +625,23 @@ class Engine:
             f = self.tick
         elif mode in ("fold", "map"):
             f = self.batch_function(batch, rows=mode == "map")
+        elif mode == "mapaccum":
+            # casadi's own construction; p is a mapped input, so it is repeated per tick
+            s, p = self.tick.mx_in(0), self.tick.mx_in(1)
+            states, rows = self.tick.mapaccum(f"ccrobot_mapaccum{batch}", batch)(
+                s, ca.repmat(p, 1, batch)
+            )
+            f = ca.Function(
+                f"ccrobot_mapaccum{batch}",
+                [s, p],
+                [states[:, -1], rows],
+                ["s", "p"],
+                ["s_next", "rows"],
+            )
         else:
-            raise ConfigError(f"mode {mode!r}: valid are 'tick', 'fold', 'map', 'plant'")
+            raise ConfigError(
+                f"mode {mode!r}: valid are 'tick', 'fold', 'map', 'mapaccum', 'plant'"
+            )
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             info = compile_function_info(f, self.key_extra, flags=ENGINE_FLAGS)

@@ -382,7 +382,9 @@ def _initial_state(
     return engine.S.pack(vals)
 
 
-def prepare(cfg: ScenarioConfig, *, check: bool = True) -> Prepared:
+def prepare(
+    cfg: ScenarioConfig, *, check: bool = True, robot: RobotModel | None = None
+) -> Prepared:
     """Build the numpy scenario objects and the compiled engine's ``(p, s₀)``.
 
     Raises:
@@ -391,7 +393,7 @@ def prepare(cfg: ScenarioConfig, *, check: bool = True) -> Prepared:
     """
     from ccrobot.experiments.runner import _initial_state as runner_initial_state
 
-    robot = robots_for(cfg)
+    robot = robots_for(cfg) if robot is None else robot
     bad = unsupported_features(cfg, robot)
     if bad:
         raise ConfigError(f"the compiled engine does not support {', '.join(bad)}")
@@ -448,7 +450,12 @@ def _plan(n_ticks: int, log: bool, batch: int | None) -> tuple[str, int]:
 
 
 def run_prepared(
-    prep: Prepared, *, log: bool = True, batch: int | None = None, progress: bool = False
+    prep: Prepared,
+    *,
+    log: bool = True,
+    batch: int | None = None,
+    progress: bool = False,
+    mode: str | None = None,
 ) -> dict[str, Any]:
     """Run the compiled loop from ``prep.state``.
 
@@ -461,7 +468,9 @@ def run_prepared(
     eng = prep.engine
     S = eng.S
     n_ticks = prep.n_ticks
-    mode, size = _plan(n_ticks, log, batch)
+    planned, size = _plan(n_ticks, log, batch)
+    if mode is None or planned == "tick":
+        mode = planned
     infos = []
     t_c = time.perf_counter()
     bulk = None
@@ -579,7 +588,7 @@ def run_scenario_compiled(
         res.provenance["engine"] = {"name": "numpy", "fallback_reason": ", ".join(bad)}
         return res
     t_prep = time.perf_counter()
-    prep = prepare(cfg, check=check)
+    prep = prepare(cfg, check=check, robot=robot)
     eng = prep.engine
     t_build = time.perf_counter() - t_prep
     out = run_prepared(prep, log=log, batch=batch, progress=progress)

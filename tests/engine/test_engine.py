@@ -136,6 +136,38 @@ def test_features_agree(overrides):
 
 
 @needs_cc
+@pytest.mark.parametrize(
+    ("scenario", "overrides"),
+    [
+        (
+            "nn_position",
+            {"plant.dt": 0.0005},
+        ),  # two RK4 sub-steps per tick (measured q deviation 3e-16)
+        (
+            "pd",
+            {
+                "robot": "five_bar",
+                "trajectory.center": "home",
+                "trajectory.amplitude": 0.01,
+                "trajectory.phase": 0.0,
+                "impedance.mode": ["position", "position"],
+            },
+        ),  # another robot (2 task coordinates)
+    ],
+    ids=["substeps", "five_bar"],
+)
+def test_substeps_and_other_robots_agree(robot4, five_bar, scenario, overrides):
+    ov = dict(overrides)
+    if ov.get("trajectory.center") == "home":
+        ov["trajectory.center"] = [float(v) for v in five_bar.home_pose]
+    cfg = load_scenario(scenario, {"duration": 0.2, **ov})
+    b = run_scenario_compiled(cfg)
+    assert_same_run(run_scenario(cfg), b)
+    if "plant.dt" in ov:
+        assert b.provenance["engine"]["substeps"] == 2
+
+
+@needs_cc
 def test_fixed_newton_steps_reach_the_tolerance():
     """Two conditional projection steps and two tracker steps suffice: residual ≤ 1e-12 m, no unconverged tick."""
     res = run_scenario_compiled(load_scenario("nn_force", {"duration": 1.0}))
