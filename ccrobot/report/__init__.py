@@ -16,10 +16,13 @@ from ccrobot.report.tasks import (
     DaskExecutor,
     InlineExecutor,
     ProcessExecutor,
+    SweepSummary,
+    dispatch,
     execute_task,
     make_executor,
     make_task,
     run_config,
+    sweep,
 )
 
 __all__ = [
@@ -32,6 +35,8 @@ __all__ = [
     "ReproduceSummary",
     "RunSink",
     "RunSpec",
+    "SweepSummary",
+    "dispatch",
     "evaluate_claims",
     "execute_task",
     "make_executor",
@@ -39,6 +44,7 @@ __all__ = [
     "paper_run_set",
     "reproduce",
     "run_config",
+    "sweep",
     "validate_claims",
     "verdict",
 ]

@@ -32,6 +32,7 @@ from ccrobot.report.tasks import (
     ENGINE_NOTES,
     Executor,
     check_engine,
+    dispatch,
     execute_task,
     make_executor,
     make_task,
@@ -231,16 +232,20 @@ def _write_session(plan: _Plan) -> ReproduceSummary:
             mininterval=0.5,
         )
     t_runs = time.perf_counter()
+
+    def on_result(payload: dict[str, Any], status: str) -> None:
+        if bar is not None and status in ("written", "failed"):
+            bar.set_postfix_str(f"{payload.get('name')}: {payload.get('status')}", refresh=False)
+            bar.update(1)
+
     try:
-        for payload in ex.run(
-            execute_task, [make_task(s.name, configs[s.name], engine) for s in todo]
-        ):
-            status = sink.accept(payload)
-            if bar is not None and status in ("written", "failed"):
-                bar.set_postfix_str(
-                    f"{payload.get('name')}: {payload.get('status')}", refresh=False
-                )
-                bar.update(1)
+        dispatch(
+            ex,
+            [make_task(s.name, configs[s.name], engine) for s in todo],
+            sink,
+            fn=execute_task,
+            on_result=on_result,
+        )
     finally:
         if bar is not None:
             bar.close()

@@ -18,6 +18,10 @@ payloads as they complete:
 
 An executor never raises for a failing task: the payload then has
 ``status = "failed"`` and the error text.
+
+:func:`dispatch` is the client loop (executor → :class:`~ccrobot.report.manifest.RunSink`,
+the one writer) that ``reproduce`` uses; :func:`sweep` runs any list of
+scenarios the same way into ``out/runs/<name>`` without a report.
 """
 
 from __future__ import annotations
@@ -27,11 +31,14 @@ import socket
 import time
 import uuid
 from collections.abc import Callable, Iterable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, Protocol
 
 from ccrobot.errors import CcrobotError, ConfigError
 from ccrobot.experiments.config import ScenarioConfig
 from ccrobot.experiments.runner import RunResult
+from ccrobot.report.manifest import Manifest, RunSink
 
 Task = dict[str, Any]
 Payload = dict[str, Any]
@@ -298,14 +305,21 @@ class DaskExecutor:
                 key = f"ccrobot-run-{t['name']}-{str(t['config_hash'])[:12]}-{uuid.uuid4().hex[:8]}"
                 futures[client.submit(fn, t, key=key, pure=False)] = t
             for fut in as_completed(list(futures), loop=client.loop):
+                task = futures.pop(fut)
                 try:
-                    yield fut.result()
+                    payload = fut.result()
                 except (
                     Exception
                 ) as exc:  # worker-side import error, lost worker beyond retries, ...
-                    yield failed_payload(futures[fut], f"{type(exc).__name__}: {exc}")
+                    payload = failed_payload(task, f"{type(exc).__name__}: {exc}")
+                # Release the collected result: otherwise it stays in the workers'
+                # memory until the end, and a lost worker makes the scheduler
+                # recompute every result it held that the client still refers to.
+                fut.release()
+                del fut
+                yield payload
         finally:
-            client.cancel(list(futures))
+            client.cancel(list(futures))  # the ones not collected (an abandoned iteration)
 
 
 class SchedulerUnavailable(CcrobotError, ConnectionError):
@@ -328,3 +342,125 @@ def make_executor(workers: int | None = None, scheduler: str | None = None) -> E
     if not isinstance(n, int) or isinstance(n, bool) or n < 1:
         raise ConfigError(f"--workers must be an integer >= 1; got {workers!r}")
     return InlineExecutor() if n == 1 else ProcessExecutor(n)
+
+
+# ----------------------------------------------------------------------------- the client loop
+def dispatch(
+    executor: Executor,
+    tasks: Iterable[Task],
+    sink: RunSink,
+    *,
+    fn: Callable[[Task], Payload] = execute_task,
+    on_result: Callable[[Payload, str], None] | None = None,
+) -> None:
+    """Execute ``tasks`` on ``executor`` and hand every payload to ``sink``.
+
+    The sink is the only writer and keeps one record per ``(run name, config
+    hash)``: a payload of a task executed twice (Dask re-running it after a
+    lost worker, or a task submitted twice) is counted as a duplicate and
+    dropped. ``on_result(payload, status)`` is called after each payload
+    (status as returned by :meth:`RunSink.accept`), e.g. for a progress bar.
+    """
+    for payload in executor.run(fn, tasks):
+        status = sink.accept(payload)
+        if on_result is not None:
+            on_result(payload, status)
+
+
+@dataclass
+class SweepSummary:
+    """What one :func:`sweep` call did (counters as in :class:`RunSink`)."""
+
+    out: Path
+    n_runs: int
+    resumed: int
+    received: int
+    written: int
+    duplicates: int
+    failed: list[str]
+    wall_time_s: float
+
+
+def sweep(
+    out: str | Path,
+    configs: Iterable[ScenarioConfig],
+    executor: Executor,
+    *,
+    engine: str = "numpy",
+    force: bool = False,
+    fn: Callable[[Task], Payload] = execute_task,
+    on_result: Callable[[Payload, str], None] | None = None,
+) -> SweepSummary:
+    """Run independent scenarios as tasks into ``out/runs/<config name>`` (no report).
+
+    The same machinery as ``reproduce``: one writer, one record per run,
+    ``manifest.json`` replaced after each, resume of verified runs (``force``
+    recomputes), the directory locked while written. The executor is opened
+    before anything is written and closed at the end.
+
+    Raises:
+        ConfigError: two configs share a name, or a name is not a file name.
+        OutputError: ``out`` is unusable or locked by another session.
+    """
+    t0 = time.perf_counter()
+    configs = list(configs)
+    by_name: dict[str, ScenarioConfig] = {}
+    for c in configs:
+        if not c.name or any(ch in c.name for ch in "/\\") or c.name.startswith("."):
+            raise ConfigError(
+                f"sweep: run name {c.name!r} must be a file name (no '/', no leading '.')"
+            )
+        if c.name in by_name:
+            raise ConfigError(f"sweep: duplicate run name {c.name!r}")
+        by_name[c.name] = c
+    check_engine(engine)
+    manifest = Manifest.open(out, quick=False)
+    todo = [
+        c for c in configs if force or not manifest.is_complete(c.name, c.config_hash(), engine)
+    ]
+    if todo:
+        executor.open()
+    try:
+        manifest.lock()
+        try:
+            manifest.remove_stale_temporaries()
+            session: dict[str, Any] = {
+                "started_unix": time.time(),
+                "executor": executor.description,
+                "engine": engine,
+                "force": force,
+                "planned": [c.name for c in todo],
+                "resumed": len(configs) - len(todo),
+            }
+            manifest.data["sessions"].append(session)
+            manifest.save()
+            sink = RunSink(manifest, by_name)
+            tasks = [make_task(c.name, c, engine) for c in todo]
+            dispatch(executor, tasks, sink, fn=fn, on_result=on_result)
+            failed = sorted(
+                c.name for c in todo if manifest.runs.get(c.name, {}).get("status") == "failed"
+            )
+            session.update(
+                {
+                    "finished_unix": time.time(),
+                    "executed": sink.received,
+                    "written": sink.written,
+                    "duplicates": sink.duplicates,
+                    "failed": failed,
+                }
+            )
+            manifest.save()
+        finally:
+            manifest.unlock()
+    finally:
+        executor.close()
+    return SweepSummary(
+        out=Path(out),
+        n_runs=len(configs),
+        resumed=len(configs) - len(todo),
+        received=sink.received,
+        written=sink.written,
+        duplicates=sink.duplicates,
+        failed=failed,
+        wall_time_s=time.perf_counter() - t0,
+    )

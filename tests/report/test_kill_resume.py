@@ -171,7 +171,9 @@ def _check_directory(out: Path) -> set[str]:
     """Integrity after a kill; returns the runs with a verified result."""
     manifest = json.loads((out / MANIFEST_NAME).read_text())
     runs = out / "runs"
-    visible = sorted(p for p in runs.iterdir() if not p.name.startswith(".")) if runs.is_dir() else []
+    visible = (
+        sorted(p for p in runs.iterdir() if not p.name.startswith(".")) if runs.is_dir() else []
+    )
     # no half-written run directory is visible: only complete ones carry a plain name
     half = [p.name for p in visible if not (p / "COMPLETE").is_file()]
     assert not half, f"visible run directories without COMPLETE: {half}"
@@ -227,7 +229,9 @@ def test_sigkill_group_then_resume_computes_only_the_rest(tmp_path):
     ids = {n: e["execution_id"] for n, e in _recorded(out).items()}
 
     t0 = time.perf_counter()
-    rc, stdout, stderr = _cli("reproduce", "--quick", "--out", str(out), "--workers", "2", "--quiet")
+    rc, stdout, stderr = _cli(
+        "reproduce", "--quick", "--out", str(out), "--workers", "2", "--quiet"
+    )
     resume_s = time.perf_counter() - t0
     assert rc == 0, stderr
     m = re.search(r"\((\d+) runs: (\d+) computed, (\d+) resumed", stdout)
