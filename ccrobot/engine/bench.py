@@ -416,18 +416,15 @@ def _sweep_worker(args: tuple[int, float, int]) -> dict[str, Any]:
 
     cfg = load_scenario("nn_position", {"duration": duration})
     prep = prepare(cfg, check=False)
-    P = prep.engine.P
     rng = np.random.default_rng(seed)
-    base = prep.params.copy()
     run_prepared(prep, log=False)  # load / warm up
     times, rms = [], []
     for _ in range(n):
-        p = base.copy()
-        P.view(p, "Ke")[:] = np.diag(rng.uniform(5.0, 20.0, 3)).ravel(order="F")
-        P.view(p, "nn_Kv")[:] = rng.uniform(8.0, 12.0, 3)
-        prep.params = p
+        point = prep.with_params(
+            Ke=np.diag(rng.uniform(5.0, 20.0, 3)), nn_Kv=rng.uniform(8.0, 12.0, 3)
+        )
         c0, w0 = time.process_time(), time.perf_counter()
-        out = run_prepared(prep, log=False)
+        out = run_prepared(point, log=False)
         times.append((time.process_time() - c0, time.perf_counter() - w0))
         s = out["state"]
         S = prep.engine.S

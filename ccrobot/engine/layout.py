@@ -79,7 +79,7 @@ class Layout:
         return ca.vertcat(*cols) if cols else ca.SX(0, 1)
 
     def pack(self, values: Mapping[str, ArrayLike], out: FloatArray | None = None) -> FloatArray:
-        """A numpy vector with ``values`` (missing slots are zero)."""
+        """A numpy vector with ``values`` (other slots zero, or unchanged in ``out``)."""
         vec = np.zeros(self.size) if out is None else out
         for k, v in values.items():
             s = self.slots.get(k)

@@ -196,6 +196,7 @@ class Prepared:
         robot: Nominal model.
         force_axes, fd: Force-controlled axes and desired forces (metrics).
         energy0: ``plant.energy()`` at the start.
+        trajectory: The desired trajectory.
     """
 
     engine: Engine
@@ -209,6 +210,20 @@ class Prepared:
     fd: np.ndarray
     energy0: float
     trajectory: Any
+
+    def with_params(self, **values: Any) -> Prepared:
+        """A copy with runtime parameters replaced by slot name (no recompilation).
+
+        Example: ``prep.with_params(Ke=np.diag([20, 10, 10]), nn_Kv=[12, 12, 12])``.
+        Slots are those of ``engine.P`` (``engine.P.slots``); matrices as (n, n).
+        Quantities derived from others (the filter's ``imp_Phi``/``imp_Gamma``
+        from ``imp_Md/Bd/Kd``, the sub-step from the stiffness) are not
+        recomputed: for those build a new scenario with :func:`prepare`
+        (same structure: the compiled engine is reused, ~0.1 s).
+        """
+        p = self.params.copy()
+        self.engine.P.pack(values, out=p)
+        return dataclasses.replace(self, params=p)
 
 
 def engine_spec(cfg: ScenarioConfig, robot: RobotModel, plant: Any, controller: Any) -> EngineSpec:

@@ -316,3 +316,20 @@ def test_no_compiler_falls_back(tmp_path, monkeypatch, capsys):
         assert_same_run(ref, vm)
     finally:
         clear_engines()
+
+
+@needs_cc
+def test_runtime_parameters_need_no_recompilation():
+    """A sweep point set through the parameter vector equals a fresh scenario with that value."""
+    base = load_scenario("nn_position", {"duration": 0.2})
+    prep = prepare(base, check=False)
+    point = prep.with_params(Ke=20.0 * np.eye(3), nn_Kv=[12.0, 12.0, 12.0])
+    swept = run_prepared(point)
+    assert swept["compile"]["status"] in (["hit"], ["compiled"])  # one library (map over 100 ticks)
+    fresh = run_scenario_compiled(
+        base.with_overrides({"environment.Ke": 20.0, "controller.kv": 12.0}), check=False
+    )
+    np.testing.assert_array_equal(prep.engine.R.get(swept["rows"], "x"), fresh.log["x"])
+    assert (
+        point.engine is prepare(base.with_overrides({"environment.Ke": 20.0}), check=False).engine
+    )
