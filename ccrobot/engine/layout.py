@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -58,8 +59,8 @@ class Layout:
     def __contains__(self, key: str) -> bool:
         return key in self.slots
 
-    def sx(self, vec: ca.SX) -> dict[str, ca.SX]:
-        """Views of the SX vector ``vec`` (length :attr:`size`) by slot name."""
+    def sx(self, vec: Any) -> dict[str, Any]:
+        """Views of the SX or MX vector ``vec`` (length :attr:`size`) by slot name."""
         out = {}
         for k, s in self.slots.items():
             part = vec[s.offset : s.stop]

@@ -294,9 +294,9 @@ class Engine:
             red, ca.fmin(ca.fmax(tau_sat, -Pd["fault_value"]), Pd["fault_value"]), tau_sat
         )
         carry = Layout("carry")
-        parts: dict[str, SX] = {}
+        parts: dict[str, Any] = {}
 
-        def put(name: str, e: SX) -> None:
+        def put(name: str, e: Any) -> None:
             e = ca.densify(SX(e))
             carry.add(name, *e.shape)
             parts[name] = e
@@ -392,7 +392,7 @@ class Engine:
             ey = eyd = SX(0)
         fa = self.spec.controller.force_axes
         fval = Cd["F_true"][fa[0]] if fa else SX(0)
-        nxt: dict[str, SX] = {}
+        nxt: dict[str, Any] = {}
         for key in S.slots:
             nxt[key] = Sd[key]
         nxt["q"], nxt["v"] = q_new, v_new
@@ -405,10 +405,10 @@ class Engine:
             if f"cs.{key}" in C:
                 nxt[key] = Cd[f"cs.{key}"]
 
-        def acc(name: str, val: SX, cond_: SX = inwin) -> None:
+        def acc(name: str, val: Any, cond_: Any = inwin) -> None:
             nxt[name] = ca.if_else(cond_, Sd[name] + val, Sd[name])
 
-        def accmax(name: str, val: SX, cond_: SX = logged) -> None:
+        def accmax(name: str, val: Any, cond_: Any = logged) -> None:
             nxt[name] = ca.if_else(cond_, ca.fmax(Sd[name], val), Sd[name])
 
         acc("sat", Cd["sat"], logged)
@@ -477,7 +477,7 @@ class Engine:
         p = MX.sym("p", Pl.size)
         Sd, Pd = S.sx(s), Pl.sx(p)
         q, v, t0 = Sd["q"], Sd["v"], Sd["t"]
-        st = plant.stage_full(q=q, v=v, t=t0, p=p)
+        st: Any = plant.stage_full(q=q, v=v, t=t0, p=p)
         names = plant.stage_full.name_out()
         carry = self.pre_fn(s, p, *[st[nm] for nm in names])
         Cd = self.carry.sx(carry)
@@ -486,8 +486,8 @@ class Engine:
         hh = 0.5 * h
         h6 = h / 6.0
         nsub = self.spec.substeps
-        fail = MX(0)
-        proj_res = MX(0)
+        fail: Any = MX(0)
+        proj_res: Any = MX(0)
         for i in range(nsub):
             ti = t0 + i * h if i else t0
             if i == 0:

@@ -24,7 +24,7 @@ import math
 import sys
 import time
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -284,8 +284,8 @@ def _plant_values(
             if b.mass is not None:
                 vals["Me"] = b.mass
     elif isinstance(env, Wall):
-        b = env.bind(r)
-        vals.update(wall_n=b.nt, wall_k=b.k, wall_b=b.b, wall_offset=b.offset, wall=1.0)
+        bw = env.bind(r)
+        vals.update(wall_n=bw.nt, wall_k=bw.k, wall_b=bw.b, wall_offset=bw.offset, wall=1.0)
     vals["h"] = T / nsub
     vals["period"] = T
     if cfg.values.get("sensors.force_offset") is not None:
@@ -516,11 +516,11 @@ def run_prepared(
         if bulk is not None and n_ticks - k >= size:
             fc, m = bulk, size
         else:
-            fc, m = single, 1
+            fc, m = cast(FastCall, single), 1
         fc.args[0][:] = s
         out = fc.call()
         s = out[0]
-        if log:
+        if rows is not None:
             r = out[1]
             rows[k : k + m] = r.T if r.ndim == 2 else r
         k += m
@@ -536,10 +536,10 @@ def run_prepared(
         bar.close()
     fail = int(s[fk])
     fail_k = int(S.get(s, "fail_k")[0]) if fail else None
-    n_logged = n_ticks if not fail else min(n_ticks, fail_k + (0 if fail == 5 else 1))
+    n_logged = n_ticks if fail_k is None else min(n_ticks, fail_k + (0 if fail == 5 else 1))
     return {
         "state": s,
-        "rows": rows[:n_logged] if log else None,
+        "rows": rows[:n_logged] if rows is not None else None,
         "wall": wall,
         "n_logged": n_logged,
         "fail": fail,
