@@ -155,6 +155,9 @@ def bench_compiled_plant(n_ms: int = 1000, repeat: int = 5) -> dict[str, Any]:
 
     us = 1e6 * _cpu_best(run, 1, repeat) / n_ms
     cp.reset()
+    # the same evaluation without the Python loop and copies (C time + ~0.1 us call overhead)
+    us_call = 1e6 * _cpu_best(fc.call, n_ms, repeat)
+    cp.reset()
     worst = 0.0
     for tau in taus:
         _, _, fail = cp.step(tau)
@@ -163,6 +166,7 @@ def bench_compiled_plant(n_ms: int = 1000, repeat: int = 5) -> dict[str, Any]:
     worst = cp.prep.plant.robot.constraint_residual(cp.q)
     return {
         "us_per_sim_ms": us,
+        "us_per_call_in_place": us_call,
         "substeps": cp.prep.engine.spec.substeps,
         "cache": cp.info.status,
         "final_constraint_residual_m": worst,
@@ -210,11 +214,13 @@ def _mujoco_model(timestep: float, friction: bool, integrator: str = "RK4") -> t
     return m, mujoco.MjData(m), r
 
 
-def bench_mujoco(n_ms: int = 1000, repeat: int = 5, timestep: float = 1e-3) -> dict[str, Any]:
-    """µs per simulated ms of MuJoCo ``mj_step`` on the exported MJCF (RK4, friction on)."""
+def bench_mujoco(
+    n_ms: int = 1000, repeat: int = 5, timestep: float = 1e-3, integrator: str = "RK4"
+) -> dict[str, Any]:
+    """µs per simulated ms of MuJoCo ``mj_step`` on the exported MJCF (friction on)."""
     import mujoco
 
-    m, d, r = _mujoco_model(timestep, True)
+    m, d, r = _mujoco_model(timestep, True, integrator)
     q0 = r.q_home
     taus = _torques(n_ms, r.n_act)
     nsub = max(1, round(1e-3 / timestep))
@@ -230,7 +236,7 @@ def bench_mujoco(n_ms: int = 1000, repeat: int = 5, timestep: float = 1e-3) -> d
     return {
         "us_per_sim_ms": us,
         "timestep": timestep,
-        "integrator": "RK4",
+        "integrator": integrator,
         "version": mujoco.__version__,
     }
 
@@ -241,7 +247,7 @@ def _task_xy_yaw(r: Any, q: np.ndarray) -> np.ndarray:
 
 
 def plant_accuracy(
-    duration: float = 0.5, mujoco_timesteps: tuple[float, ...] = (1e-3, 2.5e-4)
+    duration: float = 0.5, mujoco_timesteps: tuple[float, ...] = (1e-3, 2.5e-4, 1e-4)
 ) -> dict[str, Any]:
     """Loop residual and task deviation of every plant on the same torque sequence (free space, no friction).
 
@@ -521,6 +527,7 @@ def run_bench(quick: bool = False, *, sweep: bool = True) -> dict[str, Any]:
         import mujoco  # noqa: F401
 
         plant["mujoco"] = bench_mujoco(n_ms, rep)
+        plant["mujoco_euler"] = bench_mujoco(n_ms, rep, integrator="Euler")
     except ImportError:
         notices.append(
             "mujoco not installed: MuJoCo figures skipped (pip install 'ccrobot[bench]')"
@@ -565,7 +572,8 @@ def format_report(r: dict[str, Any]) -> str:
     )
     L.append("plant step per simulated ms (paper environment, friction)       [us]")
     L.append(
-        f"  ccrobot compiled (one call per ms from Python)  {_f(p['compiled']['us_per_sim_ms'])}   target <= 1.5"
+        f"  ccrobot compiled (one call per ms from Python)  {_f(p['compiled']['us_per_sim_ms'])}   target <= 1.5 "
+        f"(call alone, no Python loop: {_f(p['compiled']['us_per_call_in_place'])})"
     )
     L.append(f"  ccrobot numpy/Pinocchio                         {_f(p['numpy']['us_per_sim_ms'])}")
     pc = p["pinocchio_constraint_dynamics"]
@@ -575,6 +583,7 @@ def format_report(r: dict[str, Any]) -> str:
     if p["mujoco"]:
         L.append(
             f"  MuJoCo {p['mujoco']['version']} mj_step (1 ms, RK4)              {_f(p['mujoco']['us_per_sim_ms'])}"
+            f"   (Euler: {_f(p['mujoco_euler']['us_per_sim_ms'])})"
         )
     ra = p["ratios"]
     if "compiled_vs_mujoco" in ra:

@@ -24,7 +24,7 @@ import math
 import sys
 import time
 from dataclasses import dataclass
-from typing import Any, cast
+from typing import Any
 
 import numpy as np
 
@@ -510,26 +510,39 @@ def run_prepared(
             fc.args[1][:] = prep.params
     t_wall = time.perf_counter()
     k = 0
-    check_every = max(1, 100 // size)
-    calls = 0
-    while k < n_ticks:
-        if bulk is not None and n_ticks - k >= size:
-            fc, m = bulk, size
-        else:
-            fc, m = cast(FastCall, single), 1
-        fc.args[0][:] = s
-        out = fc.call()
-        s = out[0]
-        if rows is not None:
-            r = out[1]
-            rows[k : k + m] = r.T if r.ndim == 2 else r
-        k += m
-        calls += 1
-        if bar is not None:
-            bar.update(m)
-        # failures are sticky in the state, so checking now and then loses nothing
-        if calls % check_every == 0 and s[fk] > 0:
-            break
+    n_bulk = (n_ticks // size) * size if bulk is not None else 0
+    # failures are sticky in the state, so checking every ~100 ticks loses nothing
+    if bulk is not None:
+        arg, call = bulk.args[0], bulk.call
+        arg[:] = s
+        every = max(1, 100 // size)
+        while k < n_bulk:
+            out = call()
+            if rows is not None:
+                rows[k : k + size] = out[1].T
+            arg[:] = out[0]
+            k += size
+            if bar is not None:
+                bar.update(size)
+            if (k // size) % every == 0 and arg[fk] > 0:
+                break
+        s = arg
+    if single is not None and k < n_ticks and not s[fk] > 0:
+        arg, res, call = single.args[0], single.results[0], single.call
+        arg[:] = s
+        row = single.results[1]
+        while k < n_ticks:  # tight loop: one call and one state copy per tick
+            call()
+            if rows is not None:
+                rows[k] = row
+            arg[:] = res
+            k += 1
+            if k % 100 == 0:
+                if bar is not None:
+                    bar.update(100)
+                if arg[fk] > 0:
+                    break
+        s = arg
     s = s.copy()
     wall = time.perf_counter() - t_wall
     if bar is not None:
