@@ -403,7 +403,7 @@ def bench_closed_loop(duration: float = 2.0, numpy_duration: float = 0.5) -> dic
     ):
         run_prepared(prep, log=log, batch=batch, mode=mode)  # compile / warm up
         best = math.inf
-        for _ in range(3):
+        for _ in range(5):
             c0 = time.process_time()
             r = run_prepared(prep, log=log, batch=batch, mode=mode)
             best = min(best, time.process_time() - c0)
