@@ -37,8 +37,9 @@ the first iterate while ``max|c| > 1e-12`` (at most 10 times). Here the same
 steps run a fixed number of times, each one only if the residual is still
 above the tolerance (``if_else``), so the iterates are the numpy plant's
 ones whenever it converges within that many steps. After an RK4 step of
-the shipped scenarios the residual is ~1e-10 m and one step reaches
-~1e-16 m; the engine reports the residual after the last step and the tests
+the shipped scenarios the residual is mostly already ≤ 1e-12 m (no step) and
+otherwise one step reaches ~1e-16 m (quadratic convergence from ≤ 1e-9 m);
+the engine reports the largest residual after the projection and the tests
 assert it stays ≤ 1e-12 m.
 """
 

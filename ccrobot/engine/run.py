@@ -10,11 +10,22 @@ noise, sensor dropout, the bounded-QP torque distribution, a redundancy
 preload, non-square closed chains) fall back to the numpy engine with a
 one-line notice on stderr (:func:`unsupported_features`).
 
-Modes: ``log=True`` calls the compiled ``mapaccum`` over
-:data:`LOG_BATCH` ticks per call and fills the log from the returned rows;
-``log=False`` (metrics only) calls the compiled ``fold`` over
-:data:`FOLD_BATCH` ticks and reads the metric sums from the state.
-``batch=1`` forces one call per tick.
+Modes: ``log=True`` calls the compiled ``map`` batch (:data:`LOG_BATCH`
+ticks per call, :meth:`ccrobot.engine.loop.Engine.batch_function`) and
+fills the log from the returned rows; ``log=False`` (metrics only) calls the
+``fold`` batch (:data:`FOLD_BATCH` ticks) and reads the metric sums from the
+state. The remainder of a run goes tick by tick; ``batch=1`` forces one call
+per tick. Sweeps change runtime parameters with :meth:`Prepared.with_params`
+(no recompilation).
+
+Fixed Newton steps (projection, ``q(x)`` tracker) reproduce the numpy
+engine's "iterate to 1e-12" whenever that converges within them; when they
+do not (violent motion), a one-line notice says so and the provenance counts
+the ticks. In a closed loop that amplifies rounding (e.g. ``actuator_failure``
+after the fault, where the torques chatter tick to tick) the two engines agree
+only as long as the amplified rounding stays small (1e-14 m at the fault,
+1e-6 m 1.5 s later): this is the loop's own sensitivity, not an engine
+difference.
 """
 
 from __future__ import annotations
