@@ -24,7 +24,7 @@ do not (violent motion), a one-line notice says so and the provenance counts
 the ticks. In a closed loop that amplifies rounding (e.g. ``actuator_failure``
 after the fault, where the torques chatter tick to tick) the two engines agree
 only as long as the amplified rounding stays small (1e-14 m at the fault,
-1e-6 m 1.5 s later): this is the loop's own sensitivity, not an engine
+1e-6 m 1.3 s later): this is the loop's own sensitivity, not an engine
 difference.
 """
 
