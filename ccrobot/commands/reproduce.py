@@ -34,14 +34,23 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--force", action="store_true", help="recompute every run even if its result is complete"
     )
+    parser.add_argument(
+        "--engine",
+        metavar="NAME",
+        help="numpy or compiled (default: compiled when a C compiler is available)",
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
 def run(args: argparse.Namespace) -> int:
     import sys
 
+    from ccrobot.engine import default_engine
     from ccrobot.report.reproduce import reproduce
+    from ccrobot.report.tasks import check_engine
 
+    engine = args.engine or default_engine()
+    check_engine(engine)
     s = reproduce(
         args.out,
         quick=args.quick,
@@ -49,6 +58,7 @@ def run(args: argparse.Namespace) -> int:
         scheduler=args.scheduler,
         force=args.force,
         progress=not args.quiet,
+        engine=engine,
     )
     print(
         f"reproduce: {s.out}  ({s.n_runs} runs: {s.written} computed, {s.resumed} resumed"

@@ -79,6 +79,37 @@ class ReproduceSummary:
     files: list[Path] = field(default_factory=list)
 
 
+def _engine_note(out: Path, engine: str, computed: list[str]) -> str:
+    """What the engine did about compilation in this session (warm or cold caches)."""
+    note = ENGINE_NOTES.get(engine, engine)
+    if engine != "compiled" or not computed:
+        return note
+    statuses: list[str] = []
+    compile_s = 0.0
+    fallbacks = 0
+    for name in computed:
+        try:
+            prov = json.loads((out / "runs" / name / "provenance.json").read_text())
+        except (OSError, ValueError):
+            continue
+        eng = prov.get("engine") or {}
+        if eng.get("name") != "compiled":
+            fallbacks += 1
+            continue
+        cache = eng.get("cache")
+        statuses.append(
+            "hit"
+            if all(c == "hit" for c in (cache if isinstance(cache, list) else [cache]))
+            else "cold"
+        )
+        compile_s += float(eng.get("compile_s") or 0.0)
+    cold = sum(1 for st in statuses if st != "hit")
+    text = f"{note}, compile caches {'warm' if cold == 0 else f'cold for {cold} run(s), {compile_s:.1f} s compiling'}"
+    if fallbacks:
+        text += f"; {fallbacks} run(s) on the numpy engine (unsupported features)"
+    return text
+
+
 def _animations(out: Path, R: Results) -> tuple[dict[str, str], str | None]:
     try:
         from ccrobot.viz.animate import write_html
@@ -252,6 +283,7 @@ def _write_session(plan: _Plan) -> ReproduceSummary:
     runs_wall = time.perf_counter() - t_runs
 
     R = Results.from_directory(out, specs, configs, manifest.runs)
+    engine_note = _engine_note(out, engine, [s.name for s in todo])
     claims = evaluate_claims(R)
     validate_claims(claims)
     links, anim_note = _animations(out, R)
@@ -259,7 +291,7 @@ def _write_session(plan: _Plan) -> ReproduceSummary:
         quick=quick,
         executor=ex.description,
         engine=engine,
-        engine_note=ENGINE_NOTES.get(engine, engine),
+        engine_note=engine_note,
         runs_wall_s=runs_wall,
         executed=sink.received,
         resumed=resumed,

@@ -50,11 +50,23 @@ def _run_numpy(cfg: ScenarioConfig) -> RunResult:
     return run_scenario(cfg, progress=False, check=True, log=True)
 
 
+def _run_compiled(cfg: ScenarioConfig) -> RunResult:
+    from ccrobot.engine import run_with_engine
+
+    return run_with_engine(cfg, "compiled", progress=False, check=True, log=True)
+
+
 #: Simulation engines: name → function running one resolved scenario.
-ENGINES: dict[str, Callable[[ScenarioConfig], RunResult]] = {"numpy": _run_numpy}
+ENGINES: dict[str, Callable[[ScenarioConfig], RunResult]] = {
+    "numpy": _run_numpy,
+    "compiled": _run_compiled,
+}
 
 #: What each engine reports about compilation (printed with the wall time).
-ENGINE_NOTES: dict[str, str] = {"numpy": "numpy engine, no compilation"}
+ENGINE_NOTES: dict[str, str] = {
+    "numpy": "numpy engine, no compilation",
+    "compiled": "compiled engine",
+}
 
 
 def check_engine(engine: str) -> None:
