@@ -39,6 +39,8 @@ XSS = "<script>alert(1)</script>"
 ATTR = '"onload=alert(1)'
 #: A run name with markup (a run name is a file name: no '/').
 EVIL_NAME = 'evil"onload=alert(1)<img src=x onerror=alert(1)>'
+#: A Markdown link injection.
+MD_LINK = "[x](javascript:alert(1))"
 
 
 def _log(d: Path) -> dict[str, np.ndarray]:
@@ -207,7 +209,7 @@ def test_html_renderer_escapes_every_string():
             Section(
                 f"section {XSS}",
                 [
-                    Para(f"para {XSS} {ATTR}"),
+                    Para(f"para {XSS} {ATTR} [click](javascript:alert(1))"),
                     Code(f"code {XSS}"),
                     Table(
                         [f"h{XSS}", "verdict"],
@@ -226,6 +228,7 @@ def test_html_renderer_escapes_every_string():
     md = to_markdown(doc)
     prose = re.sub(r"^(`{3,}).*?^\1", "", md, flags=re.S | re.M)  # code fences show text as is
     assert "```" in md and "<" not in prose.replace("&lt;", "")
+    assert "](javascript:" not in md and "[click]\\(javascript:" in md  # no link injection
     for href in ("javascript:alert(1)", "https://evil.example/x", "/etc/passwd", "../up.html"):
         with pytest.raises(ConfigError):
             Link("x", href)
@@ -238,7 +241,9 @@ def evil_report(tmp_path_factory):
     from ccrobot.report.runset import RunSpec
 
     out = tmp_path_factory.mktemp("evil") / "results"
-    ov = parse_set_options([f"description={XSS}{ATTR}", "duration=0.1", "metrics.eval_start=0.05"])
+    ov = parse_set_options(
+        [f"description={XSS}{ATTR}{MD_LINK}", "duration=0.1", "metrics.eval_start=0.05"]
+    )
     fig2 = {s.name: s for s in paper_run_set(quick=True)}["fig2_pd"]
     specs = [
         fig2.with_overrides(ov, note=f"note {XSS}{ATTR}"),
@@ -253,11 +258,11 @@ def test_reproduce_report_escapes_user_strings(evil_report):
     page = (evil_report / "report.html").read_text()
     for raw in (XSS, ATTR, EVIL_NAME, "<img src=x"):
         assert raw not in page, raw
-    assert html.escape(f"description={XSS}{ATTR}") in page  # shown, escaped
+    assert html.escape(f"description={XSS}{ATTR}{MD_LINK}") in page  # shown, escaped
     assert html.escape(EVIL_NAME) in page
     assert "<script" not in page.lower()
     md = (evil_report / "report.md").read_text()
-    for raw in (XSS, EVIL_NAME, "<img src=x"):
+    for raw in (XSS, EVIL_NAME, "<img src=x", MD_LINK):
         assert raw not in md, raw
     # the run name survives as a directory with its record
     assert (evil_report / "runs" / EVIL_NAME / "COMPLETE").is_file()
@@ -385,7 +390,7 @@ def test_5s_runs_stay_bounded(scenario):
 @pytest.mark.slow
 @pytest.mark.parametrize("scenario", ["nn_position", "nn_force"])
 def test_60s_runs_stay_bounded(scenario):
-    # measured (60 s, numpy engine, ~52 s wall each): nn_position ||Z|| max 6.31 (halves 6.24 / 6.31,
+    # measured (60 s, numpy engine, ~52 s wall each): nn_position ||Z|| max 6.31 (halves 6.27 / 6.31,
     # final 6.25), max |tau| 6.07 N m of 10, 0 saturations, residual 1.3e-12 m, RMS error 1.37 mm
     # (max 4.4 mm); nn_force ||Z|| max 5.63 (final 5.41), max |tau| 9.78 N m, 0 saturations,
     # residual 1.3e-12 m, RMS error 1.08 mm, mean F_y 0.9992 N (RMS force error 0.029 N)

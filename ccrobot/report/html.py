@@ -86,7 +86,9 @@ def _md_cell(c: Cell) -> str:
 
 
 def _md_text(s: str) -> str:
-    return s.replace("<", "&lt;")
+    """Plain text for Markdown: no raw HTML (``<``) and no inline link (``](``), e.g. a run
+    name ``[x](javascript:…)`` would otherwise render as a link."""
+    return s.replace("<", "&lt;").replace("](", "]\\(")
 
 
 def to_markdown(doc: Document) -> str:

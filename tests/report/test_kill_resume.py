@@ -43,6 +43,8 @@ QUICK = paper_run_set(quick=True)
 HASHES = {s.name: s.config().config_hash() for s in QUICK}
 REPO = Path(ccrobot.__file__).resolve().parents[1]
 MARKER_VAR = "CCROBOT_KILL_TEST_MARKER"
+#: The reference engine (no compile cache involved; the default may be "compiled").
+ENGINE = "numpy"
 #: Recorded runs before the group kill (of 26).
 KILL_AFTER = 5
 STARTUP_TIMEOUT_S = 120.0
@@ -64,7 +66,7 @@ def _start(out: Path, logs: Path) -> tuple[subprocess.Popen, str]:
     env["PYTHONPATH"] = os.pathsep.join(p for p in (str(REPO), env.get("PYTHONPATH")) if p)
     env[MARKER_VAR] = marker  # inherited by every descendant, whatever its session
     cmd = [sys.executable, "-m", "ccrobot.cli", "reproduce", "--quick", "--out", str(out)]
-    cmd += ["--workers", "2", "--quiet"]
+    cmd += ["--workers", "2", "--engine", ENGINE, "--quiet"]
     with open(logs / "stdout.txt", "wb") as so, open(logs / "stderr.txt", "wb") as se:
         proc = subprocess.Popen(
             cmd,
@@ -189,7 +191,7 @@ def _check_directory(out: Path) -> set[str]:
                 assert sha256_file(d / f) == h, (d.name, f)
     # the manifest never claims a result that is not on disk
     m = Manifest.open(out, quick=True)
-    verified = {n for n in HASHES if m.is_complete(n, HASHES[n], "numpy")}
+    verified = {n for n in HASHES if m.is_complete(n, HASHES[n], ENGINE)}
     assert verified == set(_recorded(out)), set(_recorded(out)) ^ verified
     assert verified <= {p.name for p in visible}
     return verified
@@ -230,7 +232,7 @@ def test_sigkill_group_then_resume_computes_only_the_rest(tmp_path):
 
     t0 = time.perf_counter()
     rc, stdout, stderr = _cli(
-        "reproduce", "--quick", "--out", str(out), "--workers", "2", "--quiet"
+        "reproduce", "--quick", "--out", str(out), "--workers", "2", "--engine", ENGINE, "--quiet"
     )
     resume_s = time.perf_counter() - t0
     assert rc == 0, stderr
