@@ -6,8 +6,10 @@ The sweep goes through the code path ``reproduce`` uses
 Mid-sweep one worker process is SIGKILLed while it runs an episode; its
 nanny restarts it and the scheduler re-runs the lost task(s) (issue 8, section 3).
 
-Measured on 2 busy cores: ~25 s for 200 episodes of 0.02 s, the kill after
-60 results, 1–2 episodes executed twice, 200 records, 0 duplicates.
+Measured on 2 busy cores: 17–36 s for 200 episodes of 0.02 s, the kill after
+60 results, 201 executions (only the episode in flight ran twice), 200 records,
+0 duplicates. Before :class:`DaskExecutor` released collected futures, the same
+kill re-ran all 33 episodes the dead worker had computed.
 """
 
 from __future__ import annotations

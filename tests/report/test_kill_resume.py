@@ -9,8 +9,10 @@ tests kill it after some runs are recorded and check that
 * a second ``reproduce`` computes only the runs that were not recorded and
   writes the report.
 
-Measured on 2 busy cores (numpy engine): the group kill lands after 5–6 of the
-26 quick runs (~10 s); the resume computes the other 20–21 in ~35 s.
+Measured on 2 busy cores (numpy engine): the group kill lands after 5 of the 26
+quick runs (~8 s in); nothing survives it; the resume computes the other 21 in
+18–29 s and resumes the 5. Killing only the parent: its 3 children (2 pool
+workers, the resource tracker) are gone 0.06 s later.
 """
 
 from __future__ import annotations
