@@ -283,11 +283,6 @@ def test_animation_page_escapes_the_run_name(evil_report, tmp_path):
     assert json.loads(scene.group(1))["scenario"] == EVIL_NAME
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="ccrobot/viz/compare.py metrics_table/_fmt escapes only '|': markup in a run name or "
-    "label reaches comparison.md raw (rendered as HTML by Markdown viewers); fix: escape '<' in _fmt",
-)
 def test_comparison_table_escapes_run_names(evil_report):
     from ccrobot.viz.compare import metrics_table
 

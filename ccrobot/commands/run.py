@@ -34,6 +34,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    import re
     import sys
     import time
     from pathlib import Path
@@ -51,11 +52,9 @@ def run(args: argparse.Namespace) -> int:
     if args.duration is not None:
         overrides["duration"] = args.duration
     cfg = load_scenario(args.scenario, overrides)
-    out = (
-        Path(args.out)
-        if args.out
-        else Path("runs") / f"{cfg.name}-{time.strftime('%Y%m%d-%H%M%S')}"
-    )
+    # the scenario name is free text: only safe characters go into the default path
+    safe = re.sub(r"[^A-Za-z0-9_.+-]", "_", cfg.name).lstrip(".") or "run"
+    out = Path(args.out) if args.out else Path("runs") / f"{safe}-{time.strftime('%Y%m%d-%H%M%S')}"
     prepare_output_dir(out, args.force)  # fail before the run, not after it
     result = run_with_engine(cfg, engine, progress=not (args.quiet or args.json))
     write_run(result, out, force=args.force)

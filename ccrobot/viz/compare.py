@@ -12,6 +12,7 @@
 
 from __future__ import annotations
 
+import html
 import math
 from collections.abc import Sequence
 from pathlib import Path
@@ -71,7 +72,8 @@ def _fmt(v: Any) -> str:
         return str(v)
     if isinstance(v, float):
         return "–" if not math.isfinite(v) else f"{v:.4g}"
-    return str(v).replace("|", "\\|")
+    # Markdown viewers render inline HTML: escape it (and the table separator)
+    return html.escape(str(v), quote=False).replace("|", "\\|")
 
 
 def _load_all(dirs: Sequence[str | Path]) -> list[RunResult]:
