@@ -44,11 +44,7 @@ from ccrobot.engine.loop import Engine, EngineSpec, get_engine
 from ccrobot.engine.plant import FAIL_MESSAGES
 from ccrobot.errors import ConfigError
 from ccrobot.experiments.build import (
-    check_trajectory,
-    controller_from_config,
-    plant_from_config,
     robots_for,
-    trajectory_from_config,
 )
 from ccrobot.experiments.config import ScenarioConfig, vector
 from ccrobot.experiments.runner import (
@@ -417,34 +413,20 @@ def prepare(
         ConfigError: the scenario uses a feature the engine does not support
             (:func:`unsupported_features`), or the usual scenario errors.
     """
-    from ccrobot.experiments.runner import _initial_state as runner_initial_state
+    from ccrobot.experiments.runner import setup_run
 
     robot = robots_for(cfg) if robot is None else robot
     bad = unsupported_features(cfg, robot)
     if bad:
         raise ConfigError(f"the compiled engine does not support {', '.join(bad)}")
-    n = robot.n_task
-    traj = trajectory_from_config(cfg, n)
-    if check:
-        check_trajectory(cfg, robot, traj)
-    plant = plant_from_config(cfg, robot)
-    controller = controller_from_config(cfg, robot, traj)
-    T = cfg.control_period
-    n_ticks = int(round(float(cfg["duration"]) / T))
-    x0, xdot0 = runner_initial_state(cfg, traj, n)
-    plant.reset(x0, xdot0)
-    m0 = plant.measure()
-    controller.reset(0.0, m0)
+    setup = setup_run(cfg, check=check, robot=robot)
+    traj, plant, controller = setup.trajectory, setup.plant, setup.controller
+    T, n_ticks, m0 = setup.period, setup.n_ticks, setup.first_measurement
     spec = engine_spec(cfg, robot, plant, controller)
     engine = get_engine(robot, spec)
     vals = _plant_values(cfg, plant, robot, T, spec.substeps)
     vals.update(_controller_values(spec.controller, controller, traj, T, robot))
-    fd = vector(cfg["impedance.Fd"], n, "impedance.Fd") if cfg["impedance.enabled"] else np.zeros(n)
-    force_axes = (
-        [i for i, m in enumerate(cfg["impedance.mode"]) if m == "force"]
-        if cfg["impedance.enabled"]
-        else []
-    )
+    fd, force_axes = setup.Fd, setup.force_axes
     t0w = float(cfg["metrics.eval_start"])
     t1w = float(cfg["metrics.eval_end"]) or float(cfg["duration"])
     t_last = (n_ticks - 1) * T

@@ -176,37 +176,10 @@ def run_fixed_point(
         e, e_dot = xd - x, xd_dot - xdot
         delta, delta_dot = x - x_env, xdot
         Mbar, hbar = robot.task_dynamics(q, xdot)
-        base = section2_terms(
-            Mbar,
-            Me,
-            Be,
-            Ke,
-            Kp,
-            Kv,
-            Fd=Fd_v,
-            vn=np.zeros(n),
-            e=e,
-            e_dot=e_dot,
-            xd_ddot=xd_ddot,
-            delta=delta,
-            delta_dot=delta_dot,
-        )
-        vn = base.vn_fixed_point if mode == "fixed_point" else np.zeros(n)
-        terms = section2_terms(
-            Mbar,
-            Me,
-            Be,
-            Ke,
-            Kp,
-            Kv,
-            Fd=Fd_v,
-            vn=vn,
-            e=e,
-            e_dot=e_dot,
-            xd_ddot=xd_ddot,
-            delta=delta,
-            delta_dot=delta_dot,
-        )
+        state = dict(Fd=Fd_v, e=e, e_dot=e_dot, xd_ddot=xd_ddot, delta=delta, delta_dot=delta_dot)
+        terms = section2_terms(Mbar, Me, Be, Ke, Kp, Kv, vn=np.zeros(n), **state)
+        if mode == "fixed_point":  # v_n = Δ(v_n), solved in closed form
+            terms = section2_terms(Mbar, Me, Be, Ke, Kp, Kv, vn=terms.vn_fixed_point, **state)
         tau = robot.resolve_redundancy(q, Mbar @ terms.v + hbar)
         xdd = plant.task_acceleration(tau)  # the plant's own KKT solution
         F_plant = Me @ xdd + Be @ delta_dot + Ke @ delta

@@ -122,23 +122,29 @@ def _initial_state(cfg: ScenarioConfig, traj, n: int) -> tuple[np.ndarray, np.nd
     return xd, xd_dot
 
 
-def run_scenario(
-    cfg: ScenarioConfig, *, progress: bool = False, check: bool = True, log: bool = True
-) -> RunResult:
-    """Run one closed-loop scenario.
+@dataclass
+class RunSetup:
+    """A scenario turned into its parts, reset at t = 0 (shared by both engines)."""
 
-    Args:
-        cfg: Resolved scenario (:func:`ccrobot.experiments.config.load_scenario`).
-        progress: Show a tqdm progress bar on stderr.
-        check: Check the desired trajectory first (reachability, singularity, torque).
-        log: Keep the full time-series log (``False``: metrics only).
+    robot: Any
+    trajectory: Any
+    plant: Any
+    controller: Any
+    period: float
+    n_ticks: int
+    first_measurement: Any
+    Fd: np.ndarray
+    force_axes: list[int]
 
-    Returns:
-        The :class:`RunResult`; a diverged run has ``metrics["diverged"] = True``
-        and the log up to the divergence.
+
+def setup_run(cfg: ScenarioConfig, *, check: bool = True, robot: Any = None) -> RunSetup:
+    """Build robot, trajectory, plant and controller of ``cfg`` and reset them to ``t = 0``.
+
+    Raises:
+        ConfigError / SingularConfiguration: the trajectory check fails (when ``check``).
     """
-    robot = robots_for(cfg)
-    n, na = robot.n_task, robot.n_act
+    robot = robots_for(cfg) if robot is None else robot
+    n = robot.n_task
     traj = trajectory_from_config(cfg, n)
     if check:
         check_trajectory(cfg, robot, traj)
@@ -156,6 +162,28 @@ def run_scenario(
         if cfg["impedance.enabled"]
         else []
     )
+    return RunSetup(robot, traj, plant, controller, T, n_ticks, m0, fd, force_axes)
+
+
+def run_scenario(
+    cfg: ScenarioConfig, *, progress: bool = False, check: bool = True, log: bool = True
+) -> RunResult:
+    """Run one closed-loop scenario.
+
+    Args:
+        cfg: Resolved scenario (:func:`ccrobot.experiments.config.load_scenario`).
+        progress: Show a tqdm progress bar on stderr.
+        check: Check the desired trajectory first (reachability, singularity, torque).
+        log: Keep the full time-series log (``False``: metrics only).
+
+    Returns:
+        The :class:`RunResult`; a diverged run has ``metrics["diverged"] = True``
+        and the log up to the divergence.
+    """
+    setup = setup_run(cfg, check=check)
+    robot, traj, plant, controller = setup.robot, setup.trajectory, setup.plant, setup.controller
+    na = robot.n_act
+    T, n_ticks, fd, force_axes = setup.period, setup.n_ticks, setup.Fd, setup.force_axes
 
     rows: dict[str, list] = {
         k: []
