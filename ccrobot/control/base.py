@@ -153,6 +153,9 @@ class RedundancyConfig:
         failed: Actuators (0-based) the controller knows to have failed ...
         failed_from: ... from this time on [s]; they get no torque and the
             wrench is redistributed over the others.
+        reduced_limit: With ``bounded_qp``: the known failure is a reduced
+            torque limit [N m]; the failed actuators stay in use within it
+            (load sharing) instead of being dropped. ``None``: dropped.
     """
 
     method: str = "min_norm"
@@ -160,6 +163,7 @@ class RedundancyConfig:
     preload: float = 0.0
     failed: tuple[int, ...] = ()
     failed_from: float = 0.0
+    reduced_limit: float | None = None
 
     def __post_init__(self) -> None:
         if self.method not in ("min_norm", "bounded_qp"):
@@ -180,18 +184,27 @@ class TorqueDistributor:
         mask = np.ones(robot.n_act, dtype=bool)
         mask[list(self.config.failed)] = False
         self._failed_mask = mask
+        self._reduced = robot.effort_limit.astype(float).copy()
+        if self.config.reduced_limit is not None:
+            self._reduced[list(self.config.failed)] = self.config.reduced_limit
         self.qp_exact = True
 
+    def _failed_now(self, t: float) -> bool:
+        return bool(self.config.failed) and t + 1e-12 >= self.config.failed_from
+
     def active(self, t: float) -> NDArray[np.bool_] | None:
-        if self.config.failed and t + 1e-12 >= self.config.failed_from:
+        if self._failed_now(t) and not (
+            self.config.method == "bounded_qp" and self.config.reduced_limit is not None
+        ):
             return self._failed_mask
         return None
 
     def __call__(self, t: float, J: FloatArray, F: FloatArray) -> FloatArray:
         active = self.active(t)
         if self.config.method == "bounded_qp":
+            limits = self._reduced if self._failed_now(t) else None
             tau, self.qp_exact = self.robot.resolve_redundancy_bounded(
-                None, F, weights=self.weights, active=active, J=J
+                None, F, limits=limits, weights=self.weights, active=active, J=J
             )
             return tau
         return self.robot.resolve_redundancy_with(J, F, self.weights, self.config.preload, active)

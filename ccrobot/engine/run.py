@@ -82,6 +82,8 @@ def unsupported_features(cfg: ScenarioConfig, robot: RobotModel | None = None) -
         out.append(f"redundancy.method = {cfg['redundancy.method']!r}")
     if cfg["redundancy.preload"] != 0:
         out.append("redundancy.preload")
+    if _has(cfg, "log.constraint_forces") and cfg["log.constraint_forces"]:
+        out.append("log.constraint_forces")
     if _has(cfg, "faults.actuators"):
         acts = (
             cfg["faults.actuators"]
@@ -105,6 +107,7 @@ def unsupported_features(cfg: ScenarioConfig, robot: RobotModel | None = None) -
 
 
 _KNOWN_KEYS = (
+    "log.constraint_forces",
     "name",
     "description",
     "robot",

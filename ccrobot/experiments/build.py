@@ -152,8 +152,9 @@ def redundancy_from_config(cfg: ScenarioConfig, robot: RobotModel):
             f"redundancy.preload = {preload} needs a redundantly actuated robot; {robot.name} has none"
         )
     failed = tuple(failed_actuators(cfg, robot)) if cfg["faults.controller_aware"] else ()
+    reduced = float(cfg["faults.value"]) if failed and cfg["faults.kind"] == "limit" else None
     return RedundancyConfig(
-        cfg["redundancy.method"], weights, preload, failed, float(cfg["faults.time"])
+        cfg["redundancy.method"], weights, preload, failed, float(cfg["faults.time"]), reduced
     )
 
 

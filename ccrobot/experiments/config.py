@@ -276,6 +276,9 @@ SCHEMA: dict[str, Key] = {
         choices=("min_norm", "bounded_qp"),
     ),
     "redundancy.preload": Key(0.0, "float", "internal preload along the null space [N m]"),
+    "log.constraint_forces": Key(
+        False, "bool", "log the loop-closure constraint forces (2 in-plane components per loop) [N]"
+    ),
     "metrics.eval_start": Key(2.0, "float", "evaluation window start [s]", lo=0.0),
     "metrics.eval_end": Key(0.0, "float", "evaluation window end [s]; 0 = end of run", lo=0.0),
 }

@@ -203,6 +203,7 @@ def run_scenario(
         )
     }
     sig_rows: dict[str, list] = {}
+    log_lambda = bool(cfg["log.constraint_forces"])
     e0 = plant.energy()
     err: str | None = None
     bar = None
@@ -248,6 +249,10 @@ def run_scenario(
                 rows["tau_cmd"].append(tau_cmd)
                 rows["tau"].append(tau)
                 rows["residual"].append(res)
+                if log_lambda:
+                    rows.setdefault("constraint_force", []).append(
+                        plant.constraint_forces(tau_cmd).ravel()
+                    )
                 for name, val in sig.items():
                     if name in ("xc",):
                         continue

@@ -760,10 +760,7 @@ class Plant:
         dur = _float(duration, "duration")
         if not (math.isfinite(dur) and dur > 0):
             raise ConfigError(f"duration={dur} must be a finite number > 0 [s]")
-        tau, fault_limit = self.faults.apply_torque(self.t, tau)
-        tau, clipped = self._saturate(tau)
-        if fault_limit is not None:
-            tau = np.clip(tau, -fault_limit, fault_limit)
+        tau, clipped = self._effective_torque(tau)
         if clipped:
             self.saturation_events += 1
         self._tau = tau
@@ -793,6 +790,30 @@ class Plant:
             self._ledger = self._ledger + dW
             self.t = t_end
             self._version += 1
+
+    def _effective_torque(self, tau: FloatArray) -> tuple[FloatArray, bool]:
+        """Torque the actuators produce for the command ``tau``: faults, then saturation (and reduced limits)."""
+        tau, fault_limit = self.faults.apply_torque(self.t, tau)
+        tau, clipped = self._saturate(tau)
+        if fault_limit is not None:
+            tau = np.clip(tau, -fault_limit, fault_limit)
+        return tau, clipped
+
+    def constraint_forces(self, tau_a: ArrayLike | None = None) -> FloatArray:
+        """Loop-closure forces at the current state, shape (n_loops, 2) [N].
+
+        Row ``k`` is the in-plane force (world plane basis) that cut joint ``k``
+        exerts on its ``link1`` side; the ``link2`` side feels the opposite.
+        They are the KKT multipliers: the tree feels ``J_cᵀ f``. ``tau_a`` is
+        the commanded torque (faults and saturation applied as in
+        :meth:`step`); default the torque held by the last step.
+        """
+        tau = self._tau if tau_a is None else self._effective_torque(self._check_tau(tau_a))[0]
+        st = self._current_stage()
+        rhs = st.rhs.copy()
+        rhs[self._act] += tau
+        sol, _ = _getrs(st.lu, st.piv, rhs)
+        return (-sol[self.n_tree :]).reshape(self.n_loops, 2)
 
     def tree_acceleration(self, tau_a: ArrayLike) -> FloatArray:
         """Instantaneous tree acceleration ``q̈`` for ``tau_a`` (saturated, not counted), shape (n_tree,)."""

@@ -74,3 +74,42 @@ def test_bad_faults_are_config_errors(robot4):
         ActuatorFault(0, "limit", value=0.0)
     with pytest.raises(ConfigError):
         Plant(robot4, faults=FaultConfig((ActuatorFault(7, "free"),)))
+
+
+def test_constraint_forces_match_pinocchio_multipliers(robot4):
+    """Loop forces from the plant's KKT equal the norms of Pinocchio's CONTACT_3D multipliers (frame-independent)."""
+    import pinocchio as pin
+
+    plant = Plant(robot4, friction=False)
+    x = robot4.home_pose + np.array([0.02, -0.01, 0.05])
+    plant.reset(x, np.array([0.1, -0.05, 0.2]))
+    tau = np.array([0.4, -0.3, 0.2, 0.1])
+    f = plant.constraint_forces(tau)
+    assert f.shape == (3, 2)
+    model, data = robot4.model, robot4.model.createData()
+    cms = robot4.constraint_models
+    cds = pin.StdVec_RigidConstraintData()
+    for cm in cms:
+        cds.append(cm.createData())
+    pin.initConstraintDynamics(model, data, cms, cds)
+    pin.constraintDynamics(
+        model,
+        data,
+        plant.q,
+        plant.v,
+        robot4.B.T @ tau,
+        cms,
+        cds,
+        pin.ProximalSettings(1e-14, 1e-10, 50),
+    )
+    lam = np.asarray(data.lambda_c).reshape(3, 3)
+    np.testing.assert_allclose(
+        np.linalg.norm(f, axis=1), np.linalg.norm(lam, axis=1), rtol=1e-7, atol=1e-9
+    )
+    assert np.max(np.abs(lam[:, 2])) < 1e-9  # planar: no out-of-plane loop force
+    # the tree feels Jc^T f: with it the unconstrained dynamics reproduce the plant's acceleration
+    M = robot4.mass_matrix(plant.q)
+    h = robot4.bias_forces(plant.q, plant.v)
+    Jc = robot4.constraint_jacobian(plant.q)
+    qdd = np.linalg.solve(M, robot4.B.T @ tau - h + Jc.T @ f.ravel())
+    np.testing.assert_allclose(qdd, plant.tree_acceleration(tau), rtol=1e-9, atol=1e-9)
