@@ -40,11 +40,7 @@ def runs():
 
 
 def test_load_sharing_beats_min_norm_under_a_weak_actuator(runs):
-    mn, mn_aware, qp = (
-        runs[("min_norm", False)],
-        runs[("min_norm", True)],
-        runs[("bounded_qp", True)],
-    )
+    mn, qp = runs[("min_norm", False)], runs[("bounded_qp", True)]
     e = {k: r.metrics["rms_position_error_m"] for k, r in runs.items()}
     # measured (1.5 s): min-norm 58 mm with ~700 saturated ticks; dropping the weak actuator 6 mm; QP 2.2 mm, none
     assert mn.metrics["saturation_events"] > 100
