@@ -50,7 +50,7 @@ def run(args: argparse.Namespace) -> int:
     from ccrobot.report.tasks import check_engine
 
     engine = args.engine or default_engine()
-    check_engine(engine)
+    check_engine(engine)  # before anything is written
     s = reproduce(
         args.out,
         quick=args.quick,

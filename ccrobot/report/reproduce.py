@@ -146,7 +146,7 @@ def reproduce(
     scheduler: str | None = None,
     force: bool = False,
     progress: bool = True,
-    engine: str = "numpy",
+    engine: str | None = None,
     specs: list[RunSpec] | None = None,
     executor: Executor | None = None,
 ) -> ReproduceSummary:
@@ -159,7 +159,8 @@ def reproduce(
         scheduler: Address of an existing Dask scheduler (exclusive with ``workers``).
         force: Recompute every run, even with a verified result.
         progress: tqdm bar over runs on stderr.
-        engine: Simulation engine (:data:`ccrobot.report.tasks.ENGINES`).
+        engine: Simulation engine (:data:`ccrobot.report.tasks.ENGINES`); default
+            ``compiled`` when a C compiler is available, else ``numpy``.
         specs: Run set to use instead of :func:`paper_run_set` (tests, subsets).
         executor: Executor to use instead of the one ``workers``/``scheduler`` select.
 
@@ -171,6 +172,10 @@ def reproduce(
     t_start = time.perf_counter()
     out = Path(out)
     manifest = Manifest.open(out, quick)  # refuses before anything is written
+    if engine is None:
+        from ccrobot.engine import default_engine
+
+        engine = default_engine()
     check_engine(engine)
     specs = list(specs) if specs is not None else paper_run_set(quick)
     check_unique(specs)

@@ -65,7 +65,7 @@ def test_quick_run_writes_everything(quick):
     for spec in QUICK_SPECS:
         for f in RUN_FILES:
             assert (out / "runs" / spec.name / f).is_file(), (spec.name, f)
-    assert "wall time" in stdout and "numpy engine, no compilation" in stdout
+    assert "wall time" in stdout and ("compile caches" in stdout or "numpy engine, no compilation" in stdout)
     manifest = json.loads((out / MANIFEST_NAME).read_text())
     assert manifest["tool"] == "ccrobot reproduce"
     assert set(manifest["runs"]) == {s.name for s in QUICK_SPECS}
@@ -179,7 +179,7 @@ def test_tampered_run_is_recomputed(quick, tmp_path):
     s = reproduce(out, quick=True, workers=1, progress=False)
     assert (s.executed, s.written, s.resumed) == (1, 1, len(QUICK_SPECS) - 1)
     m = Manifest.open(out, quick=True)
-    assert m.is_complete(victim, m.runs[victim]["config_hash"], "numpy")
+    assert m.is_complete(victim, m.runs[victim]["config_hash"], m.runs[victim]["engine"])
 
 
 def test_refuses_non_empty_directory_without_manifest(tmp_path):
