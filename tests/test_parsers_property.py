@@ -39,7 +39,9 @@ values = st.one_of(
 )
 
 
-@settings(max_examples=150, derandomize=True, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(
+    max_examples=150, derandomize=True, deadline=None, suppress_health_check=[HealthCheck.too_slow]
+)
 @given(st.lists(st.tuples(st.integers(0, len(ATTRS) - 1), values), min_size=1, max_size=4))
 def test_mutated_urdf_attributes_raise_only_ccrobot_errors(mutations):
     text = SRC

@@ -122,7 +122,11 @@ class RobotModel:
                     f"{description.path}: joint {model.names[j]!r} is not a 1-DOF revolute joint"
                 )
         self.joint_names: tuple[str, ...] = tuple(model.names[j] for j in range(1, model.njoints))
-        missing = [n for n, js in description.joints.items() if js.type == "revolute" and n not in self.joint_names]
+        missing = [
+            n
+            for n, js in description.joints.items()
+            if js.type == "revolute" and n not in self.joint_names
+        ]
         if missing or len(set(self.joint_names)) != len(self.joint_names):
             raise UrdfError(
                 f"{description.path}: Pinocchio's tree does not contain the revolute joints {missing} "

@@ -65,7 +65,9 @@ def test_quick_run_writes_everything(quick):
     for spec in QUICK_SPECS:
         for f in RUN_FILES:
             assert (out / "runs" / spec.name / f).is_file(), (spec.name, f)
-    assert "wall time" in stdout and ("compile caches" in stdout or "numpy engine, no compilation" in stdout)
+    assert "wall time" in stdout and (
+        "compile caches" in stdout or "numpy engine, no compilation" in stdout
+    )
     manifest = json.loads((out / MANIFEST_NAME).read_text())
     assert manifest["tool"] == "ccrobot reproduce"
     assert set(manifest["runs"]) == {s.name for s in QUICK_SPECS}
