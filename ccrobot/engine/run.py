@@ -82,6 +82,12 @@ def unsupported_features(cfg: ScenarioConfig, robot: RobotModel | None = None) -
         out.append(f"redundancy.method = {cfg['redundancy.method']!r}")
     if cfg["redundancy.preload"] != 0:
         out.append("redundancy.preload")
+    if (
+        _has(cfg, "faults.kind")
+        and cfg["faults.kind"] == "locked"
+        and cfg["faults.actuators"] != []
+    ):
+        out.append("faults.kind = 'locked'")
     if _has(cfg, "log.constraint_forces") and cfg["log.constraint_forces"]:
         out.append("log.constraint_forces")
     if _has(cfg, "faults.actuators"):

@@ -170,8 +170,8 @@ SCHEMA: dict[str, Key] = {
     "faults.kind": Key(
         "free",
         "str",
-        "actuator fault: free-wheeling, stuck at a torque, reduced torque limit",
-        choices=("free", "stuck", "limit"),
+        "actuator fault: free-wheeling, stuck at a torque, reduced torque limit, locked joint (brake)",
+        choices=("free", "stuck", "limit", "locked"),
     ),
     "faults.time": Key(2.5, "float", "fault onset [s]", lo=0.0),
     "faults.value": Key(0.0, "float", "stuck torque or reduced limit [N m]"),

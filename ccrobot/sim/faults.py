@@ -8,7 +8,11 @@ one control period):
 * ``free``: free-wheeling, the actuator produces no torque (its joint
   friction remains);
 * ``stuck``: the actuator produces the constant torque ``value`` [N m];
-* ``limit``: the torque limit drops to ``value`` [N m].
+* ``limit``: the torque limit drops to ``value`` [N m];
+* ``locked``: the actuated joint locks at its angle at the onset (a brake):
+  an extra holonomic constraint ``q_i = q_i(t_f)`` in the plant's KKT system
+  and projection; the joint's velocity is stopped impulsively at the onset
+  (the velocity projection removes it, dissipating its kinetic energy).
 
 Sensor faults act on :meth:`Plant.measure`:
 
@@ -17,8 +21,6 @@ Sensor faults act on :meth:`Plant.measure`:
 * a force-sensor offset is a ``bias`` on the ``force`` channel of
   :class:`~ccrobot.sim.SensorConfig`; noise likewise.
 
-A locked joint is not modelled (it would change the constraint set of the
-KKT system mid-run).
 """
 
 from __future__ import annotations
@@ -31,7 +33,7 @@ import numpy as np
 from ccrobot.errors import ConfigError
 from ccrobot.types import FloatArray
 
-ACTUATOR_FAULT_KINDS = ("free", "stuck", "limit")
+ACTUATOR_FAULT_KINDS = ("free", "stuck", "limit", "locked")
 
 
 @dataclass(frozen=True)
@@ -105,6 +107,12 @@ class FaultConfig:
                     f"fault actuator index {f.actuator} >= number of actuators {n_act}"
                 )
 
+    def locked(self, t: float) -> tuple[int, ...]:
+        """Actuators locked at time ``t`` (0-based)."""
+        return tuple(
+            f.actuator for f in self.actuators if f.kind == "locked" and t + 1e-12 >= f.time
+        )
+
     def apply_torque(self, t: float, tau: FloatArray) -> tuple[FloatArray, FloatArray | None]:
         """Faulty torque and the reduced limits (None when no limit fault is active)."""
         if not self.actuators:
@@ -114,8 +122,8 @@ class FaultConfig:
         for f in self.actuators:
             if t + 1e-12 < f.time:
                 continue
-            if f.kind == "free":
-                out[f.actuator] = 0.0
+            if f.kind in ("free", "locked"):
+                out[f.actuator] = 0.0  # a locked joint's motor torque goes into the brake
             elif f.kind == "stuck":
                 out[f.actuator] = f.value
             else:

@@ -184,6 +184,7 @@ class PlantState:
     rng_state: dict[str, Any]
     substep: float
     held_measurement: Measurement | None = None
+    lock_q: dict[int, float] | None = None
 
 
 class _Stage:
@@ -283,6 +284,8 @@ class Plant:
         self.faults = faults if faults is not None else FaultConfig()
         self.faults.check(robot.n_act)
         self._held: Measurement | None = None
+        self._lock_q: dict[int, float] = {}
+        self._no_locks = np.zeros(0, dtype=np.intp)
         self.mass_scale = s
         self.robot = robot if s == 1.0 else robot.with_mass_scale(s)
         self.dt = dt
@@ -571,6 +574,16 @@ class Plant:
         K[n:, :n] = Jc
         rhs[:n] = Q
         rhs[n:] = -drift[:nc]
+        locks = self._lock_index(t)
+        if locks.size:
+            # locked joints: extra rows e_iᵀ q̈ = 0 (the brake torque is their multiplier)
+            N, L = n + nc, locks.size
+            K2 = np.zeros((N + L, N + L))
+            K2[:N, :N] = K
+            K2[locks, N + np.arange(L)] = 1.0
+            K2[N + np.arange(L), locks] = 1.0
+            K = K2
+            rhs = np.concatenate([rhs, np.zeros(L)])
         lu, piv, info = _getrf(K)
         if info != 0:
             raise SimulationDiverged(
@@ -616,13 +629,18 @@ class Plant:
         pin.computeJointJacobians(m, d, q)
         pin.updateFramePlacements(m, d)
         Jc = self._sel_c @ np.concatenate([pin.getFrameJacobian(m, d, f, _LWA) for f in frames])
-        c = self._loop_residual_data()
+        locks = self._lock_index(t)
+        if locks.size:
+            E = np.zeros((locks.size, self.n_tree))
+            E[np.arange(locks.size), locks] = 1.0
+            Jc = np.vstack([Jc, E])
+        c = self._constraint_with_locks(q, locks)
         res = float(np.max(np.abs(c)))
         it = 0
         while res > NEWTON_TOLERANCE and math.isfinite(res) and it < NEWTON_MAX_ITER:
             q = q - Jc.T @ _posv(Jc @ Jc.T, c)[1]
             pin.framesForwardKinematics(m, d, q)
-            c = self._loop_residual_data()
+            c = self._constraint_with_locks(q, locks)
             res = float(np.max(np.abs(c)))
             it += 1
         if not math.isfinite(res) or res > DIVERGENCE_RESIDUAL:
@@ -645,6 +663,13 @@ class Plant:
                 state=self.get_state(),
             )
         return q, v - X @ y, res
+
+    def _constraint_with_locks(self, q: FloatArray, locks: NDArray[np.intp]) -> FloatArray:
+        """Loop constraint (from the plant data) plus ``q_i − q_lock`` of locked joints."""
+        c = self._loop_residual_data()
+        if locks.size:
+            c = np.concatenate([c, q[locks] - np.array([self._lock_q[int(i)] for i in locks])])
+        return c
 
     def _loop_residual_data(self) -> FloatArray:
         """In-plane loop constraint ``c`` from the frame placements in the plant data [m]."""
@@ -740,6 +765,7 @@ class Plant:
         self._tau = np.zeros(self.n_act)
         self._ledger = np.zeros(4)
         self._held = None
+        self._lock_q = {}
         self._sensors.reseed()
         self._version += 1
 
@@ -764,6 +790,8 @@ class Plant:
         if clipped:
             self.saturation_events += 1
         self._tau = tau
+        if self.faults.actuators:
+            self._engage_locks(self.t)
         n_sub = max(1, math.ceil(dur / self.substep - 1e-9))
         h = dur / n_sub
         t0 = self.t
@@ -791,6 +819,20 @@ class Plant:
             self.t = t_end
             self._version += 1
 
+    def _lock_index(self, t: float) -> NDArray[np.intp]:
+        """Tree indices of the engaged locks (a lock engages at the start of the first step at ``t ≥`` its onset)."""
+        if not self._lock_q:
+            return self._no_locks
+        return np.array(sorted(self._lock_q), dtype=np.intp)
+
+    def _engage_locks(self, t: float) -> None:
+        """Record the lock angle of joints whose lock starts now."""
+        for a in self.faults.locked(t):
+            i = int(self._act[a])
+            if i not in self._lock_q:
+                self._lock_q[i] = float(self._q[i])
+                self._version += 1  # the dynamics changed: drop the cached stage
+
     def _effective_torque(self, tau: FloatArray) -> tuple[FloatArray, bool]:
         """Torque the actuators produce for the command ``tau``: faults, then saturation (and reduced limits)."""
         tau, fault_limit = self.faults.apply_torque(self.t, tau)
@@ -813,7 +855,7 @@ class Plant:
         rhs = st.rhs.copy()
         rhs[self._act] += tau
         sol, _ = _getrs(st.lu, st.piv, rhs)
-        return (-sol[self.n_tree :]).reshape(self.n_loops, 2)
+        return (-sol[self.n_tree : self.n_tree + self._nc]).reshape(self.n_loops, 2)
 
     def tree_acceleration(self, tau_a: ArrayLike) -> FloatArray:
         """Instantaneous tree acceleration ``q̈`` for ``tau_a`` (saturated, not counted), shape (n_tree,)."""
@@ -927,6 +969,7 @@ class Plant:
             rng_state=self._sensors.get_rng_state(),
             substep=self.substep,
             held_measurement=self._held,
+            lock_q=dict(self._lock_q),
         )
 
     def set_state(self, state: PlantState) -> None:
@@ -950,6 +993,7 @@ class Plant:
         self._sensors.set_rng_state(state.rng_state)
         self.substep = float(state.substep)
         self._held = state.held_measurement
+        self._lock_q = dict(state.lock_q or {})
         self._version += 1
 
     def __repr__(self) -> str:

@@ -113,3 +113,28 @@ def test_constraint_forces_match_pinocchio_multipliers(robot4):
     Jc = robot4.constraint_jacobian(plant.q)
     qdd = np.linalg.solve(M, robot4.B.T @ tau - h + Jc.T @ f.ravel())
     np.testing.assert_allclose(qdd, plant.tree_acceleration(tau), rtol=1e-9, atol=1e-9)
+
+
+def test_locked_joint_holds_its_angle_and_the_loops_stay_closed(robot4):
+    plant = _plant(robot4, FaultConfig((ActuatorFault(2, "locked", time=0.005),)))
+    plant.reset(robot4.home_pose, np.array([0.05, -0.03, 0.2]))
+    tau = np.array([0.3, -0.2, 0.4, 0.1])
+    for _ in range(5):
+        plant.step(tau, T)
+    i = int(robot4.actuated_index[2])
+    assert abs(plant.v[i]) > 1e-3  # moving before the lock
+    for _ in range(300):
+        plant.step(tau, T)
+        assert abs(plant.v[i]) < 1e-10
+    q_lock = plant.q[i]
+    assert plant.constraint_residual() < 1e-9
+    s = plant.get_state()
+    for _ in range(50):
+        plant.step(tau, T)
+    assert abs(plant.q[i] - q_lock) < 1e-12
+    assert plant.tau_applied[2] == 0.0
+    # the other joints keep moving (3 DOF - 1 lock = 2 DOF left)
+    plant.set_state(s)
+    q_before = plant.q.copy()
+    plant.step(tau, 0.05)
+    assert np.max(np.abs(plant.q - q_before)) > 1e-4
