@@ -229,22 +229,8 @@ def parse_robot_description(text: str, path: str = "<string>") -> RobotDescripti
             )
         children.add(child)
         _origin(j.find("origin"), f"joint {jname!r} origin", path)
-        dyn = j.find("dynamics")
         lim = j.find("limit")
-        damping = (
-            _float_attr(dyn, "damping", 0.0, f"joint {jname!r} dynamics", path)
-            if dyn is not None
-            else 0.0
-        )
-        friction = (
-            _float_attr(dyn, "friction", 0.0, f"joint {jname!r} dynamics", path)
-            if dyn is not None
-            else 0.0
-        )
-        if damping < 0 or friction < 0:
-            raise UrdfError(
-                f"{path}: joint {jname!r} dynamics damping/friction must be >= 0, got {damping}, {friction}"
-            )
+        damping, friction = _dynamics(j, f"joint {jname!r}", path)
         effort = (
             _float_attr(lim, "effort", 0.0, f"joint {jname!r} limit", path)
             if lim is not None
@@ -313,19 +299,7 @@ def parse_robot_description(text: str, path: str = "<string>") -> RobotDescripti
         )
         if np.linalg.norm(axis) < 1e-12:
             raise UrdfError(f"{path}: loop_joint {lname!r} axis is zero; give a unit direction")
-        dyn = lj.find("dynamics")
-        damping = (
-            _float_attr(dyn, "damping", 0.0, f"loop_joint {lname!r} dynamics", path)
-            if dyn is not None
-            else 0.0
-        )
-        friction = (
-            _float_attr(dyn, "friction", 0.0, f"loop_joint {lname!r} dynamics", path)
-            if dyn is not None
-            else 0.0
-        )
-        if damping < 0 or friction < 0:
-            raise UrdfError(f"{path}: loop_joint {lname!r} dynamics damping/friction must be >= 0")
+        damping, friction = _dynamics(lj, f"loop_joint {lname!r}", path)
         loops.append(
             LoopJoint(
                 lname,
@@ -381,6 +355,20 @@ def parse_robot_description(text: str, path: str = "<string>") -> RobotDescripti
     return RobotDescription(
         path, name, text, tuple(links), joints, tuple(loops), tuple(actuated), task
     )
+
+
+def _dynamics(elem: ET.Element, what: str, path: str) -> tuple[float, float]:
+    """``(damping, friction)`` of an optional ``<dynamics>`` child, both >= 0 (default 0)."""
+    dyn = elem.find("dynamics")
+    if dyn is None:
+        return 0.0, 0.0
+    damping = _float_attr(dyn, "damping", 0.0, f"{what} dynamics", path)
+    friction = _float_attr(dyn, "friction", 0.0, f"{what} dynamics", path)
+    if damping < 0 or friction < 0:
+        raise UrdfError(
+            f"{path}: {what} dynamics damping/friction must be >= 0, got {damping}, {friction}"
+        )
+    return damping, friction
 
 
 def _check_inertial(link: ET.Element, lname: str, path: str) -> None:
