@@ -471,6 +471,29 @@ class Engine:
         )
 
     # ------------------------------------------------------------------ tick
+    def _rk4_substep(
+        self, q: Any, v: Any, ti: Any, h: Any, tau: Any, p: Any, a1: Any, ok: Any, fail: Any
+    ):
+        """One RK4 sub-step from the first-stage acceleration ``a1``, then projection and checks.
+
+        Returns ``(q_new, v_new, projection residual, fail)`` (the numpy plant's
+        ``_rk4`` + ``_project`` in the same order).
+        """
+        plant = self.plant
+        hh, h6 = 0.5 * h, h / 6.0
+        q2, v2 = q + hh * v, v + hh * a1
+        o2 = plant.accel(q=q2, v=v2, t=ti + hh, tau=tau, p=p)
+        q3, v3 = q + hh * v2, v + hh * o2["qdd"]
+        o3 = plant.accel(q=q3, v=v3, t=ti + hh, tau=tau, p=p)
+        q4, v4 = q + h * v3, v + h * o3["qdd"]
+        o4 = plant.accel(q=q4, v=v4, t=ti + h, tau=tau, p=p)
+        q_rk = q + h6 * (v + 2.0 * (v2 + v3) + v4)
+        v_rk = v + h6 * (a1 + 2.0 * (o2["qdd"] + o3["qdd"]) + o4["qdd"])
+        okall = ok * o2["ok"] * o3["ok"] * o4["ok"]
+        pr = plant.project(q=q_rk, v=v_rk, p=p)
+        fail = self.check_fn(q_rk, v_rk, pr["q_new"], pr["v_new"], pr["residual"], okall, fail)
+        return pr["q_new"], pr["v_new"], pr["residual"], fail
+
     def _tick_function(self) -> ca.Function:
         plant, S, Pl = self.plant, self.S, self.P
         s = MX.sym("s", S.size)
@@ -483,8 +506,6 @@ class Engine:
         Cd = self.carry.sx(carry)
         tau = Cd["tau_app"]
         h = Pd["h"]
-        hh = 0.5 * h
-        h6 = h / 6.0
         nsub = self.spec.substeps
         fail: Any = MX(0)
         proj_res: Any = MX(0)
@@ -496,19 +517,8 @@ class Engine:
             else:
                 o = plant.accel(q=q, v=v, t=ti, tau=tau, p=p)
                 a1, ok = o["qdd"], o["ok"]
-            q2, v2 = q + hh * v, v + hh * a1
-            o2 = plant.accel(q=q2, v=v2, t=ti + hh, tau=tau, p=p)
-            q3, v3 = q + hh * v2, v + hh * o2["qdd"]
-            o3 = plant.accel(q=q3, v=v3, t=ti + hh, tau=tau, p=p)
-            q4, v4 = q + h * v3, v + h * o3["qdd"]
-            o4 = plant.accel(q=q4, v=v4, t=ti + h, tau=tau, p=p)
-            q_rk = q + h6 * (v + 2.0 * (v2 + v3) + v4)
-            v_rk = v + h6 * (a1 + 2.0 * (o2["qdd"] + o3["qdd"]) + o4["qdd"])
-            okall = ok * o2["ok"] * o3["ok"] * o4["ok"]
-            pr = plant.project(q=q_rk, v=v_rk, p=p)
-            fail = self.check_fn(q_rk, v_rk, pr["q_new"], pr["v_new"], pr["residual"], okall, fail)
-            proj_res = ca.fmax(proj_res, pr["residual"])
-            q, v = pr["q_new"], pr["v_new"]
+            q, v, res, fail = self._rk4_substep(q, v, ti, h, tau, p, a1, ok, fail)
+            proj_res = ca.fmax(proj_res, res)
         every = float(self.spec.singularity_every)
         cond = ca.if_else(ca.fmod(Sd["k"], every) == 0, self.cond_fn(Sd["q"], p), 0, True)
         s_next, row = self.post_fn(
@@ -532,7 +542,6 @@ class Engine:
         q, v, t0 = y[:n], y[n : 2 * n], y[2 * n]
         tau = ca.fmin(ca.fmax(tau_in, -Pd["limit"]), Pd["limit"])
         h = Pd["h"]
-        hh, h6 = 0.5 * h, h / 6.0
         fail, proj_res = MX(0), MX(0)
         for i in range(self.spec.substeps):
             ti = t0 + i * h if i else t0
@@ -542,26 +551,8 @@ class Engine:
             else:
                 o = plant.accel(q=q, v=v, t=ti, tau=tau, p=p)
                 a1, ok = o["qdd"], o["ok"]
-            q2, v2 = q + hh * v, v + hh * a1
-            o2 = plant.accel(q=q2, v=v2, t=ti + hh, tau=tau, p=p)
-            q3, v3 = q + hh * v2, v + hh * o2["qdd"]
-            o3 = plant.accel(q=q3, v=v3, t=ti + hh, tau=tau, p=p)
-            q4, v4 = q + h * v3, v + h * o3["qdd"]
-            o4 = plant.accel(q=q4, v=v4, t=ti + h, tau=tau, p=p)
-            q_rk = q + h6 * (v + 2.0 * (v2 + v3) + v4)
-            v_rk = v + h6 * (a1 + 2.0 * (o2["qdd"] + o3["qdd"]) + o4["qdd"])
-            pr = plant.project(q=q_rk, v=v_rk, p=p)
-            fail = self.check_fn(
-                q_rk,
-                v_rk,
-                pr["q_new"],
-                pr["v_new"],
-                pr["residual"],
-                ok * o2["ok"] * o3["ok"] * o4["ok"],
-                fail,
-            )
-            proj_res = ca.fmax(proj_res, pr["residual"])
-            q, v = pr["q_new"], pr["v_new"]
+            q, v, res, fail = self._rk4_substep(q, v, ti, h, tau, p, a1, ok, fail)
+            proj_res = ca.fmax(proj_res, res)
         y_next = ca.vertcat(q, v, t0 + Pd["period"])
         return ca.Function(
             "ccrobot_plant",
