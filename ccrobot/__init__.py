@@ -9,10 +9,9 @@ Quick start::
 
 from __future__ import annotations
 
-__version__ = "0.1.0"
-
-from ccrobot.errors import CcrobotError  # noqa: E402
-from ccrobot.model import RobotModel, available_robots, load_robot  # noqa: E402
+from ccrobot._version import __version__
+from ccrobot.errors import CcrobotError
+from ccrobot.model import RobotModel, available_robots, load_robot
 
 
 def __getattr__(name: str):

@@ -40,7 +40,7 @@ class _UsageError(Exception):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from ccrobot import __version__
+    from ccrobot._version import __version__
 
     parser = _Parser(
         prog="ccrobot",

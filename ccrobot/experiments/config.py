@@ -499,7 +499,7 @@ class ScenarioConfig:
         installed package) makes ``reproduce`` recompute results produced by
         different code even when the version number did not change.
         """
-        from ccrobot import __version__
+        from ccrobot._version import __version__
 
         blob = json.dumps(
             {"values": self.values, "version": __version__, "code": code_fingerprint()},

@@ -99,7 +99,7 @@ def provenance(cfg: ScenarioConfig) -> dict[str, Any]:
     import casadi
     import pinocchio
 
-    from ccrobot import __version__
+    from ccrobot._version import __version__
 
     return {
         "ccrobot": __version__,

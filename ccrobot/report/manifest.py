@@ -105,7 +105,7 @@ class Manifest:
             OutputError: ``out`` is a file, not writable, non-empty without a
                 reproduce manifest, or its manifest is unreadable.
         """
-        from ccrobot import __version__
+        from ccrobot._version import __version__
 
         out = Path(out)
         now = time.time()

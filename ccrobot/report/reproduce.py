@@ -222,7 +222,7 @@ class _Plan:
 
 def _write_session(plan: _Plan) -> ReproduceSummary:
     """The part of :func:`reproduce` that writes (executor open, directory locked)."""
-    from ccrobot import __version__
+    from ccrobot._version import __version__
     from ccrobot.experiments.runner import _git_hash
 
     out, manifest, specs, configs, todo, ex, engine = (

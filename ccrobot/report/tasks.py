@@ -133,7 +133,7 @@ def execute_task(task: Task) -> Payload:
         cfg.validate()
         h = cfg.config_hash()
         if h != task["config_hash"]:
-            from ccrobot import __version__
+            from ccrobot._version import __version__
 
             return failed_payload(
                 task,

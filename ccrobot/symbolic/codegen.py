@@ -183,7 +183,7 @@ def _sha256_file(path: Path) -> str:
 
 
 def _key(f: ca.Function, key_extra: str, compiler: Compiler, flags: Sequence[str]) -> str:
-    from ccrobot import __version__
+    from ccrobot._version import __version__
 
     h = hashlib.sha256()
     for part in (
