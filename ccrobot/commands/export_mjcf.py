@@ -31,7 +31,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     import math
 
-    from ccrobot.engine.mjcf import export_mjcf
+    from ccrobot.model.mjcf import export_mjcf
     from ccrobot.errors import ConfigError
     from ccrobot.model.robot import load_robot
 

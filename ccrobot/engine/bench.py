@@ -6,7 +6,7 @@ One run on the same machine measures (all on the 4RRR at the 1 kHz tick):
   from Python: stage, RK4, projection), the numpy/Pinocchio plant
   (:func:`ccrobot.sim.bench.bench_plant`), Pinocchio ``constraintDynamics``
   alone (µs per call; an RK4 ms needs four) and MuJoCo ``mj_step`` on the MJCF
-  exported by :mod:`ccrobot.engine.mjcf` (skipped with a notice without the
+  exported by :mod:`ccrobot.model.mjcf` (skipped with a notice without the
   ``bench`` extra). Paper environment attached and friction on for the
   ccrobot plants; MuJoCo has the robot only (its tree is the same);
 * **model** — ``RobotModel.inverse_kinematics`` (warm start) and
@@ -204,7 +204,7 @@ def bench_pinocchio_constraint_dynamics(number: int = 2000, repeat: int = 5) -> 
 def _mujoco_model(timestep: float, friction: bool, integrator: str = "RK4") -> tuple[Any, Any, Any]:
     import mujoco
 
-    from ccrobot.engine.mjcf import mjcf_string
+    from ccrobot.model.mjcf import mjcf_string
     from ccrobot.model.robot import load_robot
 
     r = load_robot("planar_4rrr")

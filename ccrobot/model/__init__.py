@@ -1,4 +1,9 @@
-"""Robot models: URDF + loop closures -> Pinocchio, kinematics, task dynamics."""
+"""Robot models: URDF + loop closures -> Pinocchio, kinematics, task dynamics.
+
+Submodules: :mod:`~ccrobot.model.urdf` (the URDF extension, read),
+:mod:`~ccrobot.model.robot` (:class:`RobotModel`), :mod:`~ccrobot.model.check`
+(``ccrobot check``), :mod:`~ccrobot.model.mjcf` (MJCF export, ``ccrobot export-mjcf``).
+"""
 
 from ccrobot.model.robot import RobotModel, available_robots, load_robot, resolve_robot_path
 

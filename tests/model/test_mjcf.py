@@ -1,4 +1,4 @@
-"""Tests of ccrobot.engine.mjcf and ``ccrobot export-mjcf``.
+"""Tests of ccrobot.model.mjcf and ``ccrobot export-mjcf``.
 
 The exported model's constrained task acceleration must match the rigid
 model (RobotModel.task_dynamics) to 2e-3 relative despite MuJoCo's soft
@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from ccrobot.cli import main
-from ccrobot.engine.mjcf import export_mjcf, mjcf_string
+from ccrobot.model.mjcf import export_mjcf, mjcf_string
 
 ROBOTS = ["planar_4rrr", "planar_3rrr", "five_bar"]
 
