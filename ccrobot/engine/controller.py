@@ -38,7 +38,7 @@ import numpy as np
 
 from ccrobot.control.nn import INPUT_MODES
 from ccrobot.engine.layout import Layout
-from ccrobot.engine.linalg import block_solve, ldl_factor, ldl_solve_factored, sparse
+from ccrobot.laws._sxlinalg import block_solve, ldl_factor, ldl_solve_factored, sparse
 from ccrobot.engine.plant import max_abs
 from ccrobot.errors import ConfigError
 from ccrobot.model.robot import IK_TOLERANCE, RANK_RTOL, RobotModel

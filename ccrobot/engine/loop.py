@@ -56,7 +56,7 @@ from ccrobot.engine.controller import (
     signal_names,
 )
 from ccrobot.engine.layout import Layout
-from ccrobot.engine.linalg import block_solve
+from ccrobot.laws._sxlinalg import block_solve
 from ccrobot.engine.plant import (
     FAIL_ACTUATION,
     FAIL_KKT,

@@ -24,7 +24,7 @@ is solved by block elimination (the Schur complement
 as the LU of the whole KKT matrix in :class:`~ccrobot.sim.Plant` (exact
 arithmetic; they differ by rounding), but ``M'`` is block diagonal (one
 block per leg of the tree), so its ``LDLᵀ`` factorization costs the blocks
-only (:mod:`ccrobot.engine.linalg`).
+only (:mod:`ccrobot.laws._sxlinalg`).
 
 The loop-joint rate Jacobian ``G`` (friction at the cut joints) of a
 planar mechanism is constant; it is read from
@@ -51,7 +51,7 @@ import casadi as ca
 import numpy as np
 
 from ccrobot.engine.layout import Layout
-from ccrobot.engine.linalg import ldl_factor, ldl_solve, ldl_solve_factored, sparse
+from ccrobot.laws._sxlinalg import ldl_factor, ldl_solve, ldl_solve_factored, sparse
 from ccrobot.errors import ModelProblem
 from ccrobot.model.robot import RobotModel
 from ccrobot.sim.plant import DIVERGENCE_RESIDUAL, MAX_JOINT_SPEED, NEWTON_TOLERANCE

@@ -1,0 +1,107 @@
+"""The environment's wrench on the task frame: spring-damper (paper eq. 1) and wall, written once.
+
+Sign convention (used everywhere in ccrobot): ``F`` is the wrench the
+**end-effector exerts on the environment**, in task coordinates; the robot
+feels ``−F`` (its tree carries ``−J_tᵀ F``). The environment's full wrench is
+``F = M_e ẍ + F_r(x, ẋ)``: the attached mass ``M_e`` enters the plant's
+inertia exactly (``J_tᵀ M_e J_t``), this module gives the rest,
+
+.. math::
+
+    F_r = s\\,(B_e \\dot x + K_e\\,\\delta) - f\\,n, \\qquad
+    \\delta = x - x_{rest}\\ (\\text{yaw wrapped to } [-\\pi, \\pi)),
+
+    f = \\max(0,\\ k d + b \\dot d)\\ \\text{if}\\ d = o - n\\cdot x > 0\\ \\text{else}\\ 0,
+
+with ``s = 1`` for an attached spring-damper (0 otherwise) and the wall's
+outward normal ``n`` embedded in task coordinates (zero without a wall, so
+``d = o = 0`` and ``f = 0``). Validated configurations live in
+:mod:`ccrobot.sim.environment`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from ccrobot.laws.params import runtime, structural
+from ccrobot.laws.xp import wrap_angle
+
+
+@dataclass(frozen=True)
+class EnvironmentParams:
+    """Spring-damper and wall parameters (unused parts zero).
+
+    Attributes:
+        Me: Attached environment inertia (n_task, n_task) [kg, kg m²].
+        Be: Damping (n_task, n_task) (zero unless attached).
+        Ke: Stiffness (n_task, n_task) (zero unless attached).
+        rest: Rest pose ``x_rest`` (n_task,).
+        wall_normal: Wall normal in task coordinates (n_task,) (zero: no wall).
+        wall_stiffness: ``k`` [N/m].
+        wall_damping: ``b`` [N s/m].
+        wall_offset: ``o`` [m].
+        wall: 1.0 with a wall (the reported environment pose is the contact pose).
+        pose_default: Environment pose reported without a wall (rest pose or home).
+        yaw_index: Index of ``yaw`` in the task coordinates (-1: none).
+    """
+
+    Me: Any = runtime()
+    Be: Any = runtime()
+    Ke: Any = runtime()
+    rest: Any = runtime()
+    wall_normal: Any = runtime()
+    wall_stiffness: Any = runtime()
+    wall_damping: Any = runtime()
+    wall_offset: Any = runtime()
+    wall: Any = runtime()
+    pose_default: Any = runtime()
+    yaw_index: int = structural(default=-1)
+
+
+def deflection(xp: Any, p: EnvironmentParams, x: Any) -> Any:
+    """``δ = x − x_rest`` with the yaw entry wrapped."""
+    d = x - p.rest
+    if p.yaw_index < 0:
+        return d
+    parts = xp.elements(d)
+    parts[p.yaw_index] = wrap_angle(xp, parts[p.yaw_index])
+    return xp.stack(parts)
+
+
+def environment_force(xp: Any, p: EnvironmentParams, x: Any, xdot: Any) -> tuple[Any, Any]:
+    """``(F_r, P_e)``: the environment wrench without the inertial part, and its dissipated power [W]."""
+    bx = xp.mv(p.Be, xdot)
+    F = bx + xp.mv(p.Ke, deflection(xp, p, x))
+    n = p.wall_normal
+    d = p.wall_offset - xp.dot(n, x)
+    dd = -xp.dot(n, xdot)
+    inside = d > 0
+    f = xp.where(inside, xp.maximum(0.0, p.wall_stiffness * d + p.wall_damping * dd), 0.0)
+    power = xp.dot(xdot, bx) + xp.where(inside, (f - p.wall_stiffness * d) * dd, 0.0)
+    return F + (-f) * n, power
+
+
+def environment_potential(xp: Any, p: EnvironmentParams, x: Any) -> Any:
+    """Stored energy ``½ δᵀ K_e δ + ½ k d²`` (``d > 0``) [J]."""
+    dlt = deflection(xp, p, x)
+    d = p.wall_offset - xp.dot(p.wall_normal, x)
+    return 0.5 * xp.dot(dlt, xp.mv(p.Ke, dlt)) + xp.where(
+        d > 0, 0.5 * p.wall_stiffness * d * d, 0.0
+    )
+
+
+def environment_pose(xp: Any, p: EnvironmentParams, x: Any) -> Any:
+    """The environment pose a force sensor's controller is given: wall contact pose or ``pose_default``."""
+    n = p.wall_normal
+    pen = p.wall_offset - xp.dot(n, x)
+    return xp.where(p.wall > 0.5, x + pen * n, p.pose_default)
+
+
+__all__ = [
+    "EnvironmentParams",
+    "deflection",
+    "environment_force",
+    "environment_pose",
+    "environment_potential",
+]
