@@ -1,4 +1,4 @@
-"""Micro-benchmark of one FL-PD evaluation on the three back ends.
+"""Micro-benchmark of one FL-PD evaluation (:mod:`ccrobot.symbolic.flpd`) on the three back ends.
 
 * ``fastcall_us``: compiled C through :class:`~ccrobot.symbolic.codegen.FastCall`,
   copying all ten inputs in (the Python-side cost a controller pays);

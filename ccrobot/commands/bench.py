@@ -22,7 +22,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ccrobot.engine.bench import format_report, run_bench
+    from ccrobot.bench import format_report, run_bench
     from ccrobot.experiments.runner import _clean
 
     res = run_bench(quick=args.quick, sweep=not args.no_sweep)

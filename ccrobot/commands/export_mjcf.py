@@ -31,8 +31,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     import math
 
-    from ccrobot.model.mjcf import export_mjcf
     from ccrobot.errors import ConfigError
+    from ccrobot.model.mjcf import export_mjcf
     from ccrobot.model.robot import load_robot
 
     if not (math.isfinite(args.timestep) and args.timestep > 0):

@@ -45,7 +45,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     import sys
 
-    from ccrobot.engine import default_engine
+    from ccrobot.experiments import default_engine
     from ccrobot.report.reproduce import reproduce
     from ccrobot.report.tasks import check_engine
 

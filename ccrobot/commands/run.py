@@ -39,8 +39,9 @@ def run(args: argparse.Namespace) -> int:
     import time
     from pathlib import Path
 
-    from ccrobot.engine import ENGINES, default_engine, run_with_engine
     from ccrobot.errors import ConfigError
+    from ccrobot.experiments import ENGINES, default_engine
+    from ccrobot.experiments import run as run_experiment
     from ccrobot.experiments.config import load_scenario, parse_set_options
     from ccrobot.experiments.runner import _clean, prepare_output_dir, write_run
 
@@ -56,7 +57,7 @@ def run(args: argparse.Namespace) -> int:
     safe = re.sub(r"[^A-Za-z0-9_.+-]", "_", cfg.name).lstrip(".") or "run"
     out = Path(args.out) if args.out else Path("runs") / f"{safe}-{time.strftime('%Y%m%d-%H%M%S')}"
     prepare_output_dir(out, args.force)  # fail before the run, not after it
-    result = run_with_engine(cfg, engine, progress=not (args.quiet or args.json))
+    result = run_experiment(cfg, engine, progress=not (args.quiet or args.json))
     write_run(result, out, force=args.force)
     m = result.metrics
     if args.json:

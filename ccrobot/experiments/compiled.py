@@ -1,5 +1,10 @@
 """Run a scenario on the compiled engine: same log keys and metrics as the numpy runner.
 
+The scenario side of :mod:`ccrobot.engine`: the engine traces and compiles
+the loop and knows no scenario; this module reads the scenario schema, builds
+the plant and controller objects and packs them into the engine's vectors
+(reached through :func:`ccrobot.experiments.run` with ``engine="compiled"``).
+
 :func:`run_scenario_compiled` mirrors
 :func:`ccrobot.experiments.runner.run_scenario`: the scenario is built with
 :mod:`ccrobot.experiments.build` (the numpy plant and controller objects

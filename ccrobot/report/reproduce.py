@@ -173,7 +173,7 @@ def reproduce(
     out = Path(out)
     manifest = Manifest.open(out, quick)  # refuses before anything is written
     if engine is None:
-        from ccrobot.engine import default_engine
+        from ccrobot.experiments import default_engine
 
         engine = default_engine()
     check_engine(engine)

@@ -51,9 +51,9 @@ def _run_numpy(cfg: ScenarioConfig) -> RunResult:
 
 
 def _run_compiled(cfg: ScenarioConfig) -> RunResult:
-    from ccrobot.engine import run_with_engine
+    from ccrobot.experiments import run
 
-    return run_with_engine(cfg, "compiled", progress=False, check=True, log=True)
+    return run(cfg, "compiled", progress=False, check=True, log=True)
 
 
 #: Simulation engines: name → function running one resolved scenario.

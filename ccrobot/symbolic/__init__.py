@@ -10,7 +10,8 @@ Submodules are imported on first attribute access so that importing
   numpy reference :func:`flpd_numeric`.
 * :mod:`ccrobot.symbolic.codegen`: cached C compilation
   (:func:`compile_function`) and the low-overhead caller :class:`FastCall`.
-* :mod:`ccrobot.symbolic.bench`: :func:`bench_flpd`.
+
+The FL-PD benchmark is :func:`ccrobot.bench.flpd.bench_flpd`.
 """
 
 from __future__ import annotations
@@ -30,7 +31,6 @@ _LAZY = {
     "CompileResult": "ccrobot.symbolic.codegen",
     "FastCall": "ccrobot.symbolic.codegen",
     "cache_dir": "ccrobot.symbolic.codegen",
-    "bench_flpd": "ccrobot.symbolic.bench",
 }
 
 __all__ = sorted(_LAZY)

@@ -1,4 +1,4 @@
-"""Tests of ``ccrobot bench``: one JSON object with every figure (values are benchmarks, not asserted).
+"""Tests of ccrobot.bench.suite and ``ccrobot bench``: one JSON object with every figure (values are benchmarks, not asserted).
 
 Only physics is asserted (accuracy numbers are deterministic): the compiled
 plant's loop residual stays below 1e-9 m and it tracks the tight reference as
@@ -15,7 +15,7 @@ import math
 import pytest
 
 from ccrobot.cli import main
-from ccrobot.engine import compiler_available
+from ccrobot.experiments import compiler_available
 
 pytestmark = pytest.mark.skipif(not compiler_available()[0], reason="no C compiler on this machine")
 

@@ -23,10 +23,15 @@ import numpy as np
 import pytest
 
 from ccrobot.cli import main
-from ccrobot.engine import ENGINES, compiler_available, default_engine, run_with_engine
 from ccrobot.engine.loop import Engine, clear_engines
-from ccrobot.engine.run import prepare, run_prepared, run_scenario_compiled, unsupported_features
 from ccrobot.errors import ConfigError
+from ccrobot.experiments import ENGINES, compiler_available, default_engine, run
+from ccrobot.experiments.compiled import (
+    prepare,
+    run_prepared,
+    run_scenario_compiled,
+    unsupported_features,
+)
 from ccrobot.experiments.config import load_scenario, scenario_names
 from ccrobot.experiments.runner import run_scenario
 
@@ -225,10 +230,10 @@ def test_unsupported_feature_falls_back_to_numpy(capsys):
     np.testing.assert_array_equal(res.log["x"], ref.log["x"])  # same seed, same numbers
 
 
-def test_run_with_engine_names():
+def test_run_engine_names():
     assert ENGINES == ("numpy", "compiled")
     with pytest.raises(ConfigError, match="valid: numpy, compiled"):
-        run_with_engine(load_scenario("pd", {"duration": 0.01}), "fortran")
+        run(load_scenario("pd", {"duration": 0.01}), "fortran")
 
 
 def run_cli(argv: list[str]) -> tuple[int, str, str]:

@@ -1,4 +1,4 @@
-"""Tests of ccrobot.symbolic.flpd (and the FL-PD benchmark): compiled == VM == numpy.
+"""Tests of ccrobot.symbolic.flpd: compiled == VM == numpy.
 
 The compiled functions live in one cache directory per test session (under
 pytest's base temp dir), so each robot's ``flpd`` is compiled once.
@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 
 from ccrobot.errors import CompilerUnavailable, ConfigError
-from ccrobot.symbolic.bench import bench_flpd
 from ccrobot.symbolic.codegen import CACHE_ENV, FastCall, find_compiler
 from ccrobot.symbolic.dynamics import SymbolicRobot
 from ccrobot.symbolic.flpd import (
@@ -172,11 +171,3 @@ def test_second_build_hits_cache(robots, backends, session_cache):
     if not HAVE_CC:
         pytest.skip("no C compiler")
     assert flpd_compiled_info(robots["five_bar"]).status == "hit"
-
-
-def test_bench_flpd(robots, backends, session_cache):
-    res = bench_flpd(robots["five_bar"], number=200, repeat=2)
-    assert res["status"] in ("hit", "vm")
-    for k in ("fastcall_us", "fastcall_inplace_us", "vm_us", "numeric_us"):
-        assert np.isfinite(res[k]) and res[k] > 0
-    assert res["max_abs_diff"] < 1e-10

@@ -1,0 +1,63 @@
+"""Shared pieces of the benchmarks: CPU timing, the paper's plant-only scenario, open-loop torques.
+
+CPU time is ``time.process_time`` (the machine may be shared), the best of a
+few repeats.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+
+def cpu_best(fn: Callable[[], Any], number: int, repeat: int) -> float:
+    """Best CPU seconds per call of ``fn`` over ``repeat`` runs of ``number`` calls."""
+    best = math.inf
+    for _ in range(repeat):
+        t0 = time.process_time()
+        for _ in range(number):
+            fn()
+        best = min(best, time.process_time() - t0)
+    return best / number
+
+
+def paper_plant_config(duration: float = 1.0, friction: bool = True, env: bool = True) -> Any:
+    from ccrobot.experiments.config import load_scenario
+    from ccrobot.model.robot import load_robot
+
+    home = [float(v) for v in load_robot("planar_4rrr").home_pose]
+    over: dict[str, Any] = {
+        "duration": duration,
+        "plant.friction": friction,
+        "controller.type": "none",
+        "trajectory.kind": "constant",
+        "trajectory.center": home,
+        "robot": "planar_4rrr",
+    }
+    if env:
+        over.update(
+            {
+                "environment.kind": "mass_spring_damper",
+                "environment.Me": 0.5,
+                "environment.Be": 1.0,
+                "environment.Ke": 10.0,
+            }
+        )
+    else:
+        over["environment.kind"] = "none"
+    return load_scenario("nn_position", over)
+
+
+def open_loop_torques(n_ms: int, n_act: int, scale: float = 0.5) -> np.ndarray:
+    """The open-loop torque sequence of :func:`ccrobot.bench.plant.bench_plant` (N m), shape (n_ms, n_act)."""
+    k = np.arange(n_act)
+    return np.array(
+        [scale * np.sin(2 * np.pi * (1.0 + 0.3 * k) * i * 1e-3 + k) for i in range(n_ms)]
+    )
+
+
+__all__ = ["cpu_best", "open_loop_torques", "paper_plant_config"]
