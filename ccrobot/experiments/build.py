@@ -12,27 +12,11 @@ from ccrobot.control.flpd import FLPDConfig, FLPDController
 from ccrobot.control.impedance import ImpedanceConfig
 from ccrobot.control.nn import NNConfig
 from ccrobot.control.nn_impedance import NNImpedanceConfig, NNImpedanceController
+from ccrobot.control.zero import ZeroController
 from ccrobot.errors import ConfigError, SingularConfiguration
 from ccrobot.experiments.config import ScenarioConfig, matrix, vector
 from ccrobot.experiments.trajectory import SineTrajectory, trajectory_from_config
 from ccrobot.model.robot import RobotModel, load_robot
-from ccrobot.types import FloatArray, Measurement
-
-
-class ZeroController:
-    """No torque (the ``passive`` scenario)."""
-
-    def __init__(self, n_act: int):
-        self._tau = np.zeros(n_act)
-
-    def reset(self, t0: float, measurement: Measurement) -> None:
-        pass
-
-    def step(self, t: float, measurement: Measurement) -> FloatArray:
-        return self._tau.copy()
-
-    def signals(self) -> dict[str, FloatArray | float]:
-        return {}
 
 
 def _tuple(v) -> tuple[float, ...] | float:

@@ -1,4 +1,8 @@
-r"""Discrete-time stability of the zero-weight closed loop (issue 5).
+r"""Discrete-time stability of the zero-weight closed loop of a scenario (issue 5).
+
+Part of the experiment layer: it builds the scenario's controller with
+:mod:`ccrobot.experiments.build` and reads the environment from the scenario
+(``ccrobot.control`` knows no scenario).
 
 The controllers run at the control period ``T`` (zero-order hold), and the
 planar platform's yaw inertia is tiny (``M̄_ψψ ≈ 0.0054 kg m²`` at home
@@ -70,16 +74,18 @@ implemented scheme.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 import scipy.linalg
 
+from ccrobot.control.flpd import FLPDController
+from ccrobot.control.nn import input_size
+from ccrobot.control.nn_impedance import NNImpedanceController
 from ccrobot.errors import ConfigError
+from ccrobot.experiments.build import controller_from_config, robots_for, trajectory_from_config
+from ccrobot.experiments.config import ScenarioConfig, matrix, vector
 from ccrobot.types import FloatArray
-
-if TYPE_CHECKING:  # pragma: no cover
-    from ccrobot.experiments.config import ScenarioConfig
 
 __all__ = [
     "ZeroWeightLoop",
@@ -273,8 +279,6 @@ def closed_loop_matrix(
 def _environment(
     cfg: ScenarioConfig, robot: Any, contact: bool | None
 ) -> tuple[str, FloatArray, FloatArray, FloatArray]:
-    from ccrobot.experiments.config import matrix, vector
-
     n = robot.n_task
     Z = np.zeros((n, n))
     kind = cfg["environment.kind"]
@@ -322,14 +326,6 @@ def zero_weight_loop(
     Raises:
         ConfigError: what building the scenario's controller raises.
     """
-    # The scenario → controller translation lives in ccrobot.experiments.build;
-    # importing it lazily keeps ccrobot.control free of the experiment layer
-    # (and of ccrobot.sim, which build only imports inside its plant functions).
-    from ccrobot.control.flpd import FLPDController
-    from ccrobot.control.nn import input_size
-    from ccrobot.control.nn_impedance import NNImpedanceController
-    from ccrobot.experiments.build import controller_from_config, robots_for, trajectory_from_config
-
     robot = robots_for(cfg)
     n = robot.n_task
     T = cfg.control_period

@@ -33,10 +33,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ccrobot.control.stability import zero_weight_spectral_radius
 from ccrobot.experiments.build import robots_for, trajectory_from_config
 from ccrobot.experiments.config import load_scenario, matrix
 from ccrobot.experiments.runner import run_scenario
+from ccrobot.experiments.stability import zero_weight_spectral_radius
 
 _CACHE: dict[tuple, dict] = {}
 

@@ -1,4 +1,4 @@
-"""Discrete-time stability of the zero-weight closed loop (ccrobot.control.stability).
+"""Discrete-time stability of the zero-weight closed loop (ccrobot.experiments.stability).
 
 Known answers first (exact ZOH of a double integrator, the yaw loop by hand),
 then every shipped scenario, then the linear model against the nonlinear
@@ -13,11 +13,6 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from ccrobot.control.stability import (
-    plant_discretization,
-    zero_weight_loop,
-    zero_weight_spectral_radius,
-)
 from ccrobot.experiments.build import (
     controller_from_config,
     plant_from_config,
@@ -26,6 +21,11 @@ from ccrobot.experiments.build import (
 )
 from ccrobot.experiments.config import load_scenario, scenario_names
 from ccrobot.experiments.runner import run_scenario
+from ccrobot.experiments.stability import (
+    plant_discretization,
+    zero_weight_loop,
+    zero_weight_spectral_radius,
+)
 
 T = 1e-3
 #: the paper's isotropic NN gains in free space (issue 5: "Discrete-time stability is real here")
