@@ -195,6 +195,7 @@ def bench_pinocchio_constraint_dynamics(number: int = 2000, repeat: int = 5) -> 
 
 
 def mujoco_model(timestep: float, friction: bool, integrator: str = "RK4") -> tuple[Any, Any, Any]:
+    """``(MjModel, MjData, RobotModel)`` of the 4RRR from its MJCF export (:mod:`ccrobot.model.mjcf`)."""
     import mujoco
 
     from ccrobot.model.mjcf import mjcf_string
