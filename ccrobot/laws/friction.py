@@ -68,12 +68,16 @@ class FrictionParams:
     inv_velocity_scale: Any = runtime()
 
     @staticmethod
-    def build(coulomb: Any, viscous: Any, velocity_scale: float, enabled: bool = True) -> FrictionParams:
+    def build(
+        coulomb: Any, viscous: Any, velocity_scale: float, enabled: bool = True
+    ) -> FrictionParams:
         """From per-joint levels (tree then loop joints); all zero when not ``enabled``."""
         fc = np.asarray(coulomb, dtype=float).copy()
         b = np.asarray(viscous, dtype=float).copy()
         if fc.shape != b.shape or fc.ndim != 1:
-            raise ConfigError(f"friction: coulomb {fc.shape} and viscous {b.shape} must be equal vectors")
+            raise ConfigError(
+                f"friction: coulomb {fc.shape} and viscous {b.shape} must be equal vectors"
+            )
         if not enabled:
             fc[:] = 0.0
             b[:] = 0.0

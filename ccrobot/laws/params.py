@@ -43,6 +43,11 @@ def structural(**kwargs: Any) -> Any:
     return dataclasses.field(metadata={_KIND: "structural"}, **kwargs)
 
 
+def nested(**kwargs: Any) -> Any:
+    """A field holding another law's parameter structure (its fields keep their kinds)."""
+    return dataclasses.field(metadata={_KIND: "nested"}, **kwargs)
+
+
 def field_kind(f: dataclasses.Field) -> str:
     """``"runtime"`` or ``"structural"`` (a field declared with neither is an error)."""
     kind = f.metadata.get(_KIND)
@@ -53,15 +58,24 @@ def field_kind(f: dataclasses.Field) -> str:
 
 def _check(params: Any) -> None:
     if not (dataclasses.is_dataclass(params) and not isinstance(params, type)):
-        raise ConfigError(f"law parameters must be a dataclass instance, got {type(params).__name__}")
+        raise ConfigError(
+            f"law parameters must be a dataclass instance, got {type(params).__name__}"
+        )
 
 
-def runtime_values(params: Any) -> dict[str, np.ndarray]:
-    """Runtime fields as 2-D float arrays ``(rows, cols)`` (scalars ``(1, 1)``, vectors ``(n, 1)``)."""
+def runtime_values(params: Any, prefix: str = "") -> dict[str, np.ndarray]:
+    """Runtime fields as 2-D float arrays ``(rows, cols)`` (scalars ``(1, 1)``, vectors ``(n, 1)``).
+
+    Keys are field names; fields of nested structures are ``outer.inner``.
+    """
     _check(params)
     out: dict[str, np.ndarray] = {}
     for f in dataclasses.fields(params):
-        if field_kind(f) != "runtime":
+        kind = field_kind(f)
+        if kind == "nested":
+            out.update(runtime_values(getattr(params, f.name), f"{prefix}{f.name}."))
+            continue
+        if kind != "runtime":
             continue
         a = np.asarray(getattr(params, f.name), dtype=float)
         if a.ndim == 0:
@@ -70,7 +84,7 @@ def runtime_values(params: Any) -> dict[str, np.ndarray]:
             a = a.reshape(-1, 1)
         elif a.ndim != 2:
             raise ConfigError(f"runtime field {f.name!r} must be at most 2-D, got shape {a.shape}")
-        out[f.name] = a
+        out[prefix + f.name] = a
     return out
 
 
@@ -80,14 +94,18 @@ def structural_key(params: Any) -> str:
     parts = [type(params).__qualname__]
     for f in dataclasses.fields(params):
         v = getattr(params, f.name)
-        if field_kind(f) == "structural":
+        if field_kind(f) == "nested":
+            parts.append(f"{f.name}=[{structural_key(v)}]")
+        elif field_kind(f) == "structural":
             parts.append(f"{f.name}={v!r}")
         else:
             parts.append(f"{f.name}:{np.shape(v)}")
     return " ".join(parts)
 
 
-def with_runtime(params: P, values: Mapping[str, Any], convert: Callable[[Any, tuple], Any]) -> P:
+def with_runtime(
+    params: P, values: Mapping[str, Any], convert: Callable[[Any, tuple], Any], prefix: str = ""
+) -> P:
     """A copy of ``params`` with each runtime field ``name`` replaced by ``convert(values[name], shape)``.
 
     ``shape`` is the field's numeric shape (``()`` scalar, ``(n,)`` vector,
@@ -98,14 +116,18 @@ def with_runtime(params: P, values: Mapping[str, Any], convert: Callable[[Any, t
     new = object.__new__(type(params))
     for f in dataclasses.fields(params):
         v = getattr(params, f.name)
-        if field_kind(f) == "runtime":
-            v = convert(values[f.name], np.shape(v))
+        kind = field_kind(f)
+        if kind == "nested":
+            v = with_runtime(v, values, convert, f"{prefix}{f.name}.")
+        elif kind == "runtime":
+            v = convert(values[prefix + f.name], np.shape(v))
         object.__setattr__(new, f.name, v)
     return new
 
 
 __all__ = [
     "field_kind",
+    "nested",
     "runtime",
     "runtime_values",
     "structural",

@@ -29,8 +29,11 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
+from scipy.linalg import get_lapack_funcs
 
 Array = Any
+
+_potrf, _potrs = get_lapack_funcs(("potrf", "potrs"), dtype=np.float64)
 
 
 class NumpyNamespace:
@@ -173,6 +176,51 @@ class NumpyNamespace:
             for i in range(j + 1, n):
                 L[i, j] = (A[i, j] - (L[i, :j] * L[j, :j]) @ D[:j]) / D[j]
         return D
+
+    @staticmethod
+    def factor_spd(A: Array) -> tuple[Any, Any]:
+        """Cholesky factor of a symmetric positive definite ``A`` and whether it succeeded.
+
+        A failed factorization gives ``(None, False)``; solving with it gives NaN.
+        """
+        c, info = _potrf(A, lower=True, clean=False, overwrite_a=False)
+        if info != 0:
+            return None, False
+        return c, True
+
+    @staticmethod
+    def solve_factored(F: Any, B: Array) -> Array:
+        """``A⁻¹ B`` from :meth:`factor_spd`."""
+        if F is None:
+            return np.full(np.shape(B), np.nan)
+        x, _ = _potrs(F, B, lower=True)
+        return x
+
+    @staticmethod
+    def rows(A: Array) -> int:
+        return int(np.shape(A)[0])
+
+    @staticmethod
+    def ndim(A: Array) -> int:
+        return int(np.ndim(A))
+
+    @staticmethod
+    def set_entries(A: Array, entries: Sequence[tuple[int, int, float]]) -> Array:
+        """A copy of ``A`` with ``A[i, j] = value`` for each entry."""
+        out = np.array(A, dtype=float)
+        for i, j, val in entries:
+            out[i, j] = val
+        return out
+
+    @staticmethod
+    def branch_taken(cond: Any) -> bool:
+        """Whether a conditional step must be evaluated: its condition (numpy); always (tracing).
+
+        A step guarded by ``xp.where(cond, step, unchanged)`` gives the same
+        values whether or not it is evaluated when ``cond`` is false; numpy
+        skips the work.
+        """
+        return bool(cond)
 
     # ---------------------------------------------------------------- elementwise
     sin = staticmethod(np.sin)
@@ -365,6 +413,36 @@ class CasadiNamespace:
 
         _, D = ldl_factor(self.ca.sparsify(A))
         return self.ca.vertcat(*D)
+
+    def factor_spd(self, A: Array) -> tuple[Any, Any]:
+        """``LDLᵀ`` of ``A`` (structural zeros kept) and ``min D > 0``."""
+        from ccrobot.laws._sxlinalg import ldl_factor
+
+        L, D = ldl_factor(self.ca.sparsify(A))
+        return (L, D), self.ca.mmin(self.ca.vertcat(*D)) > 0
+
+    def solve_factored(self, F: Any, B: Array) -> Array:
+        from ccrobot.laws._sxlinalg import ldl_solve_factored
+
+        return ldl_solve_factored(F[0], F[1], B)
+
+    @staticmethod
+    def rows(A: Array) -> int:
+        return int(A.shape[0])
+
+    @staticmethod
+    def ndim(A: Array) -> int:
+        return 2 if A.shape[1] != 1 else 1
+
+    def set_entries(self, A: Array, entries: Sequence[tuple[int, int, float]]) -> Array:
+        out = self.ca.SX(A)
+        for i, j, val in entries:
+            out[i, j] = val
+        return out
+
+    @staticmethod
+    def branch_taken(cond: Any) -> bool:
+        return True
 
     # ---------------------------------------------------------------- elementwise
     def clip(self, x: Array, lo: Array, hi: Array) -> Array:

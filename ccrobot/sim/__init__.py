@@ -11,10 +11,10 @@ Quick start::
     meas = plant.measure()
 """
 
+from ccrobot.laws.friction import FRICTION_VELOCITY_SCALE, friction_torque
 from ccrobot.sim.disturbance import DISTURBANCE_KINDS, DisturbanceConfig
 from ccrobot.sim.environment import BoundEnvironment, MassSpringDamper, Wall
 from ccrobot.sim.faults import ACTUATOR_FAULT_KINDS, ActuatorFault, FaultConfig, SensorDropout
-from ccrobot.sim.friction import FRICTION_VELOCITY_SCALE, friction_torque
 from ccrobot.sim.plant import DEFAULT_DT, EnergyLedger, Plant, PlantState
 from ccrobot.sim.sensors import CHANNELS, SensorConfig
 

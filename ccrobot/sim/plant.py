@@ -19,7 +19,7 @@ loop, full rank):
 
 with ``M, h`` the tree mass matrix and Coriolis/gravity forces, ``B`` the
 actuator selection, ``τ_d`` the disturbance of paper eq. (5) (it subtracts),
-``f`` the joint friction (:mod:`ccrobot.sim.friction`), ``G`` the loop-joint
+``f`` the joint friction (:mod:`ccrobot.laws.friction`), ``G`` the loop-joint
 rate Jacobian and ``F = M_e ẍ + F_r`` the environment wrench
 (:mod:`ccrobot.sim.environment`; an attached mass enters the inertia exactly,
 ``ẍ = J_t q̈ + J̇_t v``). Gravity is along −z, normal to the plane: it does no
@@ -106,19 +106,22 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
-from scipy.linalg import get_lapack_funcs
 
-from ccrobot.errors import CcrobotError, ConfigError, ModelProblem, SimulationDiverged
+from ccrobot.errors import ConfigError, ModelProblem, SimulationDiverged
+from ccrobot.laws import plant as plant_law
+from ccrobot.laws.actuation import applied_torque, clip_to_limit
+from ccrobot.laws.environment import environment_pose, environment_potential
+from ccrobot.laws.friction import FRICTION_VELOCITY_SCALE, check_velocity_scale
+from ccrobot.laws.integrator import rk4_step
+from ccrobot.laws.plant import DIVERGENCE_RESIDUAL, MAX_JOINT_SPEED, NEWTON_TOLERANCE, Stage
+from ccrobot.laws.xp import NUMPY
 from ccrobot.model.robot import RobotModel
+from ccrobot.model.terms import PinocchioTerms
 from ccrobot.sim.disturbance import DisturbanceConfig
 from ccrobot.sim.environment import BoundEnvironment, MassSpringDamper, Wall
 from ccrobot.sim.faults import FaultConfig
-from ccrobot.sim.friction import (
-    FRICTION_VELOCITY_SCALE,
-    check_velocity_scale,
-)
+from ccrobot.sim.params import plant_params
 from ccrobot.sim.sensors import SensorConfig, Sensors
 from ccrobot.types import Measurement, TaskState
 
@@ -126,22 +129,38 @@ FloatArray = NDArray[np.float64]
 
 #: Default (largest) integration step [s].
 DEFAULT_DT = 1e-3
-#: Newton tolerance of the position projection, max |c(q)| [m].
-NEWTON_TOLERANCE = 1e-12
-#: Newton iterations allowed per projection.
-NEWTON_MAX_ITER = 10
-#: Loop residual after projection that counts as divergence [m].
-DIVERGENCE_RESIDUAL = 1e-6
-#: Joint speed that counts as divergence [rad/s] (20x the shipped URDF limits).
-MAX_JOINT_SPEED = 1e3
 #: Largest ``substep · ρ`` (RK4 is stable up to ≈ 2.6 in every left-half-plane direction).
 STABILITY_LIMIT = 1.0
 #: Largest ``substep · ρ`` for the persistent linear terms (RK4 decay error 3e-5 per step at 0.3).
 ACCURACY_LIMIT = 0.3
 
-_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-_getrf, _getrs = get_lapack_funcs(("getrf", "getrs"), dtype=np.float64)
-_posv = get_lapack_funcs("posv", dtype=np.float64)
+
+class _LockedTerms:
+    """Robot terms with locked joints: extra holonomic rows ``q_i − q_lock = 0`` (brakes)."""
+
+    def __init__(self, terms: PinocchioTerms, locks: NDArray[np.intp], values: FloatArray):
+        self._t = terms
+        self.n_tree, self.n_task, self.n_act = terms.n_tree, terms.n_task, terms.n_act
+        self.n_c = terms.n_c + locks.size
+        self.actuated_index = terms.actuated_index
+        self._locks, self._values = locks, values
+        self._E = np.zeros((locks.size, terms.n_tree))
+        self._E[np.arange(locks.size), locks] = 1.0
+
+    def stage_terms(self, q: FloatArray, v: FloatArray) -> Any:
+        T = self._t.stage_terms(q, v)
+        T.Jc = np.vstack([T.Jc, self._E])
+        T.dc = np.concatenate([T.dc, np.zeros(self._locks.size)])
+        return T
+
+    def constraint(self, q: FloatArray) -> FloatArray:
+        return np.concatenate([self._t.constraint(q), q[self._locks] - self._values])
+
+    def constraint_jacobian(self, q: FloatArray) -> FloatArray:
+        return np.vstack([self._t.constraint_jacobian(q), self._E])
+
+    def mass_matrix(self, q: FloatArray) -> FloatArray:
+        return self._t.mass_matrix(q)
 
 
 @dataclass(frozen=True)
@@ -185,28 +204,6 @@ class PlantState:
     substep: float
     held_measurement: Measurement | None = None
     lock_q: dict[int, float] | None = None
-
-
-class _Stage:
-    """The torque-independent part of one dynamics evaluation (see :meth:`Plant._stage`)."""
-
-    __slots__ = ("lu", "piv", "rhs", "P", "va", "Jt", "dtt", "Fr", "x", "xdot")
-
-    def __init__(
-        self,
-        lu: FloatArray,
-        piv: NDArray[np.int32],
-        rhs: FloatArray,
-        P: FloatArray,
-        va: FloatArray,
-        Jt: FloatArray,
-        dtt: FloatArray,
-        Fr: FloatArray,
-        x: FloatArray | None,
-        xdot: FloatArray | None,
-    ):
-        self.lu, self.piv, self.rhs, self.P, self.va = lu, piv, rhs, P, va
-        self.Jt, self.dtt, self.Fr, self.x, self.xdot = Jt, dtt, Fr, x, xdot
 
 
 def _float(value: Any, name: str) -> float:
@@ -314,13 +311,20 @@ class Plant:
         self._fc_loop = np.asarray(r.loop_friction, dtype=float)
         self._b_loop = np.asarray(r.loop_damping, dtype=float)
         self._ws = self.friction_velocity_scale
-
-        self._dist = disturbance if disturbance is not None and disturbance.kind != "none" else None
-        self._dist_amp = (
-            disturbance.amplitude_vector(self.n_act)
-            if disturbance is not None
-            else np.zeros(self.n_act)
+        #: The plant law's parameters (built once; the compiled engine packs the same structure).
+        self.params = plant_params(
+            robot,
+            self._env,
+            friction=self.friction,
+            velocity_scale=self._ws,
+            mass_scale=s,
+            disturbance=disturbance,
+            faults=self.faults,
+            saturate=self.saturate,
         )
+        # terms of the nominal robot: the law applies the mass scale
+        self._terms = PinocchioTerms(robot)
+        self.projection_unconverged = 0
 
         self._sensors = Sensors(
             sensors,
@@ -333,17 +337,6 @@ class Plant:
                 "x_env": self.n_task,
             },
         )
-        self._setup_selection()
-        self._K = np.zeros((self.n_tree + self._nc, self.n_tree + self._nc))
-        self._Bt = np.ascontiguousarray(r.B.T)
-        self._fc_all = np.concatenate([self._fc_tree, self._fc_loop])
-        self._b_all = np.concatenate([self._b_tree, self._b_loop])
-        self._inv_ws = 1.0 / self._ws
-        self._zeros_task = np.zeros(self.n_task)
-        self._il = np.tril_indices(self.n_tree, -1)
-        self._iu = (self._il[1], self._il[0])
-        self._M_full = self._mass_matrix_is_full()
-        self._rhs = np.zeros(self.n_tree + self._nc)
         self._home_substep = self._stable_step(r.q_home)
 
         self.t = 0.0
@@ -354,122 +347,8 @@ class Plant:
         self._tau = np.zeros(self.n_act)
         self._ledger = np.zeros(4)
         self._version = 0
-        self._stage_cache: tuple[int, _Stage] | None = None
+        self._stage_cache: tuple[int, Stage] | None = None
         self.reset()
-
-    # ------------------------------------------------------------------ setup
-    def _setup_selection(self) -> None:
-        """Selection matrices mapping stacked 6D frame Jacobians to ``J_c, J_t, G``.
-
-        Rows: ``E (J_{f1} − J_{f2})_lin`` per loop (the RobotModel constraint),
-        the task rows, then ``n·(J_{f2} − J_{f1})_ang`` per loop (loop-joint rate).
-        The in-plane basis follows RobotModel's rule and is verified against
-        its public Jacobians below.
-        """
-        r = self.robot
-        n = np.asarray(r.plane_normal, dtype=float)
-        ref = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-        e1 = ref - n * (ref @ n)
-        e1 /= np.linalg.norm(e1)
-        e2 = np.cross(n, e1)
-        self._e1, self._e2, self._n = e1, e2, n
-        E = np.vstack([e1, e2])
-        loops = r.loop_frame_ids
-        self._loop_frames = [f for pair in loops for f in pair]
-        self._frames = self._loop_frames + [r.task_frame_id]
-        nf = len(self._frames)
-        nc, nt, nl = self._nc, self.n_task, self.n_loops
-        sel = np.zeros((nc + nt + nl, 6 * nf))
-        for k in range(nl):
-            b1, b2 = 6 * (2 * k), 6 * (2 * k + 1)
-            sel[2 * k : 2 * k + 2, b1 : b1 + 3] = E
-            sel[2 * k : 2 * k + 2, b2 : b2 + 3] = -E
-            sel[nc + nt + k, b2 + 3 : b2 + 6] = n
-            sel[nc + nt + k, b1 + 3 : b1 + 6] = -n
-        bt = 6 * (nf - 1)
-        for i, c in enumerate(r.task_coordinates):
-            if c == "x":
-                sel[nc + i, bt : bt + 3] = e1
-            elif c == "y":
-                sel[nc + i, bt : bt + 3] = e2
-            else:
-                sel[nc + i, bt + 3 : bt + 6] = n
-        self._sel = sel
-        self._sel_drift = sel[: nc + nt]
-        self._sel_c = sel[:nc, : 6 * len(self._loop_frames)]
-        self._E = E
-        self._yaw_index = r.task_coordinates.index("yaw") if "yaw" in r.task_coordinates else -1
-        self._yaw_ref = (
-            float(r.task_pose(r.q_home)[self._yaw_index]) if self._yaw_index >= 0 else 0.0
-        )
-        self._task_frame = r.task_frame_id
-        self._pose_rows = np.zeros((nt, 3))
-        for i, c in enumerate(r.task_coordinates):
-            if c in ("x", "y"):
-                self._pose_rows[i] = e1 if c == "x" else e2
-
-        # Verify against RobotModel's public maps at a closed, non-trivial configuration.
-        rng = np.random.default_rng(1)
-        q = r.q_home.copy()
-        try:
-            q = r.inverse_kinematics(r.home_pose + 0.005 * rng.standard_normal(r.n_task), r.q_home)
-        except CcrobotError:  # any closed configuration will do for the check
-            q = r.q_home.copy()
-        v = rng.standard_normal(r.n_tree)
-        Jc, Jt, G, dc, dtt = self._jacobians(q, v)
-        ref_dc, ref_dt = r.acceleration_drift(q, v)
-        checks = [
-            ("constraint Jacobian", Jc, r.constraint_jacobian(q)),
-            ("task Jacobian", Jt, r.task_jacobian(q)),
-            ("loop-joint rate Jacobian", G, r.loop_joint_rate_jacobian(q)),
-            ("constraint drift", dc, ref_dc),
-            ("task drift", dtt, ref_dt),
-            ("task pose", self._task_pose_data(), r.task_pose(q)),
-        ]
-        for what, mine, theirs in checks:
-            if mine.shape != theirs.shape or np.max(np.abs(mine - theirs), initial=0.0) > 1e-10:
-                raise ModelProblem(f"{r.name}: the plant's {what} disagrees with RobotModel")
-
-    def _jacobians(
-        self, q: FloatArray, v: FloatArray
-    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
-        """``(J_c, J_t, G, J̇_c v, J̇_t v)``; leaves ``M`` and ``h`` in the data."""
-        m, d = self._model, self._data
-        pin.computeAllTerms(m, d, q, v)
-        pin.updateFramePlacements(m, d)
-        J6 = np.concatenate([pin.getFrameJacobian(m, d, f, _LWA) for f in self._frames])
-        A6 = np.concatenate(
-            [pin.getFrameClassicalAcceleration(m, d, f, _LWA).vector for f in self._frames]
-        )
-        JJ = self._sel @ J6
-        drift = self._sel_drift @ A6
-        nc, nt = self._nc, self.n_task
-        return JJ[:nc], JJ[nc : nc + nt], JJ[nc + nt :], drift[:nc], drift[nc:]
-
-    def _mass_matrix_is_full(self) -> bool:
-        """Whether ``computeAllTerms``/``computeMinverse`` fill both triangles (Pinocchio-version dependent)."""
-        rng = np.random.default_rng(2)
-        for _ in range(2):
-            q = rng.standard_normal(self.n_tree)
-            pin.computeAllTerms(self._model, self._data, q, rng.standard_normal(self.n_tree))
-            M = np.array(self._data.M)
-            if not np.array_equal(M, M.T) or np.max(np.abs(M - self.robot.mass_matrix(q))) > 1e-12:
-                return False
-            Mi = np.array(pin.computeMinverse(self._model, self._data, q))
-            if not np.array_equal(Mi, Mi.T):
-                return False
-        return True
-
-    def _task_pose_data(self) -> FloatArray:
-        """Task pose from the frame placements in the plant data (RobotModel's convention)."""
-        M = self._data.oMf[self._task_frame]
-        out = self._pose_rows @ M.translation
-        iy = self._yaw_index
-        if iy >= 0:
-            Re1 = M.rotation @ self._e1
-            yaw = math.atan2(float(self._e2 @ Re1), float(self._e1 @ Re1)) - self._yaw_ref
-            out[iy] = self._yaw_ref + ((yaw + math.pi) % (2.0 * math.pi) - math.pi)
-        return out
 
     def _stable_step(self, q: FloatArray) -> float:
         """Largest stable and accurate RK4 step of the linearized task-space dynamics at ``q`` [s].
@@ -513,96 +392,38 @@ class Plant:
         return min(h_all, h_lin)
 
     # ------------------------------------------------------------------ dynamics
-    def _disturbance(self, t: float) -> FloatArray | None:
-        if self._dist is None:
-            return None
-        return self._dist.torque(t, self._dist_amp)
+    def _terms_now(self, t: float) -> Any:
+        """The robot terms, with the engaged locks' rows appended."""
+        locks = self._lock_index(t)
+        if not locks.size:
+            return self._terms
+        return _LockedTerms(self._terms, locks, np.array([self._lock_q[int(i)] for i in locks]))
 
-    def _stage(self, t: float, q: FloatArray, v: FloatArray, want_pose: bool = False) -> _Stage:
-        """Everything of one dynamics evaluation that does not depend on ``τ_a`` (the hot path).
+    def _stage(self, t: float, q: FloatArray, v: FloatArray, want_pose: bool = False) -> Stage:
+        """Everything of one dynamics evaluation that does not depend on ``τ_a`` (the plant law).
 
-        The KKT matrix is LU-factored here; the torque enters only the
+        The KKT system is factored here; the torque enters only the
         right-hand side (:meth:`_solve`). Every evaluation takes this same
         path, so a stage reused from a measurement is bit-identical to a fresh one.
         """
-        n, nc, nt = self.n_tree, self._nc, self.n_task
-        m, d = self._model, self._data
-        pin.computeAllTerms(m, d, q, v)
-        pin.updateFramePlacements(m, d)
-        frames = self._frames
-        JJ = self._sel @ np.concatenate([pin.getFrameJacobian(m, d, f, _LWA) for f in frames])
-        drift = self._sel_drift @ np.concatenate(
-            [pin.getFrameClassicalAcceleration(m, d, f, _LWA).vector for f in frames]
-        )
-        Jc = JJ[:nc]
-        Jt = JJ[nc : nc + nt]
-        va = v[self._act]
-        P = np.zeros(4)
-        rhs = np.empty(n + nc)
-        taud = self._disturbance(t)
-        if taud is None:
-            Q = -d.nle
-        else:
-            Q = -(self._Bt @ taud) - d.nle
-            P[1] = -(taud @ va)
-        if self.friction:
-            # Joint rates: tree joints, then loop joints (ω_loop = G v).
-            G = JJ[nc + nt :]
-            w = np.concatenate([v, G @ v])
-            f = self._fc_all * np.tanh(w * self._inv_ws) + self._b_all * w
-            Q = Q - f[:n] - G.T @ f[n:]
-            P[2] = f @ w
-        K = self._K
-        K[:n, :n] = d.M
-        if not self._M_full:
-            K[self._il] = K[self._iu]
-        x = xdot = None
-        if self._env is not None or want_pose:
-            x = self._task_pose_data()
-            xdot = Jt @ v
-        if self._env is not None:
-            Fr, P[3] = self._env.evaluate(x, xdot)
-            if self._Me is not None:
-                JtMe = Jt.T @ self._Me
-                K[:n, :n] += JtMe @ Jt
-                Q = Q - Jt.T @ Fr - JtMe @ drift[nc:]
-            else:
-                Q = Q - Jt.T @ Fr
-        else:
-            Fr = self._zeros_task
-        K[:n, n:] = Jc.T
-        K[n:, :n] = Jc
-        rhs[:n] = Q
-        rhs[n:] = -drift[:nc]
-        locks = self._lock_index(t)
-        if locks.size:
-            # locked joints: extra rows e_iᵀ q̈ = 0 (the brake torque is their multiplier)
-            N, L = n + nc, locks.size
-            K2 = np.zeros((N + L, N + L))
-            K2[:N, :N] = K
-            K2[locks, N + np.arange(L)] = 1.0
-            K2[N + np.arange(L), locks] = 1.0
-            K = K2
-            rhs = np.concatenate([rhs, np.zeros(L)])
-        lu, piv, info = _getrf(K)
-        if info != 0:
+        st = plant_law.stage(NUMPY, self._terms_now(t), self.params, t, q, v)
+        if not st.ok:
             raise SimulationDiverged(
                 f"singular KKT matrix at t={t:.6g} s: the loop constraints lost rank",
                 t=t,
                 state=self.get_state(),
             )
-        return _Stage(lu, piv, rhs, P, va, Jt, drift[nc:], Fr, x, xdot)
+        del want_pose
+        return st
 
-    def _solve(self, st: _Stage, tau: FloatArray) -> tuple[FloatArray, FloatArray]:
+    def _solve(self, st: Stage, tau: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
         """Tree acceleration and powers (actuator, disturbance, friction, environment) [W] for ``tau``."""
-        rhs = st.rhs.copy()
-        rhs[self._act] += tau
-        sol, _ = _getrs(st.lu, st.piv, rhs)
-        P = st.P.copy()
-        P[0] = tau @ st.va
-        return sol[: self.n_tree], P
+        qdd, _ = plant_law.acceleration(NUMPY, self.params, st, tau, self.n_tree)
+        va = v[self._act]
+        P = np.array([tau @ va, -(st.tau_d @ va), st.P_friction, st.P_environment])
+        return qdd, P
 
-    def _current_stage(self) -> _Stage:
+    def _current_stage(self) -> Stage:
         """The stage at the current state (cached until the state changes; reused by the next step)."""
         c = self._stage_cache
         if c is not None and c[0] == self._version:
@@ -614,35 +435,11 @@ class Plant:
     def _project(
         self, q: FloatArray, v: FloatArray, t: float
     ) -> tuple[FloatArray, FloatArray, float]:
-        """Newton onto ``c(q) = 0`` (to :data:`NEWTON_TOLERANCE`), then the velocity projection.
-
-        Newton uses minimum-norm steps ``Δq = −J_cᵀ(J_c J_cᵀ)⁻¹ c``; after a
-        step only ``c`` is re-evaluated (the Jacobian of the previous iterate
-        is kept: the corrections are ~1e-10 rad, so it is exact to that
-        order). The velocity is then projected in the kinetic-energy metric
-        with ``M(q)⁻¹`` at the final ``q``.
-        """
-        if not self.n_loops:
+        """The plant law's projection (:func:`ccrobot.laws.plant.project`), with the divergence checks."""
+        if not self.n_loops and not self._lock_q:
             return q, v, 0.0
-        m, d = self._model, self._data
-        frames = self._loop_frames
-        pin.computeJointJacobians(m, d, q)
-        pin.updateFramePlacements(m, d)
-        Jc = self._sel_c @ np.concatenate([pin.getFrameJacobian(m, d, f, _LWA) for f in frames])
-        locks = self._lock_index(t)
-        if locks.size:
-            E = np.zeros((locks.size, self.n_tree))
-            E[np.arange(locks.size), locks] = 1.0
-            Jc = np.vstack([Jc, E])
-        c = self._constraint_with_locks(q, locks)
-        res = float(np.max(np.abs(c)))
-        it = 0
-        while res > NEWTON_TOLERANCE and math.isfinite(res) and it < NEWTON_MAX_ITER:
-            q = q - Jc.T @ _posv(Jc @ Jc.T, c)[1]
-            pin.framesForwardKinematics(m, d, q)
-            c = self._constraint_with_locks(q, locks)
-            res = float(np.max(np.abs(c)))
-            it += 1
+        q, v, res, ok = plant_law.project(NUMPY, self._terms_now(t), self.params, q, v)
+        res = float(res)
         if not math.isfinite(res) or res > DIVERGENCE_RESIDUAL:
             raise SimulationDiverged(
                 f"loop residual {res:.3g} m after projection at t={t:.6g} s "
@@ -650,32 +447,15 @@ class Plant:
                 t=t,
                 state=self.get_state(),
             )
-        Minv = pin.computeMinverse(m, d, q)
-        if not self._M_full:
-            Minv = np.array(Minv)
-            Minv[self._il] = Minv[self._iu]
-        X = Minv @ Jc.T
-        _, y, info = _posv(Jc @ X, Jc @ v)
-        if info != 0:
+        if not ok:
             raise SimulationDiverged(
                 f"singular constraint Jacobian at t={t:.6g} s (velocity projection)",
                 t=t,
                 state=self.get_state(),
             )
-        return q, v - X @ y, res
-
-    def _constraint_with_locks(self, q: FloatArray, locks: NDArray[np.intp]) -> FloatArray:
-        """Loop constraint (from the plant data) plus ``q_i − q_lock`` of locked joints."""
-        c = self._loop_residual_data()
-        if locks.size:
-            c = np.concatenate([c, q[locks] - np.array([self._lock_q[int(i)] for i in locks])])
-        return c
-
-    def _loop_residual_data(self) -> FloatArray:
-        """In-plane loop constraint ``c`` from the frame placements in the plant data [m]."""
-        d = self._data
-        P = np.array([d.oMf[f].translation for f in self._loop_frames])
-        return ((P[0::2] - P[1::2]) @ self._E.T).ravel()
+        if res > NEWTON_TOLERANCE:
+            self.projection_unconverged += 1
+        return q, v, res
 
     def _rk4(
         self,
@@ -684,30 +464,20 @@ class Plant:
         v: FloatArray,
         tau: FloatArray,
         h: float,
-        st1: _Stage | None = None,
+        st1: Stage | None = None,
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """One classical RK4 step of ``y = (q, v, W)`` with ``W`` the work ledger.
+        """One RK4 step of ``(q, v)`` and the work ledger (:func:`ccrobot.laws.integrator.rk4_step`).
 
         Returns ``(q_new, v_new, ΔW)``; ``st1`` is a cached first stage.
         """
-        stage, solve = self._stage, self._solve
-        n = self.n_tree
-        hh = 0.5 * h
-        y = np.concatenate([q, v, np.zeros(4)])
 
-        def k_of(st: _Stage, vi: FloatArray) -> FloatArray:
-            a, P = solve(st, tau)
-            return np.concatenate([vi, a, P])
+        def accel(qi: FloatArray, vi: FloatArray, ti: float, st: Stage | None = None):
+            a, P = self._solve(st if st is not None else self._stage(ti, qi, vi), tau, vi)
+            return a, 1.0, P
 
-        k1 = k_of(st1 if st1 is not None else stage(t, q, v), v)
-        y2 = y + hh * k1
-        k2 = k_of(stage(t + hh, y2[:n], y2[n : 2 * n]), y2[n : 2 * n])
-        y3 = y + hh * k2
-        k3 = k_of(stage(t + hh, y3[:n], y3[n : 2 * n]), y3[n : 2 * n])
-        y4 = y + h * k3
-        k4 = k_of(stage(t + h, y4[:n], y4[n : 2 * n]), y4[n : 2 * n])
-        yn = y + (h / 6.0) * (k1 + 2.0 * (k2 + k3) + k4)
-        return yn[:n], yn[n : 2 * n], yn[2 * n :]
+        first = accel(q, v, t, st1) if st1 is not None else None
+        qn, vn, _, dW = rk4_step(accel, q, v, t, h, first)
+        return qn, vn, dW
 
     # ------------------------------------------------------------------ inputs
     def _check_tau(self, tau_a: ArrayLike) -> FloatArray:
@@ -727,9 +497,7 @@ class Plant:
         return tau
 
     def _saturate(self, tau: FloatArray) -> tuple[FloatArray, bool]:
-        if not self.saturate:
-            return tau, False
-        clipped = np.minimum(np.maximum(tau, self._neg_limit), self._limit)
+        clipped = clip_to_limit(NUMPY, self.params.actuation, tau)
         return clipped, bool((clipped != tau).any())
 
     # ------------------------------------------------------------------ public API
@@ -835,11 +603,8 @@ class Plant:
 
     def _effective_torque(self, tau: FloatArray) -> tuple[FloatArray, bool]:
         """Torque the actuators produce for the command ``tau``: faults, then saturation (and reduced limits)."""
-        tau, fault_limit = self.faults.apply_torque(self.t, tau)
-        tau, clipped = self._saturate(tau)
-        if fault_limit is not None:
-            tau = np.clip(tau, -fault_limit, fault_limit)
-        return tau, clipped
+        tau, clipped = applied_torque(NUMPY, self.params.actuation, self.t, tau)
+        return tau, bool(clipped)
 
     def constraint_forces(self, tau_a: ArrayLike | None = None) -> FloatArray:
         """Loop-closure forces at the current state, shape (n_loops, 2) [N].
@@ -852,15 +617,13 @@ class Plant:
         """
         tau = self._tau if tau_a is None else self._effective_torque(self._check_tau(tau_a))[0]
         st = self._current_stage()
-        rhs = st.rhs.copy()
-        rhs[self._act] += tau
-        sol, _ = _getrs(st.lu, st.piv, rhs)
-        return (-sol[self.n_tree : self.n_tree + self._nc]).reshape(self.n_loops, 2)
+        _, mu = plant_law.acceleration(NUMPY, self.params, st, tau, self.n_tree)
+        return (-mu[: self._nc]).reshape(self.n_loops, 2)
 
     def tree_acceleration(self, tau_a: ArrayLike) -> FloatArray:
         """Instantaneous tree acceleration ``q̈`` for ``tau_a`` (saturated, not counted), shape (n_tree,)."""
         tau, _ = self._saturate(self._check_tau(tau_a))
-        return self._solve(self._current_stage(), tau)[0]
+        return self._solve(self._current_stage(), tau, self._v)[0]
 
     def task_acceleration(self, tau_a: ArrayLike) -> FloatArray:
         """Instantaneous task acceleration ``ẍ = J_t q̈ + J̇_t v`` at the current state, shape (n_task,).
@@ -870,7 +633,7 @@ class Plant:
         """
         tau, _ = self._saturate(self._check_tau(tau_a))
         st = self._current_stage()
-        return st.Jt @ self._solve(st, tau)[0] + st.dtt
+        return st.Jt @ self._solve(st, tau, self._v)[0] + st.dt
 
     def contact_force(self) -> FloatArray:
         """Wrench ``F`` the end-effector exerts on the environment now, shape (n_task,) [N, N m].
@@ -883,8 +646,8 @@ class Plant:
         st = self._current_stage()
         if self._Me is None:
             return st.Fr.copy()
-        xdd = st.Jt @ self._solve(st, self._tau)[0] + st.dtt
-        return st.Fr + self._Me @ xdd
+        qdd = self._solve(st, self._tau, self._v)[0]
+        return plant_law.contact_wrench(NUMPY, self.params, st, qdd)
 
     def task_state(self) -> TaskState:
         """Exact task pose and velocity (no sensor model)."""
@@ -908,7 +671,7 @@ class Plant:
         st = self._current_stage()
         x = st.x
         F = self.contact_force()
-        x_env = self._env.env_pose(x) if self._env is not None else self._x_env_default.copy()
+        x_env = np.array(environment_pose(NUMPY, self.params.environment, x), dtype=float)
         s = self._sensors
         m = Measurement(
             t=self.t,
@@ -930,7 +693,7 @@ class Plant:
             st = self._current_stage()
             if self._Me is not None:
                 E += 0.5 * float(st.xdot @ self._Me @ st.xdot)
-            E += self._env.potential(st.x)
+            E += float(environment_potential(NUMPY, self.params.environment, st.x))
         return E
 
     def work(self) -> EnergyLedger:

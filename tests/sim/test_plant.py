@@ -17,13 +17,14 @@ from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
 from ccrobot.errors import CcrobotError, ConfigError, SimulationDiverged, UnreachablePose
+from ccrobot.laws.friction import FrictionParams, friction_torque
+from ccrobot.laws.xp import NUMPY
 from ccrobot.sim import (
     DEFAULT_DT,
     DisturbanceConfig,
     MassSpringDamper,
     Plant,
     SensorConfig,
-    friction_torque,
 )
 from ccrobot.sim.plant import MAX_JOINT_SPEED
 
@@ -111,11 +112,11 @@ def _friction_power(robot, q, v) -> float:
     """Independent friction dissipation Σ f(ω) ω at tree and loop joints [W]."""
     from ccrobot.sim import FRICTION_VELOCITY_SCALE
 
+    # written out here on purpose (an oracle independent of ccrobot.laws.friction)
     w_loop = robot.loop_joint_rate_jacobian(q) @ v
-    f_tree = friction_torque(v, robot.joint_friction, robot.joint_damping, FRICTION_VELOCITY_SCALE)
-    f_loop = friction_torque(
-        w_loop, robot.loop_friction, robot.loop_damping, FRICTION_VELOCITY_SCALE
-    )
+    ws = FRICTION_VELOCITY_SCALE
+    f_tree = robot.joint_friction * np.tanh(v / ws) + robot.joint_damping * v
+    f_loop = robot.loop_friction * np.tanh(w_loop / ws) + robot.loop_damping * w_loop
     return float(f_tree @ v + f_loop @ w_loop)
 
 
@@ -186,7 +187,8 @@ def test_friction_never_injects_energy(robot4):
     ws=st.floats(1e-4, 1.0),
 )
 def test_regularized_friction_is_dissipative(w, fc, b, ws):
-    f = friction_torque(np.array([w]), np.array([fc]), np.array([b]), ws)
+    p = FrictionParams(np.array([fc]), np.array([b]), 1.0 / ws)
+    f = friction_torque(NUMPY, p, np.array([w]))
     assert f[0] * w >= 0.0
     assert abs(f[0]) <= fc + b * abs(w) + 1e-12
 
