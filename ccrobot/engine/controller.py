@@ -32,19 +32,24 @@ rounding:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any, TypeVar
 
 import casadi as ca
 import numpy as np
 
 from ccrobot.control.nn import INPUT_MODES
 from ccrobot.engine.layout import Layout
-from ccrobot.laws._sxlinalg import block_solve, ldl_factor, ldl_solve_factored, sparse
 from ccrobot.engine.plant import max_abs
 from ccrobot.errors import ConfigError
+from ccrobot.laws import casadi_namespace
+from ccrobot.laws._sxlinalg import block_solve, ldl_factor, ldl_solve_factored, sparse
+from ccrobot.laws.params import runtime_values, with_runtime
+from ccrobot.laws.trajectory import TrajectoryParams, desired_trajectory
 from ccrobot.model.robot import IK_TOLERANCE, RANK_RTOL, RobotModel
 from ccrobot.symbolic.dynamics import SymbolicRobot
 
 SX = ca.SX
+LawParams = TypeVar("LawParams")
 
 #: Conditional Newton steps of the q(x) tracker per tick (numpy: until 1e-12, typically 1-2).
 TRACKER_ITERATIONS = 2
@@ -97,9 +102,7 @@ def _nets(spec: ControllerSpec, n: int) -> list[tuple[int, list[int]]]:
 def controller_parameters(layout: Layout, robot: RobotModel, spec: ControllerSpec) -> None:
     """Add the controller's runtime parameters to ``layout``."""
     n, na = robot.n_task, robot.n_act
-    for k in ("traj_center", "traj_amp", "traj_w", "traj_phase"):
-        layout.add(k, n)
-    layout.add("traj_ramp", 1)
+    _add_law_slots(layout, "traj_", TrajectoryParams.template(n))
     layout.add("weights_inv", na)  # 1 / W diagonal
     layout.add("active_after", na)  # 1 active, 0 failed (after failed_from)
     layout.add("failed_from", 1)
@@ -156,6 +159,18 @@ def signal_names(spec: ControllerSpec) -> list[str]:
     return []
 
 
+def _add_law_slots(layout: Layout, prefix: str, template: Any) -> None:
+    """One parameter slot ``prefix + field`` per runtime field of a law's parameter structure."""
+    for name, a in runtime_values(template).items():
+        layout.add(prefix + name, *a.shape)
+
+
+def _law_params(template: LawParams, P: dict[str, SX], prefix: str) -> LawParams:
+    """``template`` with each runtime field replaced by its SX view ``P[prefix + field]``."""
+    views = {name: P[prefix + name] for name in runtime_values(template)}
+    return with_runtime(template, views, lambda v, _shape: v)
+
+
 def _elems(v: SX) -> list[SX]:
     return [v[i] for i in range(v.numel())]
 
@@ -178,26 +193,9 @@ class SymbolicController:
 
     # ------------------------------------------------------------------ pieces
     def trajectory(self, t: SX, P: dict[str, SX]) -> tuple[SX, SX, SX]:
-        """``(x_d, ẋ_d, ẍ_d)`` at ``t`` (SineTrajectory, same operation order)."""
-        w = P["traj_w"]
-        a = P["traj_amp"]
-        arg = w * t + P["traj_phase"]
-        sn, cs = ca.sin(arg), ca.cos(arg)
-        g = a * sn
-        dg = a * w * cs
-        ddg = -a * w * w * sn
-        T = P["traj_ramp"]
-        u = t / T
-        s_in = 10 * u**3 - 15 * u**4 + 6 * u**5
-        ds_in = (30 * u**2 - 60 * u**3 + 30 * u**4) / T
-        dds_in = (60 * u - 180 * u**2 + 120 * u**3) / T**2
-        full = ca.logic_or(T <= 0, t >= T)
-        before = t <= 0
-        s = ca.if_else(full, 1.0, ca.if_else(before, 0.0, s_in))
-        ds = ca.if_else(full, 0.0, ca.if_else(before, 0.0, ds_in))
-        dds = ca.if_else(full, 0.0, ca.if_else(before, 0.0, dds_in))
-        c = P["traj_center"]
-        return c + s * g, ds * g + s * dg, dds * g + 2 * ds * dg + s * ddg
+        """``(x_d, ẋ_d, ẍ_d)`` at ``t``: :func:`ccrobot.laws.trajectory.desired_trajectory`."""
+        p = _law_params(TrajectoryParams.template(self.n), P, "traj_")
+        return desired_trajectory(casadi_namespace(), p, t)
 
     def estimator(
         self,

@@ -61,6 +61,7 @@ from ccrobot.experiments.runner import (
     provenance,
     run_scenario,
 )
+from ccrobot.laws.params import runtime_values
 from ccrobot.model.robot import RobotModel
 from ccrobot.sim.plant import NEWTON_TOLERANCE
 from ccrobot.symbolic.codegen import FastCall
@@ -322,16 +323,17 @@ def _plant_values(
     return vals
 
 
+def _law_values(prefix: str, params: Any) -> dict[str, np.ndarray]:
+    """The runtime fields of a law's parameter structure by engine slot name (``prefix + field``)."""
+    return {prefix + name: v for name, v in runtime_values(params).items()}
+
+
 def _controller_values(
     spec: ControllerSpec, controller: Any, traj: Any, T: float, robot: RobotModel
 ) -> dict[str, Any]:
     na = robot.n_act
     vals: dict[str, Any] = {
-        "traj_center": traj.center,
-        "traj_amp": traj.amplitude,
-        "traj_w": 2 * np.pi * traj.frequency_hz,
-        "traj_phase": traj.phase,
-        "traj_ramp": traj.ramp_s,
+        **_law_values("traj_", traj.params),
         "weights_inv": np.ones(na),
         "active_after": np.ones(na),
         "failed_from": math.inf,

@@ -3,16 +3,21 @@
 .. math:: x_d(t) = c + s(t)\\, a \\odot \\sin(2\\pi f t + \\phi)
 
 with ``s(t)`` an optional C2 quintic ramp from 0 to 1 over ``ramp_s``
-seconds (``s ≡ 1`` without ramp). Derivatives are analytic.
+seconds (``s ≡ 1`` without ramp). Derivatives are analytic. The law is
+:func:`ccrobot.laws.trajectory.desired_trajectory` (shared with the compiled
+engine); :class:`SineTrajectory` validates and evaluates it.
 """
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
 
 from ccrobot.errors import ConfigError
+from ccrobot.laws import NUMPY
+from ccrobot.laws.trajectory import TrajectoryParams, desired_trajectory
 from ccrobot.types import FloatArray
 
 
@@ -34,28 +39,16 @@ class SineTrajectory:
         if self.ramp_s < 0:
             raise ConfigError("trajectory.ramp_s must be >= 0")
 
-    def _ramp(self, t: float) -> tuple[float, float, float]:
-        T = self.ramp_s
-        if T <= 0 or t >= T:
-            return 1.0, 0.0, 0.0
-        if t <= 0:
-            return 0.0, 0.0, 0.0
-        u = t / T
-        s = 10 * u**3 - 15 * u**4 + 6 * u**5
-        ds = (30 * u**2 - 60 * u**3 + 30 * u**4) / T
-        dds = (60 * u - 180 * u**2 + 120 * u**3) / T**2
-        return s, ds, dds
+    @functools.cached_property
+    def params(self) -> TrajectoryParams:
+        """The law's parameters (:class:`ccrobot.laws.trajectory.TrajectoryParams`)."""
+        return TrajectoryParams.build(
+            self.center, self.amplitude, self.frequency_hz, self.phase, self.ramp_s
+        )
 
     def __call__(self, t: float) -> tuple[FloatArray, FloatArray, FloatArray]:
         """``(xd, xd_dot, xd_ddot)`` at time ``t``."""
-        w = 2 * np.pi * self.frequency_hz
-        arg = w * t + self.phase
-        sn, cs = np.sin(arg), np.cos(arg)
-        g = self.amplitude * sn
-        dg = self.amplitude * w * cs
-        ddg = -self.amplitude * w * w * sn
-        s, ds, dds = self._ramp(t)
-        return self.center + s * g, ds * g + s * dg, dds * g + 2 * ds * dg + s * ddg
+        return desired_trajectory(NUMPY, self.params, float(t))
 
     def sample(self, times: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
         out = [self(float(t)) for t in times]
