@@ -1,6 +1,10 @@
-"""Shared fixtures: robots are loaded once per test session."""
+"""Shared fixtures: robots are loaded and the quick reproduction is built once per test session."""
 
 from __future__ import annotations
+
+import contextlib
+import io
+from pathlib import Path
 
 import pytest
 
@@ -25,3 +29,19 @@ def five_bar():
 @pytest.fixture(scope="session")
 def robots(robot4, robot3, five_bar):
     return {"planar_4rrr": robot4, "planar_3rrr": robot3, "five_bar": five_bar}
+
+
+@pytest.fixture(scope="session")
+def quick_reproduction(tmp_path_factory) -> tuple[Path, int, str, str]:
+    """One ``ccrobot reproduce --quick --workers 2`` run shared by the session.
+
+    Returns ``(out, exit code, stdout, stderr)``; used by tests/report (contents,
+    resume) and tests/browser (the report and an animation in Chromium).
+    """
+    from ccrobot.cli import main
+
+    out = tmp_path_factory.mktemp("reproduce") / "results"
+    stdout, stderr = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(stderr):
+        rc = main(["reproduce", "--out", str(out), "--quick", "--workers", "2", "--quiet"])
+    return out, rc, stdout.getvalue(), stderr.getvalue()

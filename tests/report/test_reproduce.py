@@ -41,13 +41,9 @@ def _cli(*argv: str) -> tuple[int, str, str]:
 
 
 @pytest.fixture(scope="module")
-def quick(tmp_path_factory):
-    """One `ccrobot reproduce --quick --workers 2` run shared by the tests below."""
-    out = tmp_path_factory.mktemp("reproduce") / "results"
-    rc, stdout, stderr = _cli(
-        "reproduce", "--out", str(out), "--quick", "--workers", "2", "--quiet"
-    )
-    return out, rc, stdout, stderr
+def quick(quick_reproduction):
+    """The session's `ccrobot reproduce --quick --workers 2` run (tests/conftest.py)."""
+    return quick_reproduction
 
 
 def _tree(d: Path) -> dict[str, float]:
