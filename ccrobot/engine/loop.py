@@ -56,19 +56,14 @@ from ccrobot.engine.controller import (
     signal_names,
 )
 from ccrobot.engine.layout import Layout
-from ccrobot.laws._sxlinalg import block_solve
-from ccrobot.engine.plant import (
-    FAIL_ACTUATION,
-    FAIL_KKT,
-    FAIL_NONFINITE,
-    FAIL_RESIDUAL,
-    FAIL_SPEED,
-    SymbolicPlant,
-    plant_parameters,
-)
+from ccrobot.engine.plant import FAIL_ACTUATION, SymbolicPlant, plant_parameters
 from ccrobot.errors import ConfigError
+from ccrobot.laws import plant as plant_law
+from ccrobot.laws._sxlinalg import block_solve
+from ccrobot.laws.actuation import applied_torque, clip_to_limit
+from ccrobot.laws.integrator import rk4_step
+from ccrobot.laws.xp import casadi_namespace
 from ccrobot.model.robot import RobotModel
-from ccrobot.sim.plant import DIVERGENCE_RESIDUAL, MAX_JOINT_SPEED
 from ccrobot.symbolic.codegen import CompileResult, FastCall, compile_function_info
 from ccrobot.symbolic.dynamics import SymbolicRobot
 
@@ -148,8 +143,6 @@ class Engine:
         self.sym = SymbolicRobot(robot)
         P = Layout("params")
         plant_parameters(P, robot)
-        for k in ("fault_kind", "fault_time", "fault_value"):
-            P.add(k, na)
         controller_parameters(P, robot, spec.controller)
         P.add("win", 2)  # metrics window [t0, t1]
         P.add("fd_metric", 1)  # desired force on the first force axis
@@ -250,8 +243,6 @@ class Engine:
 
     def _pre_function(self) -> tuple[ca.Function, Layout]:
         """Measurement, controller, faults and saturation at the start of a tick."""
-        robot = self.robot
-        na = robot.n_act
         p = self.plant.p
         Pd = self.P.sx(p)
         s = SX.sym("s", self.S.size)
@@ -262,8 +253,11 @@ class Engine:
         ]
         st = dict(zip(self.plant.stage_full.name_out(), st_in, strict=True))
         # measurement (Plant.measure with the torque held by the last step)
-        xdd = ca.mtimes(st["Jt"], st["qdd0"] + ca.mtimes(st["Z"], Sd["tau_prev"])) + st["dtt"]
-        F_true = st["Fr"] + ca.mtimes(Pd["Me"], xdd)
+        xp = casadi_namespace()
+        pp = self.plant.params_sx
+        qdd_prev = st["qdd0"] + ca.mtimes(st["Z"], Sd["tau_prev"])
+        xdd = ca.mtimes(st["Jt"], qdd_prev) + st["dtt"]
+        F_true = st["Fr"] + ca.mtimes(pp.environment.Me, xdd)
         x_env_true = self.plant.env_pose(st["x"])
         xm = st["x"] + Pd["bias_x"]
         xdm = st["xdot"] + Pd["bias_xdot"]
@@ -272,27 +266,9 @@ class Engine:
         t_ctrl = Sd["k"] * Pd["period"]
         law = self.controller.build(xm, xdm, Fm, xem, t_ctrl, Pd, Sd)
         tau_cmd = law["tau"]
-        lim = Pd["limit"]
-        tau_log = ca.fmin(
-            ca.fmax(tau_cmd, -ca.if_else(lim > 0, lim, ca.inf)), ca.if_else(lim > 0, lim, ca.inf)
-        )
-        # plant side: faults (from the plant time), then saturation, then a reduced limit
-        t_pl = Sd["t"]
-        on = t_pl + 1e-12 >= Pd["fault_time"]
-        kind = Pd["fault_kind"]
-        tau_f = tau_cmd
-        tau_f = ca.if_else(ca.logic_and(on, kind == 1), 0, tau_f)
-        tau_f = ca.if_else(ca.logic_and(on, kind == 2), Pd["fault_value"], tau_f)
-        tau_f_el = _elements(tau_f)
-        tau_sat_el = [ca.fmin(ca.fmax(tau_f_el[i], -lim[i]), lim[i]) for i in range(na)]
-        clipped = SX(0)
-        for a, b in zip(tau_f_el, tau_sat_el, strict=True):
-            clipped = ca.logic_or(clipped, a != b)
-        tau_sat = ca.vertcat(*tau_sat_el)
-        red = ca.logic_and(on, kind == 3)
-        tau_app = ca.if_else(
-            red, ca.fmin(ca.fmax(tau_sat, -Pd["fault_value"]), Pd["fault_value"]), tau_sat
-        )
+        # the command clipped at the effort limit (logged); the plant applies faults, then saturation
+        tau_log = clip_to_limit(xp, pp.actuation, tau_cmd)
+        tau_app, clipped = applied_torque(xp, pp.actuation, Sd["t"], tau_cmd)
         carry = Layout("carry")
         parts: dict[str, Any] = {}
 
@@ -328,27 +304,11 @@ class Engine:
         return f, carry
 
     def _check_function(self) -> ca.Function:
-        """Failure code of one sub-step (the numpy plant's order of checks)."""
+        """Failure code of one sub-step (:func:`ccrobot.laws.plant.failure_code`)."""
         n = self.robot.n_tree
         q_rk, v_rk, q_new, v_new = (SX.sym(nm, n) for nm in ("q_rk", "v_rk", "q_new", "v_new"))
         res, ok, fail = SX.sym("res"), SX.sym("ok"), SX.sym("fail")
-        total = ca.sum1(q_rk) + ca.sum1(v_rk)
-        finite = ca.fabs(total) < ca.inf
-        speed = ca.mmax(ca.fabs(v_new))
-        code = ca.if_else(
-            ok < 0.5,
-            FAIL_KKT,
-            ca.if_else(
-                ca.logic_not(finite),
-                FAIL_NONFINITE,
-                ca.if_else(
-                    ca.logic_not(res <= DIVERGENCE_RESIDUAL),
-                    FAIL_RESIDUAL,
-                    ca.if_else(ca.logic_not(speed <= MAX_JOINT_SPEED), FAIL_SPEED, 0.0),
-                ),
-            ),
-        )
-        out = ca.if_else(fail > 0, fail, code)
+        out = plant_law.failure_code(casadi_namespace(), q_rk, v_rk, v_new, res, ok, fail)
         return ca.Function(
             "check",
             [q_rk, v_rk, q_new, v_new, res, ok, fail],
@@ -480,17 +440,14 @@ class Engine:
         ``_rk4`` + ``_project`` in the same order).
         """
         plant = self.plant
-        hh, h6 = 0.5 * h, h / 6.0
-        q2, v2 = q + hh * v, v + hh * a1
-        o2 = plant.accel(q=q2, v=v2, t=ti + hh, tau=tau, p=p)
-        q3, v3 = q + hh * v2, v + hh * o2["qdd"]
-        o3 = plant.accel(q=q3, v=v3, t=ti + hh, tau=tau, p=p)
-        q4, v4 = q + h * v3, v + h * o3["qdd"]
-        o4 = plant.accel(q=q4, v=v4, t=ti + h, tau=tau, p=p)
-        q_rk = q + h6 * (v + 2.0 * (v2 + v3) + v4)
-        v_rk = v + h6 * (a1 + 2.0 * (o2["qdd"] + o3["qdd"]) + o4["qdd"])
-        okall = ok * o2["ok"] * o3["ok"] * o4["ok"]
+
+        def accel(qi: Any, vi: Any, tt: Any) -> tuple[Any, Any, None]:
+            o = plant.accel(q=qi, v=vi, t=tt, tau=tau, p=p)
+            return o["qdd"], o["ok"], None
+
+        q_rk, v_rk, okall, _ = rk4_step(accel, q, v, ti, h, (a1, ok, None))
         pr = plant.project(q=q_rk, v=v_rk, p=p)
+        okall = okall * pr["ok"]
         fail = self.check_fn(q_rk, v_rk, pr["q_new"], pr["v_new"], pr["residual"], okall, fail)
         return pr["q_new"], pr["v_new"], pr["residual"], fail
 
@@ -540,7 +497,7 @@ class Engine:
         p = MX.sym("p", self.P.size)
         Pd = self.P.sx(p)
         q, v, t0 = y[:n], y[n : 2 * n], y[2 * n]
-        tau = ca.fmin(ca.fmax(tau_in, -Pd["limit"]), Pd["limit"])
+        tau = clip_to_limit(casadi_namespace(), self.plant.params_sx.actuation, tau_in)
         h = Pd["h"]
         fail, proj_res = MX(0), MX(0)
         for i in range(self.spec.substeps):

@@ -46,7 +46,7 @@ import numpy as np
 
 from ccrobot.engine.controller import ControllerSpec
 from ccrobot.engine.loop import Engine, EngineSpec, get_engine
-from ccrobot.engine.plant import FAIL_MESSAGES
+from ccrobot.engine.plant import FAIL_MESSAGES, plant_values
 from ccrobot.errors import ConfigError
 from ccrobot.experiments.build import (
     robots_for,
@@ -270,56 +270,13 @@ def engine_spec(cfg: ScenarioConfig, robot: RobotModel, plant: Any, controller: 
 def _plant_values(
     cfg: ScenarioConfig, plant: Any, robot: RobotModel, T: float, nsub: int
 ) -> dict[str, Any]:
-    from ccrobot.sim import MassSpringDamper, Wall
-
-    r = plant.robot
-    n, na, nt = r.n_tree, r.n_act, r.n_task
-    nl = r.n_loops
-    vals: dict[str, Any] = {
-        "mass_scale": plant.mass_scale,
-        "limit": r.effort_limit,
-        "inv_ws": 1.0 / plant.friction_velocity_scale,
-    }
-    if plant.friction:
-        vals["fc"] = np.concatenate([r.joint_friction, r.loop_friction])
-        vals["b"] = np.concatenate([r.joint_damping, r.loop_damping])
-    else:
-        vals["fc"] = vals["b"] = np.zeros(n + nl)
-    d = plant.disturbance
-    if d is not None and d.kind != "none":
-        vals["dist_amp"] = d.amplitude_vector(na)
-        vals["dist_sine"] = 1.0 if d.kind == "sine" else 0.0
-        vals["dist_omega"] = 2.0 * math.pi * d.frequency_hz
-        vals["dist_phase"] = d.phase
-    env = plant.environment_config
-    zeros = np.zeros((nt, nt))
-    vals.update(
-        Me=zeros, Be=zeros, Ke=zeros, rest=np.zeros(nt), wall_n=np.zeros(nt), wall_offset=-1.0
-    )
-    vals["x_env_default"] = np.array(r.home_pose, dtype=float)
-    if isinstance(env, MassSpringDamper):
-        b = env.bind(r)
-        vals["rest"] = b.rest_pose
-        vals["x_env_default"] = b.rest_pose
-        if b.attached:
-            vals["Be"], vals["Ke"] = b.Be, b.Ke
-            if b.mass is not None:
-                vals["Me"] = b.mass
-    elif isinstance(env, Wall):
-        bw = env.bind(r)
-        vals.update(wall_n=bw.nt, wall_k=bw.k, wall_b=bw.b, wall_offset=bw.offset, wall=1.0)
+    """The plant law's parameters (the numpy plant's own structure) plus sampling and sensor bias."""
+    nt = plant.robot.n_task
+    vals: dict[str, Any] = dict(plant_values(plant.params))
     vals["h"] = T / nsub
     vals["period"] = T
     if cfg.values.get("sensors.force_offset") is not None:
         vals["bias_force"] = vector(cfg["sensors.force_offset"], nt, "sensors.force_offset")
-    faults = getattr(plant, "faults", None)
-    kind = np.zeros(na)
-    ftime = np.zeros(na)
-    fval = np.zeros(na)
-    for f in getattr(faults, "actuators", ()) or ():
-        kind[f.actuator] = {"free": 1.0, "stuck": 2.0, "limit": 3.0}[f.kind]
-        ftime[f.actuator], fval[f.actuator] = f.time, f.value
-    vals.update(fault_kind=kind, fault_time=ftime, fault_value=fval)
     return vals
 
 

@@ -89,5 +89,15 @@ class SymbolicTerms:
     def task_pose(self, q: Any) -> Any:
         return self.sym.task_pose_fn(q)
 
+    def loop_mismatch(self, q: Any) -> Any:
+        """Largest 3D loop-closure mismatch ``max ‖p₁ − p₂‖`` [m] (RobotModel.constraint_residual)."""
+        norms = []
+        qq = None if q is self.sym.q else q
+        for f1, f2 in self.robot.loop_frame_ids:
+            _, p1 = self.sym.frame_placement(f1, qq)
+            _, p2 = self.sym.frame_placement(f2, qq)
+            norms.append(ca.norm_2(p1 - p2))
+        return ca.mmax(ca.vertcat(*norms)) if norms else ca.SX(0)
+
 
 __all__ = ["SymbolicTerms", "constant_loop_rate_jacobian"]
