@@ -23,8 +23,11 @@ from numpy.typing import NDArray
 
 from ccrobot.control.estimator import StiffnessEstimator, StiffnessEstimatorConfig
 from ccrobot.control.impedance import ImpedanceConfig, ImpedanceFilter
-from ccrobot.errors import ConfigError, UnreachablePose
+from ccrobot.errors import ConfigError
+from ccrobot.laws.tracker import task_dynamics, track
+from ccrobot.laws.xp import NUMPY
 from ccrobot.model.robot import RobotModel
+from ccrobot.model.terms import PinocchioTerms
 from ccrobot.types import FloatArray, Measurement
 
 #: A desired trajectory: t -> (xd, xd_dot, xd_ddot).
@@ -215,31 +218,42 @@ class ConfigurationTracker:
 
     The controller measures the task pose ``x``; the full configuration
     ``q(x)`` (needed for ``J``, ``Mbar``, ``hbar``) is implicit for a closed
-    chain and comes from the nominal model's IK, warm-started at the previous
-    tick's solution.
+    chain. :meth:`reset` solves it with the nominal model's IK; :meth:`update`
+    runs the tracker law (:func:`ccrobot.laws.tracker.track`: predicted warm
+    start, fixed conditional Newton steps) and counts the ticks that did not
+    reach the tolerance in :attr:`unconverged`.
     """
 
     def __init__(self, robot: RobotModel):
         self.robot = robot
+        self.terms = PinocchioTerms(robot)
         self.q = robot.q_home.copy()
         self.S = robot.velocity_map_tree_from_task(self.q)
         self.x = robot.task_pose(self.q)
+        self.A = robot._kin(self.q).A
+        self.unconverged = 0
 
     def reset(self, x: FloatArray) -> FloatArray:
         self.q, self.S = self.robot.inverse_kinematics_with_map(x)
+        self.A = self.robot._kin(self.q).A
         self.x = np.array(x, dtype=float)
+        self.unconverged = 0
         return self.q
 
     def update(self, x: FloatArray) -> FloatArray:
-        """Closed ``q`` for the measured ``x`` (warm start predicted with ``S``: one or two Newton steps)."""
-        guess = self.q + self.S @ (x - self.x)
-        try:
-            self.q, self.S = self.robot.inverse_kinematics_with_map(x, guess)
-            self.x = np.array(x, dtype=float)
-        except UnreachablePose:
-            # measurement noise can put x marginally outside; keep the last closed q
-            pass
+        """Closed ``q`` for the measured ``x`` (the tracker law)."""
+        x = np.array(x, dtype=float)
+        self.q, self.S, self.A, ok = track(NUMPY, self.terms, self.q, self.S, self.x, x)
+        self.x = x
+        if not ok:
+            self.unconverged += 1
         return self.q
+
+    def task_dynamics(self, xdot: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """``(M̄, h̄)`` of the nominal model at the tracked ``q`` (the reduction law)."""
+        return task_dynamics(
+            NUMPY, self.terms, self.q, self.A, self.S, np.asarray(xdot, dtype=float)
+        )
 
     @property
     def jacobian(self) -> FloatArray:

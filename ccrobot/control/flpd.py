@@ -86,7 +86,7 @@ class FLPDController:
         e = xc - m.x
         e_dot = xc_dot - m.xdot
         v = xc_ddot + self.kv * e_dot + self.kp * e
-        Mbar, hbar = self.robot.task_dynamics(q, m.xdot)
+        Mbar, hbar = self.tracker.task_dynamics(m.xdot)
         F = Mbar @ v + hbar
         if self.config.force_feedforward:
             F = F + m.force

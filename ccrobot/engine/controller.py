@@ -19,12 +19,11 @@ rounding:
   :data:`TRACKER_ITERATIONS` conditional steps (``if_else`` on the
   :data:`ccrobot.model.robot.IK_TOLERANCE` test, the 0.3 rad step clamp),
   ``S`` from the Newton matrix at the solution;
-* FL-PD (:class:`~ccrobot.control.flpd.FLPDController`) with ``M̄, h̄`` of
+* FL-PD: :func:`ccrobot.laws.flpd.flpd_task_wrench` with ``M̄, h̄`` of
   :class:`~ccrobot.symbolic.dynamics.SymbolicRobot`;
-* the Lewis NN (:class:`~ccrobot.control.nn_impedance.NNImpedanceController`:
-  task scale, per-axis ρ, the three input modes, partitioned networks,
-  exponential-Euler weight integration);
-* redundancy resolution (:meth:`RobotModel.resolve_redundancy_with`, with the
+* the Lewis NN: :func:`ccrobot.laws.nn.nn_task_force` (weights as state
+  slots ``nn<j>_V``, ``nn<j>_W`` per sub-network);
+* redundancy resolution: :func:`ccrobot.laws.distribution.distribute` (the
   active-actuator mask of a controller that knows about failed actuators and
   its singularity test).
 """
@@ -37,24 +36,22 @@ from typing import Any, TypeVar
 import casadi as ca
 import numpy as np
 
-from ccrobot.control.nn import INPUT_MODES
 from ccrobot.engine.layout import Layout
-from ccrobot.engine.plant import max_abs
 from ccrobot.errors import ConfigError
 from ccrobot.laws import casadi_namespace
-from ccrobot.laws._sxlinalg import block_solve, ldl_factor, ldl_solve_factored, sparse
+from ccrobot.laws.distribution import DistributionParams, distribute
+from ccrobot.laws.flpd import FLPDParams, flpd_task_wrench
+from ccrobot.laws.nn import INPUT_MODES, NNParams, nn_task_force
 from ccrobot.laws.params import runtime_values, with_runtime
+from ccrobot.laws.tracker import TRACKER_ITERATIONS, task_dynamics, track
 from ccrobot.laws.trajectory import TrajectoryParams, desired_trajectory
-from ccrobot.model.robot import IK_TOLERANCE, RANK_RTOL, RobotModel
+from ccrobot.model.robot import RANK_RTOL, RobotModel
 from ccrobot.symbolic.dynamics import SymbolicRobot
+from ccrobot.symbolic.terms import SymbolicTerms
 
 SX = ca.SX
 LawParams = TypeVar("LawParams")
 
-#: Conditional Newton steps of the q(x) tracker per tick (numpy: until 1e-12, typically 1-2).
-TRACKER_ITERATIONS = 2
-#: Step clamp of RobotModel's Newton [rad].
-_NEWTON_STEP_LIMIT = 0.3
 
 
 @dataclass(frozen=True)
@@ -66,7 +63,7 @@ class ControllerSpec:
         impedance: Impedance filter on (``x_c`` from the filter) or off (``x_c = x_d``).
         force_axes: Task axes in force mode (each with a stiffness estimator).
         nn_hidden: Hidden neurons (per sub-network when partitioned).
-        nn_mode: One of :data:`ccrobot.control.nn.INPUT_MODES`.
+        nn_mode: One of :data:`ccrobot.laws.nn.INPUT_MODES`.
         nn_angular: Task indices fed as sin/cos.
     """
 
@@ -86,26 +83,16 @@ class ControllerSpec:
             raise ConfigError("force axes need the impedance filter")
 
 
-def _nets(spec: ControllerSpec, n: int) -> list[tuple[int, list[int]]]:
-    """``(n_in, indices into y)`` of every sub-network (one unless partitioned)."""
-    n_pose = n + len(spec.nn_angular)
-    if spec.nn_mode != "partitioned":
-        return [(4 * n + n_pose, list(range(4 * n + n_pose)))]
-    acc = list(range(0, n))
-    vel_ref = list(range(n, 2 * n))
-    pose = list(range(2 * n, 2 * n + n_pose))
-    vel = list(range(2 * n + n_pose, 3 * n + n_pose))
-    idx = [acc + pose, vel_ref + vel + pose, vel]
-    return [(len(i), i) for i in idx]
+def _nn_template(spec: ControllerSpec, n: int) -> NNParams:
+    """The NN law's parameter structure of ``spec`` (zero gains)."""
+    return NNParams.template(n, spec.nn_hidden, spec.nn_mode, spec.nn_angular)
 
 
 def controller_parameters(layout: Layout, robot: RobotModel, spec: ControllerSpec) -> None:
     """Add the controller's runtime parameters to ``layout``."""
     n, na = robot.n_task, robot.n_act
     _add_law_slots(layout, "traj_", TrajectoryParams.template(n))
-    layout.add("weights_inv", na)  # 1 / W diagonal
-    layout.add("active_after", na)  # 1 active, 0 failed (after failed_from)
-    layout.add("failed_from", 1)
+    _add_law_slots(layout, "", DistributionParams.template(na, RANK_RTOL))
     if spec.impedance:
         for k in ("Md", "Bd", "Kd", "Minv", "MinvB", "MinvK"):
             layout.add(f"imp_{k}", n, n)
@@ -118,14 +105,9 @@ def controller_parameters(layout: Layout, robot: RobotModel, spec: ControllerSpe
         for k in ("est_lam", "est_mu", "est_cov_max", "est_warmup", "est_lower"):
             layout.add(k, 1)
     if spec.kind == "pd":
-        layout.add("kp", n)
-        layout.add("kv", n)
-        layout.add("force_ff", 1)
+        _add_law_slots(layout, "", FLPDParams.template(n))
     elif spec.kind == "nn":
-        for k in ("Lambda", "Kv", "rho", "scale"):
-            layout.add(f"nn_{k}", n)
-        for k in ("ZM", "eta1", "eta2", "k"):
-            layout.add(f"nn_{k}", 1)
+        _add_law_slots(layout, "nn_", _nn_template(spec, n))
 
 
 def controller_state(layout: Layout, robot: RobotModel, spec: ControllerSpec) -> None:
@@ -144,9 +126,9 @@ def controller_state(layout: Layout, robot: RobotModel, spec: ControllerSpec) ->
         layout.add(f"est{i}_theta", 3)
         layout.add(f"est{i}_P", 3, 3)
     if spec.kind == "nn":
-        for j, (n_in, _) in enumerate(_nets(spec, nt)):
-            layout.add(f"nn{j}_V", n_in + 1, spec.nn_hidden)
-            layout.add(f"nn{j}_W", spec.nn_hidden + 1, nt)
+        for j, (shape_v, shape_w) in enumerate(_nn_template(spec, nt).weight_shapes()):
+            layout.add(f"nn{j}_V", *shape_v)
+            layout.add(f"nn{j}_W", *shape_w)
 
 
 def signal_names(spec: ControllerSpec) -> list[str]:
@@ -187,6 +169,7 @@ class SymbolicController:
         state: Layout,
     ):
         self.robot, self.sym, self.spec = robot, sym, spec
+        self.terms = SymbolicTerms(sym)
         self.params, self.state = params, state
         self.n = robot.n_task
         self.act = [int(i) for i in robot.actuated_index]
@@ -311,135 +294,16 @@ class SymbolicController:
 
     def track(self, x: SX, S: dict[str, SX], out: dict[str, SX]) -> tuple[SX, SX, SX]:
         """:meth:`ConfigurationTracker.update`: ``(q, S, converged)``."""
-        sym = self.sym
-        nc = sym.n_c
-        q = S["trk_q"] + ca.mtimes(S["trk_S"], x - S["trk_x"])
-        kin = ca.Function("kin", [sym.q], [sym.c, sym.t, sparse(ca.vertcat(sym.Jc, sym.Jt))])
-        for _ in range(TRACKER_ITERATIONS):
-            c, tq, A = kin(q)
-            Fv = ca.vertcat(c, tq - x)
-            res = max_abs(Fv)
-            dq = block_solve(A, -Fv)
-            step = max_abs(dq)
-            dq = ca.if_else(step > _NEWTON_STEP_LIMIT, dq * (_NEWTON_STEP_LIMIT / step), dq)
-            q = ca.if_else(res > IK_TOLERANCE, q + dq, q)
-        c, tq, A = kin(q)
-        res = max_abs(ca.vertcat(c, tq - x))
-        rhs = SX.zeros(sym.n_tree, self.n)
-        for j in range(self.n):
-            rhs[nc + j, j] = 1.0
-        Smap = block_solve(A, sparse(rhs))
+        q, Smap, A, converged = track(
+            casadi_namespace(), self.terms, S["trk_q"], S["trk_S"], S["trk_x"], x
+        )
         out["trk_q"], out["trk_S"], out["trk_x"] = q, ca.densify(Smap), x
         self._A = A
-        return q, Smap, res <= IK_TOLERANCE
+        return q, Smap, converged
 
     def task_dynamics(self, q: SX, A: SX, Smap: SX, xdot: SX) -> tuple[SX, SX]:
-        """``M̄, h̄`` at the tracked ``q`` (RobotModel.task_dynamics / SymbolicRobot's reduction).
-
-        The formulas of :class:`SymbolicRobot` (``M̄ = SᵀMS``, ``h̄ = Sᵀ(M a₀ + h(q, Sẋ))``,
-        ``a₀ = −A⁻¹[J̇_c q̇; J̇_t q̇]``) with its ``M``, ``h`` and drift functions; the
-        linear solves reuse the tracker's block factorization of ``A`` instead of
-        ``casadi.solve`` (4x fewer operations).
-        """
-        sym = self.sym
-        v = ca.mtimes(Smap, xdot)
-        dc, dt = sym.drift_fn(q, v)
-        a0 = -block_solve(A, ca.vertcat(dc, dt))
-        M = sym.mass_matrix_fn(q)
-        h = sym.bias_fn(q, v)
-        Mbar = ca.mtimes([Smap.T, M, Smap])
-        Mbar = 0.5 * (Mbar + Mbar.T)
-        hbar = ca.mtimes(Smap.T, ca.mtimes(M, a0) + h)
-        return Mbar, hbar
-
-    def distribute(self, t: SX, J: SX, F: SX, P: dict[str, SX]) -> tuple[SX, SX]:
-        """``τ = W⁻¹ J (Jᵀ W⁻¹ J)⁻¹ F`` over the active actuators, and the Cholesky singularity test."""
-        failed_now = t + 1e-12 >= P["failed_from"]
-        mask = ca.if_else(failed_now, P["active_after"], SX.ones(self.robot.n_act))
-        winv = mask * P["weights_inv"]
-        WJ = J * ca.repmat(winv, 1, self.n)
-        G = ca.mtimes(J.T, WJ)
-        L, D = ldl_factor(G)
-        y = ldl_solve_factored(L, D, F)
-        tau = winv * ca.mtimes(J, y)
-        Dv = ca.vertcat(*D)
-        ok = ca.mmin(Dv) > RANK_RTOL * ca.mmax(ca.diag(G))
-        return tau, ok
-
-    def nn(
-        self,
-        e: SX,
-        e_dot: SX,
-        xc: SX,
-        xc_dot: SX,
-        xc_ddot: SX,
-        P: dict[str, SX],
-        S: dict[str, SX],
-        out: dict[str, SX],
-    ) -> tuple[SX, ...]:
-        """Lewis NN task force and the weight update (NNImpedanceController.task_force)."""
-        spec, n = self.spec, self.n
-        lam = P["nn_Lambda"]
-        r = e_dot + lam * e
-        ang = list(spec.nn_angular)
-        non_ang = [i for i in range(n) if i not in ang]
-
-        def pose(v: SX) -> list[SX]:
-            return (
-                [v[i] for i in non_ang] + [ca.sin(v[i]) for i in ang] + [ca.cos(v[i]) for i in ang]
-            )
-
-        if spec.nn_mode == "paper":
-            y = [*_elems(e), *_elems(e_dot), *pose(xc), *_elems(xc_dot), *_elems(xc_ddot)]
-        elif spec.nn_mode == "preprocessed":
-            y = [
-                *_elems(lam * e + xc_dot),
-                *_elems(lam * e_dot + xc_ddot),
-                *pose(xc),
-                *_elems(xc_dot),
-                *_elems(xc_ddot),
-            ]
-        else:
-            y = [
-                *_elems(lam * e_dot + xc_ddot),
-                *_elems(lam * e + xc_dot),
-                *pose(xc),
-                *_elems(xc_dot),
-            ]
-        dt = P["period"]
-        f_hat = SX.zeros(n)
-        sq = SX(0)
-        updates = []
-        for j, (_, idx) in enumerate(_nets(spec, n)):
-            V, W = S[f"nn{j}_V"], S[f"nn{j}_W"]
-            ybar = ca.vertcat(1.0, *[y[i] for i in idx])
-            a = ca.mtimes(V.T, ybar)
-            s = 1.0 / (1.0 + ca.exp(-a))
-            sig = ca.vertcat(1.0, s)
-            f_hat = f_hat + ca.mtimes(W.T, sig)
-            sq = sq + (ca.sumsqr(V) + ca.sumsqr(W))
-            updates.append((j, V, W, ybar, a, s, sig))
-        z = ca.sqrt(sq)
-        robust = P["nn_rho"] * (z + P["nn_ZM"]) * r
-        nr = ca.sqrt(ca.dot(r, r))
-        k, eta1, eta2 = P["nn_k"], P["nn_eta1"], P["nn_eta2"]
-
-        def decay_gain(c: SX) -> tuple[SX, SX]:
-            xx = c * dt
-            small = xx < 1e-12
-            return ca.if_else(small, 1.0, ca.exp(-xx)), ca.if_else(small, dt, -ca.expm1(-xx) / c)
-
-        beta_w, gain_w = decay_gain(k * eta2 * nr)
-        beta_v, gain_v = decay_gain(k * eta1 * nr)
-        for j, V, W, ybar, a, s, _sig in updates:
-            ds = (1.0 - s) * s
-            gW = ca.vertcat(1.0, s - ds * a)
-            BW = ca.mtimes(gW, r.T)
-            hV = ca.mtimes(W[1:, :], r) * ds
-            BV = ca.mtimes(ybar, hV.T)
-            out[f"nn{j}_W"] = W * beta_w + BW * (gain_w * eta2)
-            out[f"nn{j}_V"] = V * beta_v + BV * (gain_v * eta1)
-        return r, f_hat, robust, z
+        """``M̄, h̄`` at the tracked ``q``: the reduction law (:func:`ccrobot.laws.tracker.task_dynamics`)."""
+        return task_dynamics(casadi_namespace(), self.terms, q, A, Smap, xdot)
 
     # ------------------------------------------------------------------ law
     def build(
@@ -469,26 +333,29 @@ class SymbolicController:
             xc, xc_dot, xc_ddot = xd, xd_dot, xd_ddot
         q, Smap, converged = self.track(x, S, out)
         J = Smap[self.act, :]
+        xp = casadi_namespace()
         if spec.kind == "pd":
-            e = xc - x
-            e_dot = xc_dot - xdot
-            v = xc_ddot + P["kv"] * e_dot + P["kp"] * e
             Mbar, hbar = self.task_dynamics(q, self._A, Smap, xdot)
-            Ft = ca.mtimes(Mbar, v) + hbar
-            Ft = ca.if_else(P["force_ff"] > 0.5, Ft + F, Ft)
+            pd = _law_params(FLPDParams.template(n), P, "")
+            Ft, e = flpd_task_wrench(xp, pd, x, xdot, xc, xc_dot, xc_ddot, Mbar, hbar, F)
             res.update(e=e, F_task=Ft)
         else:
-            sc = P["nn_scale"]
-            e = sc * (xc - x)
-            e_dot = sc * (xc_dot - xdot)
-            r, f_hat, robust, z = self.nn(e, e_dot, sc * xc, sc * xc_dot, sc * xc_ddot, P, S, out)
-            Ft = sc * (f_hat + P["nn_Kv"] * r + robust)
-            res.update(r=r, e=e, f_hat=f_hat, robust=robust, z_norm=z, F_task=Ft)
+            tmpl = _nn_template(spec, n)
+            nets = range(len(tmpl.weight_shapes()))
+            weights = [(S[f"nn{j}_V"], S[f"nn{j}_W"]) for j in nets]
+            p_nn = _law_params(tmpl, P, "nn_")
+            Ft, nxt, sig = nn_task_force(
+                xp, p_nn, weights, x, xdot, xc, xc_dot, xc_ddot, P["period"]
+            )
+            for j, (V, W) in zip(nets, nxt, strict=True):
+                out[f"nn{j}_V"], out[f"nn{j}_W"] = V, W
+            res.update(sig, F_task=Ft)
             if spec.force_axes:
                 res["k_hat"] = ca.vertcat(
                     *[k_hat[i] if i in k_hat else SX(np.nan) for i in range(n)]
                 )
-        tau, ok = self.distribute(t, J, Ft, P)
+        dist = _law_params(DistributionParams.template(robot.n_act, RANK_RTOL), P, "")
+        tau, ok = distribute(xp, dist, t, J, Ft)
         res.update(tau=tau, ok=ok, converged=converged, xc=xc)
         for key, val in out.items():
             res[f"state:{key}"] = val
