@@ -3,7 +3,10 @@
 The filter turns a desired task trajectory ``x_d`` and the measured contact
 wrench ``F`` into the commanded trajectory ``x_c`` that a position-tracking
 controller (FL-PD, Lewis NN) then follows. It is a pure linear-systems kernel:
-it imports neither :mod:`ccrobot.model` nor :mod:`ccrobot.sim`.
+it imports neither :mod:`ccrobot.model` nor :mod:`ccrobot.sim`. The per-sample
+update is the law :func:`ccrobot.laws.impedance.impedance_step` (the compiled
+engine traces the same function); :class:`ImpedanceFilter` validates its
+inputs and holds its state.
 
 Sign convention
 ---------------
@@ -141,10 +144,16 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
-import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
 from ccrobot.errors import ConfigError
+from ccrobot.laws import NUMPY
+from ccrobot.laws.impedance import (
+    ImpedanceParams,
+    ImpedanceState,
+    impedance_initial_state,
+    impedance_step,
+)
 
 FloatArray = NDArray[np.float64]
 
@@ -318,53 +327,15 @@ class ImpedanceFilter:
         self._dt = float(dt)
         self._n = n
         self._discretization = discretization
-        self._hold_all = discretization == "zoh"
-
         Md, Bd, Kd = config.matrices(n)
-        self._Md, self._Bd, self._Kd = Md, Bd, Kd
-        Minv = np.linalg.inv(Md)
-        self._Minv = Minv
-        self._MinvB = Minv @ Bd
-        self._MinvK = Minv @ Kd
-
-        A = np.zeros((2 * n, 2 * n))
-        A[:n, n:] = np.eye(n)
-        A[n:, :n] = -self._MinvK
-        A[n:, n:] = -self._MinvB
-        eig = np.linalg.eigvals(A)
-        if np.max(eig.real) >= -1e-9 * max(1.0, float(np.max(np.abs(eig)))):
-            raise ConfigError(
-                "ImpedanceConfig: the filter Md ẍ + Bd ẋ + Kd x = u is not asymptotically "
-                f"stable (eigenvalue real parts up to {np.max(eig.real):.3g}); give Bd "
-                "enough damping (e.g. Bd positive definite)"
-            )
-        aug = np.zeros((3 * n, 3 * n))
-        aug[: 2 * n, : 2 * n] = A
-        aug[n : 2 * n, 2 * n :] = Minv
-        E = scipy.linalg.expm(aug * self._dt)
-        self._Phi = np.ascontiguousarray(E[: 2 * n, : 2 * n])
-        self._Gamma = np.ascontiguousarray(E[: 2 * n, 2 * n :])
-
-        # State: deviation z = [e; ė] from the smooth reference selected by
-        # ``_held`` (True = that axis' reference is held, so x_s = 0 there).
-        self._z = np.zeros(2 * n)
-        self._held = np.ones(n, dtype=bool)
-        # Preallocated work buffers (the filter runs at the control rate).
-        self._z_new = np.zeros(2 * n)
-        self._tmp = np.zeros(2 * n)
-        self._held_new = np.zeros(n, dtype=bool)
-        self._force = np.zeros(n, dtype=bool)
-        self._w = np.zeros(n)
-        self._v = np.zeros(n)
-        self._xh = np.zeros(n)
-        self._xh_dot = np.zeros(n)
-        self._xh_ddot = np.zeros(n)
-        self._xs = np.zeros(n)
-        self._xs_dot = np.zeros(n)
-        self._xs_ddot = np.zeros(n)
+        self._params = ImpedanceParams.build(
+            Md, Bd, Kd, config.force_error_gain, self._dt, hold_all=discretization == "zoh"
+        )
+        # Deviation z = [e; ė] from the smooth reference and the axes whose reference is held.
+        self._state = impedance_initial_state(NUMPY, np.zeros(n), np.zeros(n))
         self._xc = np.zeros(n)
         self._xc_dot = np.zeros(n)
-        self._xc_ddot = np.zeros(n)
+        self._force = np.zeros(n, dtype=bool)
         self._initialized = False
 
     # ------------------------------------------------------------------ properties
@@ -387,14 +358,25 @@ class ImpedanceFilter:
         return self._discretization
 
     @property
+    def params(self) -> ImpedanceParams:
+        """The law's parameters (:class:`ccrobot.laws.impedance.ImpedanceParams`)."""
+        return self._params
+
+    @property
+    def state(self) -> ImpedanceState:
+        """The law's state ``(z, held)`` before the next :meth:`step` (copies)."""
+        return ImpedanceState(self._state.z.copy(), self._state.held.copy())
+
+    @property
     def matrices(self) -> tuple[FloatArray, FloatArray, FloatArray]:
         """``(Md, Bd, Kd)``, each (n, n) (copies)."""
-        return self._Md.copy(), self._Bd.copy(), self._Kd.copy()
+        p = self._params
+        return p.Md.copy(), p.Bd.copy(), p.Kd.copy()
 
     @property
     def discrete_matrices(self) -> tuple[FloatArray, FloatArray]:
         """``(Φ, Γ)`` of ``z_{k+1} = Φ z_k + Γ u_k``: (2n, 2n) and (2n, n) (copies)."""
-        return self._Phi.copy(), self._Gamma.copy()
+        return self._params.Phi.copy(), self._params.Gamma.copy()
 
     @property
     def xc(self) -> FloatArray:
@@ -415,13 +397,10 @@ class ImpedanceFilter:
         ``x_c(0) = x_e(0)``, ``ẋ_c(0) = ẋ_e(0)``: pass those values there.
         """
         n = self._n
-        self._xc[:] = _vector("xd0", xd0, n)
-        self._xc_dot[:] = 0.0 if xd0_dot is None else _vector("xd0_dot", xd0_dot, n)
-        self._xc_ddot[:] = 0.0
+        self._xc = _vector("xd0", xd0, n).copy()
+        self._xc_dot = np.zeros(n) if xd0_dot is None else _vector("xd0_dot", xd0_dot, n).copy()
         # Deviation from x_s = 0 (all held): the first step re-bases it.
-        self._z[:n] = self._xc
-        self._z[n:] = self._xc_dot
-        self._held[:] = True
+        self._state = impedance_initial_state(NUMPY, self._xc, self._xc_dot)
         self._initialized = True
 
     def _parse_force_axes(self, force_axes: ArrayLike | Sequence[int] | None) -> bool:
@@ -487,17 +466,9 @@ class ImpedanceFilter:
         n = self._n
         if not self._initialized:
             self.reset(xd, xd_dot)
-        xs, xs_dot, xs_ddot = self._xs, self._xs_dot, self._xs_ddot
-        xh, xh_dot, xh_ddot = self._xh, self._xh_dot, self._xh_ddot
-        w, v = self._w, self._v
-        xs[:] = xd
-        xs_dot[:] = xd_dot
-        xs_ddot[:] = xd_ddot
-        np.negative(F, out=w)  # position axes: paper eq. (23) with F_e = -F
-
         force = self._force
-        any_force = self._parse_force_axes(force_axes)
-        if any_force:
+        fd = ke = xe = xe_dot = xe_ddot = None
+        if self._parse_force_axes(force_axes):
             if Fd is None or x_env is None or stiffness_estimate is None:
                 raise ConfigError(
                     "step: force_axes given, so Fd, x_env and stiffness_estimate are required"
@@ -510,72 +481,25 @@ class ImpedanceFilter:
                     "> 0 [N/m] (use the estimator's lower-bounded estimate)"
                 )
             xe = _vector("x_env", x_env, n)
-            f = np.asarray(F, dtype=float)
-            # Paper Sec. 3: desired force / estimated stiffness gives the desired position;
-            # its derivatives are those of x_env (d/dt of Fd/K̂e taken as zero, as the paper).
-            xh[force] = xe[force] + fd[force] / ke[force]
-            xh_dot[force] = 0.0 if x_env_dot is None else _vector("x_env_dot", x_env_dot, n)[force]
-            xh_ddot[force] = (
-                0.0 if x_env_ddot is None else _vector("x_env_ddot", x_env_ddot, n)[force]
-            )
-            w[force] = self._config.force_error_gain * (fd[force] - f[force])
-
-        held = self._held_new
-        if self._hold_all:
-            held[:] = True
-        else:
-            held[:] = force
-        if held.any():
-            # Held axes: move the reference from x_s into the held input x_h.
-            pos_held = held & ~force
-            xh[pos_held] = xs[pos_held]
-            xh_dot[pos_held] = xs_dot[pos_held]
-            xh_ddot[pos_held] = xs_ddot[pos_held]
-            xh[~held] = 0.0
-            xh_dot[~held] = 0.0
-            xh_ddot[~held] = 0.0
-            xs[held] = 0.0
-            xs_dot[held] = 0.0
-            xs_ddot[held] = 0.0
-            # w' = Md ẍ_h + Bd ẋ_h + Kd x_h + w (held over the sample)
-            np.dot(self._Md, xh_ddot, out=v)
-            w += v
-            np.dot(self._Bd, xh_dot, out=v)
-            w += v
-            np.dot(self._Kd, xh, out=v)
-            w += v
-
-        z = self._z
-        e, e_dot = z[:n], z[n:]
-        changed = held != self._held
-        if changed.any():
-            # Re-base e so that x_c = x_s + e stays continuous across a mode change.
-            # Old smooth reference on an axis is x_d if it was not held, else 0.
-            was_smooth = changed & ~self._held
-            now_smooth = changed & ~held
-            e[was_smooth] += np.asarray(xd, dtype=float)[was_smooth]
-            e_dot[was_smooth] += np.asarray(xd_dot, dtype=float)[was_smooth]
-            e[now_smooth] -= xs[now_smooth]
-            e_dot[now_smooth] -= xs_dot[now_smooth]
-            self._held[:] = held
-
-        xc, xc_dot, xc_ddot = self._xc, self._xc_dot, self._xc_ddot
-        np.add(xs, e, out=xc)
-        np.add(xs_dot, e_dot, out=xc_dot)
-        # ẍ_c = ẍ_s + M_d^{-1} (w' - B_d ė - K_d e), the ODE at t_k with the held input.
-        np.dot(self._Minv, w, out=xc_ddot)
-        np.dot(self._MinvB, e_dot, out=v)
-        xc_ddot -= v
-        np.dot(self._MinvK, e, out=v)
-        xc_ddot -= v
-        xc_ddot += xs_ddot
-
-        # Exact ZOH propagation of the deviation: z_{k+1} = Φ z_k + Γ w'_k.
-        z_new, tmp = self._z_new, self._tmp
-        np.dot(self._Phi, z, out=z_new)
-        np.dot(self._Gamma, w, out=tmp)
-        np.add(z_new, tmp, out=z)
-        return xc.copy(), xc_dot.copy(), xc_ddot.copy()
+            xe_dot = None if x_env_dot is None else _vector("x_env_dot", x_env_dot, n)
+            xe_ddot = None if x_env_ddot is None else _vector("x_env_ddot", x_env_ddot, n)
+        xc, xc_dot, xc_ddot, self._state = impedance_step(
+            NUMPY,
+            self._params,
+            self._state,
+            _vector("xd", xd, n),
+            _vector("xd_dot", xd_dot, n),
+            _vector("xd_ddot", xd_ddot, n),
+            _vector("F", F, n),
+            tuple(int(i) for i in np.flatnonzero(force)),
+            fd,
+            xe,
+            ke,
+            xe_dot,
+            xe_ddot,
+        )
+        self._xc, self._xc_dot = xc, xc_dot
+        return xc.copy(), xc_dot.copy(), xc_ddot
 
 
 __all__ = ["DISCRETIZATIONS", "ImpedanceConfig", "ImpedanceFilter", "MatrixParam"]

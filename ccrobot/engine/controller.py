@@ -41,6 +41,7 @@ from ccrobot.errors import ConfigError
 from ccrobot.laws import casadi_namespace
 from ccrobot.laws.distribution import DistributionParams, distribute
 from ccrobot.laws.flpd import FLPDParams, flpd_task_wrench
+from ccrobot.laws.impedance import ImpedanceParams, ImpedanceState, impedance_step
 from ccrobot.laws.nn import INPUT_MODES, NNParams, nn_task_force
 from ccrobot.laws.params import runtime_values, with_runtime
 from ccrobot.laws.tracker import TRACKER_ITERATIONS, task_dynamics, track
@@ -94,11 +95,7 @@ def controller_parameters(layout: Layout, robot: RobotModel, spec: ControllerSpe
     _add_law_slots(layout, "traj_", TrajectoryParams.template(n))
     _add_law_slots(layout, "", DistributionParams.template(na, RANK_RTOL))
     if spec.impedance:
-        for k in ("Md", "Bd", "Kd", "Minv", "MinvB", "MinvK"):
-            layout.add(f"imp_{k}", n, n)
-        layout.add("imp_Phi", 2 * n, 2 * n)
-        layout.add("imp_Gamma", 2 * n, n)
-        layout.add("imp_g", 1)
+        _add_law_slots(layout, "imp_", ImpedanceParams.template(n))
         layout.add("imp_Fd", n)
     if spec.force_axes:
         layout.add("est_disc", 12)
@@ -250,46 +247,24 @@ class SymbolicController:
         S: dict[str, SX],
         out: dict[str, SX],
     ) -> tuple[SX, SX, SX]:
-        """:meth:`ImpedanceFilter.step` (deviation discretization) for the structural force axes."""
-        n = self.n
-        force = set(self.spec.force_axes)
-        xs, xs_dot, xs_ddot = _elems(xd), _elems(xd_dot), _elems(xd_ddot)
-        w = [-F[i] for i in range(n)]
-        xh = [SX(0)] * n
-        for i in force:
-            xh[i] = x_env[i] + P["imp_Fd"][i] / k_hat[i]
-            w[i] = P["imp_g"] * (P["imp_Fd"][i] - F[i])
-            xs[i] = xs_dot[i] = xs_ddot[i] = SX(0)
-        wv = ca.vertcat(*w)
-        if force:
-            zero = SX.zeros(n)
-            wv = wv + ca.mtimes(P["imp_Md"], zero)  # ẍ_h = 0 (no x_env derivatives)
-            wv = wv + ca.mtimes(P["imp_Bd"], zero)  # ẋ_h = 0
-            wv = wv + ca.mtimes(P["imp_Kd"], ca.vertcat(*xh))
-        z = S["imp_z"]
-        held_prev = S["imp_held"]
-        e, e_dot = _elems(z[:n]), _elems(z[n:])
-        for i in range(n):
-            was_held = held_prev[i] > 0.5
-            if i in force:  # held now: re-base if it was smooth (x_s was x_d)
-                e[i] = ca.if_else(was_held, e[i], e[i] + xd[i])
-                e_dot[i] = ca.if_else(was_held, e_dot[i], e_dot[i] + xd_dot[i])
-            else:  # smooth now: re-base if it was held (x_s was 0)
-                e[i] = ca.if_else(was_held, e[i] - xs[i], e[i])
-                e_dot[i] = ca.if_else(was_held, e_dot[i] - xs_dot[i], e_dot[i])
-        ev, edv = ca.vertcat(*e), ca.vertcat(*e_dot)
-        xsv, xsdv, xsddv = ca.vertcat(*xs), ca.vertcat(*xs_dot), ca.vertcat(*xs_ddot)
-        xc = xsv + ev
-        xc_dot = xsdv + edv
-        xc_ddot = (
-            ca.mtimes(P["imp_Minv"], wv)
-            - ca.mtimes(P["imp_MinvB"], edv)
-            - ca.mtimes(P["imp_MinvK"], ev)
-            + xsddv
+        """:func:`ccrobot.laws.impedance.impedance_step` for the structural force axes."""
+        force = self.spec.force_axes
+        p = _law_params(ImpedanceParams.template(self.n), P, "imp_")
+        stiffness = ca.vertcat(*[k_hat.get(i, SX(1.0)) for i in range(self.n)]) if force else None
+        xc, xc_dot, xc_ddot, nxt = impedance_step(
+            casadi_namespace(),
+            p,
+            ImpedanceState(S["imp_z"], S["imp_held"]),
+            xd,
+            xd_dot,
+            xd_ddot,
+            F,
+            force,
+            P["imp_Fd"] if force else None,
+            x_env,
+            stiffness,
         )
-        zz = ca.vertcat(ev, edv)
-        out["imp_z"] = ca.mtimes(P["imp_Phi"], zz) + ca.mtimes(P["imp_Gamma"], wv)
-        out["imp_held"] = ca.vertcat(*[SX(1.0 if i in force else 0.0) for i in range(n)])
+        out["imp_z"], out["imp_held"] = SX(nxt.z), SX(nxt.held)
         return xc, xc_dot, xc_ddot
 
     def track(self, x: SX, S: dict[str, SX], out: dict[str, SX]) -> tuple[SX, SX, SX]:

@@ -306,22 +306,11 @@ def _controller_values(
         vals["active_after"], vals["failed_from"] = mask, dist.config.failed_from
     cmd = controller.command
     if spec.impedance:
-        filt = cmd.filter
-        Md, Bd, Kd = filt.matrices
-        Minv = np.linalg.inv(Md)
-        Phi, Gamma = filt.discrete_matrices
-        vals.update(
-            imp_Md=Md,
-            imp_Bd=Bd,
-            imp_Kd=Kd,
-            imp_Minv=Minv,
-            imp_MinvB=Minv @ Bd,
-            imp_MinvK=Minv @ Kd,
-            imp_Phi=Phi,
-            imp_Gamma=Gamma,
-            imp_g=filt.config.force_error_gain,
-            imp_Fd=cmd.Fd,
-        )
+        if cmd.filter.params.hold_all:
+            raise ConfigError(
+                "the compiled engine implements the 'deviation' impedance filter only"
+            )
+        vals.update(_law_values("imp_", cmd.filter.params), imp_Fd=cmd.Fd)
     if spec.force_axes:
         est = next(iter(cmd.estimators.values()))
         c = est.config
@@ -361,14 +350,9 @@ def _initial_state(
     if spec.kind != "none":
         trk = controller.tracker
         vals.update(trk_q=trk.q, trk_S=trk.S, trk_x=trk.x)
-    if spec.impedance:
-        xd, xd_dot, _ = traj(0.0)
-        x0, x0_dot = xd.copy(), xd_dot.copy()
-        mask = controller.command.force_mask
-        x0[mask] = m0.x[mask]
-        x0_dot[mask] = 0.0
-        vals["imp_z"] = np.concatenate([x0, x0_dot])
-        vals["imp_held"] = np.ones(engine.robot.n_task)
+    if spec.impedance:  # the numpy filter's state after its reset
+        st = controller.command.filter.state
+        vals["imp_z"], vals["imp_held"] = st.z, st.held
     for i in spec.force_axes:
         c = controller.command.estimators[i].config
         theta = np.array([c.initial_stiffness, c.initial_damping, c.initial_inertia])
