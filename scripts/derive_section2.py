@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from ccrobot.errors import OutputError
+from ccrobot.report.section2_markdown import section2_markdown
 from ccrobot.symbolic.section2 import verify_section2
 
 
@@ -23,7 +24,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     report = verify_section2(n_instances=args.instances, seed=args.seed)
     try:
-        args.out.write_text(report.to_markdown(), encoding="utf-8")
+        args.out.write_text(section2_markdown(report), encoding="utf-8")
     except OSError as exc:
         raise OutputError(f"cannot write {args.out}: {exc}") from exc
     print(f"wrote {args.out}")

@@ -1,4 +1,4 @@
-"""Tests of ccrobot.symbolic.section2: the paper's Section 2 as a checked derivation.
+"""Tests of the ccrobot.symbolic.section2 package: the paper's Section 2 as a checked derivation.
 
 Every verdict of the report is recomputed here on fresh random instances
 (seeds other than the report's 0) with an independent numpy reference of the
@@ -417,12 +417,10 @@ def test_json_schema(report):
     assert set(d["pd_law_16"]) == {"stable_as_printed", "stable_form"}
 
 
-def test_text_and_markdown(report):
+def test_text(report):
     text = report.to_text()
     assert "Ω = (Ji Me⁻¹ − Jh M⁻¹ Jhᵀ)⁻¹" in text and "Ω = (Ji Me⁻¹ + Jh M⁻¹ Jhᵀ)⁻¹" in text
     assert "FAILS" in text and "(21)" in text
-    md = report.to_markdown()
-    assert r"\Omega" in md and r"\Delta" in md and "| (14) |" in md
 
 
 def test_cli_json_is_one_object(capsys):
