@@ -107,13 +107,13 @@ from typing import Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.special import expit
 
 from ccrobot.errors import ConfigError
+from ccrobot.laws import NUMPY
+from ccrobot.laws import nn as law
+from ccrobot.laws.nn import INPUT_MODES
 
 FloatArray = NDArray[np.float64]
-
-INPUT_MODES = ("paper", "preprocessed", "partitioned")
 
 
 # ---------------------------------------------------------------------- config
@@ -249,8 +249,7 @@ def input_size(n_task: int, mode: str = "paper", angular: Sequence[int] = ()) ->
     """Length of ``y`` from :func:`build_input` (without the bias)."""
     if mode not in INPUT_MODES:
         raise ConfigError(f"mode: got {mode!r}; valid: {', '.join(INPUT_MODES)}")
-    n_pose = n_task + len(_angular_indices(angular, n_task))
-    return (3 if mode == "partitioned" else 4) * n_task + n_pose
+    return law.input_size(n_task, mode, _angular_indices(angular, n_task))
 
 
 def build_input(
@@ -264,7 +263,7 @@ def build_input(
     angular: Sequence[int] = (),
     out: FloatArray | None = None,
 ) -> FloatArray:
-    """NN input ``y`` (paper eq. 34 and the Sec. 4 preprocessing).
+    """NN input ``y`` (paper eq. 34 and the Sec. 4 preprocessing): :func:`ccrobot.laws.nn.nn_input`.
 
     Layouts are in the module docstring.
 
@@ -282,73 +281,40 @@ def build_input(
     xd = np.asarray(xd, dtype=float)
     n = xd.shape[0]
     size = input_size(n, mode, angular)
-    y = np.empty(size) if out is None else out
-    if y.shape != (size,):
-        raise ConfigError(f"out: has shape {y.shape}; expected ({size},)")
+    if out is not None and out.shape != (size,):
+        raise ConfigError(f"out: has shape {out.shape}; expected ({size},)")
+    vec = [np.asarray(v, dtype=float) for v in (e, e_dot, xd, xd_dot, xd_ddot)]
     lam = np.asarray(Lambda, dtype=float)
-    ang = list(_angular_indices(angular, n))
-    non_ang = [i for i in range(n) if i not in ang]
-    n_pose = n + len(ang)
-
-    def pose(start: int) -> None:
-        m = len(non_ang)
-        y[start : start + m] = xd[non_ang]
-        y[start + m : start + m + len(ang)] = np.sin(xd[ang])
-        y[start + m + len(ang) : start + n_pose] = np.cos(xd[ang])
-
-    if mode == "paper":
-        y[0:n] = e
-        y[n : 2 * n] = e_dot
-        pose(2 * n)
-        y[2 * n + n_pose : 3 * n + n_pose] = xd_dot
-        y[3 * n + n_pose :] = xd_ddot
-    elif mode == "preprocessed":
-        np.multiply(lam, e, out=y[0:n])
-        y[0:n] += xd_dot
-        np.multiply(lam, e_dot, out=y[n : 2 * n])
-        y[n : 2 * n] += xd_ddot
-        pose(2 * n)
-        y[2 * n + n_pose : 3 * n + n_pose] = xd_dot
-        y[3 * n + n_pose :] = xd_ddot
-    else:  # partitioned
-        np.multiply(lam, e_dot, out=y[0:n])
-        y[0:n] += xd_ddot
-        np.multiply(lam, e, out=y[n : 2 * n])
-        y[n : 2 * n] += xd_dot
-        pose(2 * n)
-        y[2 * n + n_pose :] = xd_dot
-    return y
+    y = law.nn_input(NUMPY, mode, _angular_indices(angular, n), *vec, lam)
+    if out is None:
+        return y
+    out[:] = y
+    return out
 
 
 # ---------------------------------------------------------------------- layers
 def hidden_layer(a: ArrayLike, out: FloatArray | None = None) -> FloatArray:
     """``σ̂ = [1; s(a)]`` with the logistic sigmoid ``s``, shape (n_h + 1,)."""
-    a = np.asarray(a, dtype=float)
-    sig = np.empty(a.shape[0] + 1) if out is None else out
-    sig[0] = 1.0
-    expit(a, out=sig[1:])
-    return sig
+    sig = law.hidden_layer(NUMPY, np.asarray(a, dtype=float))
+    if out is None:
+        return sig
+    out[:] = sig
+    return out
 
 
 def hidden_layer_jacobian(a: ArrayLike) -> FloatArray:
     """``σ̂' = ∂σ̂/∂a``, shape (n_h + 1, n_h): zero bias row over ``diag(s(1-s))``."""
     a = np.asarray(a, dtype=float)
-    s = expit(a)
+    s = law.sigmoid(NUMPY, a)
     jac = np.zeros((a.shape[0] + 1, a.shape[0]))
     jac[1:, :] = np.diag(s * (1.0 - s))
     return jac
 
 
-def _decay_and_gain(c: float, dt: float) -> tuple[float, float]:
-    """``(e^{-c dt}, (1 - e^{-c dt}) / c)`` with the ``c -> 0`` limit ``(1, dt)``."""
-    x = c * dt
-    if x < 1e-12:
-        return 1.0, dt
-    return math.exp(-x), -math.expm1(-x) / c
-
-
 class TwoLayerNN:
     """Two-layer sigmoid network ``f̂(y) = Ŵ^T σ̂(V̂^T ȳ)`` with zero initial weights.
+
+    Holds the weights; the arithmetic is :mod:`ccrobot.laws.nn`.
 
     Args:
         n_in: Input size (without the bias).
@@ -361,21 +327,8 @@ class TwoLayerNN:
             if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
                 raise ConfigError(f"{name}: got {v!r}; must be an integer >= 1")
         self._n_in, self._nh, self._n_out = int(n_in), int(n_hidden), int(n_out)
-        ni, nh, no = self._n_in, self._nh, self._n_out
-        self._V = np.zeros((ni + 1, nh))
-        self._W = np.zeros((nh + 1, no))
-        # Preallocated work buffers.
-        self._ybar = np.zeros(ni + 1)
-        self._ybar[0] = 1.0
-        self._a = np.zeros(nh)
-        self._sig = np.zeros(nh + 1)
-        self._sig[0] = 1.0
-        self._ds = np.zeros(nh)  # s (1 - s), the nonzero block of σ̂'
-        self._gW = np.zeros(nh + 1)  # σ̂ - σ̂' a
-        self._hV = np.zeros(nh)  # σ̂'^T Ŵ r
-        self._BW = np.zeros((nh + 1, no))
-        self._BV = np.zeros((ni + 1, nh))
-        self._f = np.zeros(no)
+        self._V = np.zeros((self._n_in + 1, self._nh))
+        self._W = np.zeros((self._nh + 1, self._n_out))
 
     # ------------------------------------------------------------------ shape/state
     @property
@@ -400,6 +353,11 @@ class TwoLayerNN:
         """``Ŵ``, (n_hidden + 1, n_out); row 0 multiplies the hidden bias (copy)."""
         return self._W.copy()
 
+    @property
+    def weights(self) -> list[tuple[FloatArray, FloatArray]]:
+        """``[(V̂, Ŵ)]``: the law's weight list (the arrays themselves, not copies)."""
+        return [(self._V, self._W)]
+
     def set_weights(self, V: ArrayLike, W: ArrayLike) -> None:
         """Overwrite the weights (shapes as :attr:`V`, :attr:`W`)."""
         V = np.asarray(V, dtype=float)
@@ -412,6 +370,11 @@ class TwoLayerNN:
         self._V[:] = V
         self._W[:] = W
 
+    def set_weight_list(self, weights: Sequence[tuple[ArrayLike, ArrayLike]]) -> None:
+        """Overwrite the weights from a list like :attr:`weights`."""
+        ((V, W),) = weights
+        self.set_weights(V, W)
+
     def reset(self) -> None:
         """Zero all weights (the paper's untrained start)."""
         self._V[:] = 0.0
@@ -419,52 +382,31 @@ class TwoLayerNN:
 
     def frobenius_norm(self) -> float:
         """``‖blockdiag(V̂, Ŵ)‖_F = sqrt(‖V̂‖_F² + ‖Ŵ‖_F²)``."""
-        return math.sqrt(float(np.vdot(self._V, self._V)) + float(np.vdot(self._W, self._W)))
+        return math.sqrt(self.squared_norm())
 
     def squared_norm(self) -> float:
         """``‖V̂‖_F² + ‖Ŵ‖_F²``."""
-        return float(np.vdot(self._V, self._V)) + float(np.vdot(self._W, self._W))
+        return float(law.squared_norm(NUMPY, self.weights))
 
     # ------------------------------------------------------------------ evaluation
-    def _hidden(self, y: ArrayLike) -> None:
-        ybar = self._ybar
-        ybar[1:] = y
-        np.dot(ybar, self._V, out=self._a)  # a = V̂^T ȳ
-        expit(self._a, out=self._sig[1:])
+    def _pre_activation(self, y: ArrayLike) -> FloatArray:
+        return self._V.T @ np.concatenate([[1.0], np.asarray(y, dtype=float)])
 
     def forward(self, y: ArrayLike, out: FloatArray | None = None) -> FloatArray:
         """``f̂(y) = Ŵ^T σ̂(V̂^T ȳ)`` (paper eq. 37), shape (n_out,)."""
-        self._hidden(y)
-        f = np.empty(self._n_out) if out is None else out
-        np.dot(self._sig, self._W, out=f)
-        return f
+        f = law.net_forward(NUMPY, self._V, self._W, np.asarray(y, dtype=float))
+        if out is None:
+            return f
+        out[:] = f
+        return out
 
     def hidden(self, y: ArrayLike) -> FloatArray:
-        """``σ̂ = [1; s(V̂^T ȳ)]``, (n_hidden + 1,) (copy)."""
-        self._hidden(y)
-        return self._sig.copy()
+        """``σ̂ = [1; s(V̂^T ȳ)]``, (n_hidden + 1,)."""
+        return hidden_layer(self._pre_activation(y))
 
     def hidden_jacobian(self, y: ArrayLike) -> FloatArray:
         """``σ̂'`` at ``a = V̂^T ȳ``, (n_hidden + 1, n_hidden)."""
-        self._hidden(y)
-        return hidden_layer_jacobian(self._a)
-
-    def _backprop_terms(self, y: ArrayLike, r: FloatArray) -> None:
-        """``B_W = (σ̂ - σ̂' V̂^T ȳ) r^T`` and ``B_V = ȳ (σ̂'^T Ŵ r)^T``, old weights."""
-        self._hidden(y)
-        s = self._sig[1:]
-        ds = self._ds
-        np.subtract(1.0, s, out=ds)
-        ds *= s
-        gW = self._gW
-        gW[0] = 1.0  # bias row of σ̂' is zero
-        np.multiply(ds, self._a, out=gW[1:])
-        np.subtract(s, gW[1:], out=gW[1:])
-        np.outer(gW, r, out=self._BW)
-        hV = self._hV
-        np.dot(self._W[1:], r, out=hV)  # the bias row of Ŵ meets the zero row of σ̂'
-        hV *= ds
-        np.outer(self._ybar, hV, out=self._BV)
+        return hidden_layer_jacobian(self._pre_activation(y))
 
     def weight_derivatives(
         self, y: ArrayLike, r: ArrayLike, eta1: float, eta2: float, k: float
@@ -474,17 +416,14 @@ class TwoLayerNN:
         Returns:
             ``(V̂̇, Ŵ̇)`` with the shapes of ``V̂`` and ``Ŵ`` (new arrays).
         """
+        y = np.asarray(y, dtype=float)
         r = np.asarray(r, dtype=float)
-        self._backprop_terms(y, r)
-        nr = float(np.linalg.norm(r))
-        V_dot = eta1 * self._BV - k * eta1 * nr * self._V
-        W_dot = eta2 * self._BW - k * eta2 * nr * self._W
-        return V_dot, W_dot
+        return law.weight_derivatives(NUMPY, self._V, self._W, y, r, eta1, eta2, k)
 
     def update(
         self, y: ArrayLike, r: ArrayLike, dt: float, eta1: float, eta2: float, k: float
     ) -> None:
-        """Advance ``V̂, Ŵ`` by ``dt`` with (39)–(40) (scheme in the module docstring).
+        """Advance ``V̂, Ŵ`` by ``dt`` with (39)–(40) (:func:`ccrobot.laws.nn.net_update`).
 
         Args:
             y: NN input, (n_in,).
@@ -493,21 +432,9 @@ class TwoLayerNN:
             eta1, eta2: Learning rates (scalars ``>= 0``).
             k: e-modification gain ``>= 0``.
         """
+        y = np.asarray(y, dtype=float)
         r = np.asarray(r, dtype=float)
-        self._backprop_terms(y, r)
-        nr = math.sqrt(float(np.dot(r, r)))
-        beta_w, gain_w = _decay_and_gain(k * eta2 * nr, dt)
-        beta_v, gain_v = _decay_and_gain(k * eta1 * nr, dt)
-        if beta_w != 1.0:
-            self._W *= beta_w
-        if eta2 != 0.0:
-            self._BW *= gain_w * eta2
-            self._W += self._BW
-        if beta_v != 1.0:
-            self._V *= beta_v
-        if eta1 != 0.0:
-            self._BV *= gain_v * eta1
-            self._V += self._BV
+        self._V, self._W = law.net_update(NUMPY, self._V, self._W, y, r, dt, eta1, eta2, k)
 
 
 class PartitionedNN:
@@ -524,33 +451,21 @@ class PartitionedNN:
             ``(mass, coriolis, friction)`` triple.
     """
 
-    NAMES = ("mass", "coriolis", "friction")
+    NAMES = law.PARTITION_NAMES
 
     def __init__(self, n_task: int, n_pose: int, n_hidden: int | Sequence[int] = 10) -> None:
         if isinstance(n_task, bool) or not isinstance(n_task, (int, np.integer)) or n_task < 1:
             raise ConfigError(f"n_task: got {n_task!r}; must be an integer >= 1")
         if not isinstance(n_pose, (int, np.integer)) or n_pose < n_task:
             raise ConfigError(f"n_pose: got {n_pose!r}; must be an integer >= n_task ({n_task})")
-        nh = (n_hidden,) * 3 if isinstance(n_hidden, (int, np.integer)) else tuple(n_hidden)
-        if len(nh) != 3:
-            raise ConfigError(f"n_hidden: got {n_hidden!r}; give an int or three ints")
+        nh = law.hidden_sizes(n_hidden, 3)
         n, p = int(n_task), int(n_pose)
-        acc = np.arange(0, n)
-        vel_ref = np.arange(n, 2 * n)
-        pose = np.arange(2 * n, 2 * n + p)
-        vel = np.arange(2 * n + p, 3 * n + p)
+        self._index = tuple(np.array(i, dtype=np.intp) for i in law.partition_indices(n, p))
         self._n_in = 3 * n + p
         self._n_out = n
-        self._index = (
-            np.concatenate([acc, pose]),
-            np.concatenate([vel_ref, vel, pose]),
-            vel.copy(),
-        )
         self._nets = tuple(
             TwoLayerNN(idx.size, int(h), n) for idx, h in zip(self._index, nh, strict=True)
         )
-        self._y_sub = tuple(np.zeros(idx.size) for idx in self._index)
-        self._f_sub = np.zeros(n)
 
     @property
     def n_in(self) -> int:
@@ -570,37 +485,51 @@ class PartitionedNN:
         """Indices of ``y`` fed to each sub-network (copies)."""
         return {name: idx.copy() for name, idx in zip(self.NAMES, self._index, strict=True)}
 
+    @property
+    def weights(self) -> list[tuple[FloatArray, FloatArray]]:
+        """``[(V̂, Ŵ)]`` per sub-network (the law's weight list; the arrays themselves)."""
+        return [pair for net in self._nets for pair in net.weights]
+
+    def set_weight_list(self, weights: Sequence[tuple[ArrayLike, ArrayLike]]) -> None:
+        """Overwrite the weights from a list like :attr:`weights`."""
+        if len(weights) != len(self._nets):
+            raise ConfigError(f"weights: got {len(weights)} pairs; expected {len(self._nets)}")
+        for net, (V, W) in zip(self._nets, weights, strict=True):
+            net.set_weights(V, W)
+
     def reset(self) -> None:
         for net in self._nets:
             net.reset()
 
-    def _gather(self, y: ArrayLike) -> None:
+    def _check(self, y: ArrayLike) -> FloatArray:
         y = np.asarray(y, dtype=float)
         if y.shape != (self._n_in,):
             raise ConfigError(f"y: has shape {y.shape}; expected ({self._n_in},)")
-        for idx, buf in zip(self._index, self._y_sub, strict=True):
-            np.take(y, idx, out=buf)
+        return y
 
     def forward(self, y: ArrayLike, out: FloatArray | None = None) -> FloatArray:
         """Sum of the three sub-network outputs, (n_task,)."""
-        self._gather(y)
-        f = np.zeros(self._n_out) if out is None else out
-        f[:] = 0.0
-        for net, ys in zip(self._nets, self._y_sub, strict=True):
-            f += net.forward(ys, out=self._f_sub)
-        return f
+        f, _ = law.networks_forward(NUMPY, self.weights, self._index, self._check(y))
+        if out is None:
+            return f
+        out[:] = f
+        return out
 
     def update(
         self, y: ArrayLike, r: ArrayLike, dt: float, eta1: float, eta2: float, k: float
     ) -> None:
         """Tune every sub-network with (39)–(40) on its input and the common ``r``."""
-        self._gather(y)
-        for net, ys in zip(self._nets, self._y_sub, strict=True):
-            net.update(ys, r, dt, eta1, eta2, k)
+        y = self._check(y)
+        for net, idx in zip(self._nets, self._index, strict=True):
+            net.update(y[idx], r, dt, eta1, eta2, k)
+
+    def squared_norm(self) -> float:
+        """Squared Frobenius norm of the block diagonal of all six weight matrices."""
+        return float(law.squared_norm(NUMPY, self.weights))
 
     def frobenius_norm(self) -> float:
         """Frobenius norm of the block diagonal of all six weight matrices."""
-        return math.sqrt(sum(net.squared_norm() for net in self._nets))
+        return math.sqrt(self.squared_norm())
 
 
 class TaskNetwork(Protocol):
@@ -632,10 +561,11 @@ def robustifying_term(
     Z_norm: float, r: ArrayLike, rho: float, ZM: float, out: FloatArray | None = None
 ) -> FloatArray:
     """``v = ρ (‖Ẑ‖_F + Z_M) r`` (paper eq. 38), shape of ``r``."""
-    r = np.asarray(r, dtype=float)
-    v = np.empty_like(r) if out is None else out
-    np.multiply(r, rho * (Z_norm + ZM), out=v)
-    return v
+    v = law.robustifying_term(NUMPY, Z_norm, np.asarray(r, dtype=float), rho, ZM)
+    if out is None:
+        return v
+    out[:] = v
+    return out
 
 
 @dataclass(frozen=True)
@@ -658,7 +588,7 @@ class LewisForceTerms:
 def lewis_task_force(
     nn: TaskNetwork, y: ArrayLike, r: ArrayLike, cfg: NNConfig
 ) -> tuple[FloatArray, LewisForceTerms]:
-    """Task force ``F = f̂(y) + K_v r + v`` (paper eq. 35).
+    """Task force ``F = f̂(y) + K_v r + v`` (paper eq. 35; :func:`ccrobot.laws.nn.lewis_force`).
 
     Does not change the weights (call ``nn.update`` for that). With zero
     weights ``F = (K_v + ρ Z_M) r`` exactly.
@@ -675,10 +605,10 @@ def lewis_task_force(
     r = np.asarray(r, dtype=float)
     n = r.shape[0]
     f_hat = nn.forward(y)
-    feedback = cfg.kv_vector(n) * r
     z_norm = nn.frobenius_norm()
-    robust = robustifying_term(z_norm, r, cfg.rho, cfg.ZM)
-    F = f_hat + feedback + robust
+    F, feedback, robust = law.lewis_force(
+        NUMPY, f_hat, z_norm, r, cfg.kv_vector(n), cfg.rho, cfg.ZM
+    )
     return F, LewisForceTerms(f_hat=f_hat, feedback=feedback, robust=robust, z_norm=z_norm)
 
 

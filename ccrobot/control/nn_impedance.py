@@ -10,7 +10,9 @@ the NN law tracks it:
 
 with the weights tuned online by (39)–(40) (:mod:`ccrobot.control.nn`),
 zero initial weights and no offline training; ``F`` is mapped to the
-actuators by the redundancy resolution. The controller needs the nominal
+actuators by the redundancy resolution. The law is
+:func:`ccrobot.laws.nn.nn_task_force` (the compiled engine traces the same
+function); this class holds the weights and the command generator. The controller needs the nominal
 model only for kinematics (``q(x)`` and ``J``), not for dynamics.
 
 Departures from the paper (options; the defaults are the paper's law):
@@ -41,8 +43,10 @@ from ccrobot.control.base import (
     RedundancyConfig,
     TorqueDistributor,
 )
-from ccrobot.control.nn import NNConfig, build_input, input_size, make_network
+from ccrobot.control.nn import NNConfig, make_network
 from ccrobot.errors import ConfigError
+from ccrobot.laws import NUMPY
+from ccrobot.laws.nn import NNParams, nn_task_force
 from ccrobot.model.robot import RobotModel
 from ccrobot.types import FloatArray, Measurement
 
@@ -96,7 +100,20 @@ class NNImpedanceController:
                 f"controller.task_scale = {s.tolist()}: needs 1 or {n} finite entries > 0"
             )
         self.net = make_network(cfg, n)
-        self._y = np.zeros(input_size(n, cfg.input_mode, cfg.angular_coordinates))
+        self.params = NNParams(
+            Lambda=self.Lambda,
+            Kv=self.Kv,
+            rho=self.rho,
+            scale=self.scale,
+            ZM=cfg.ZM,
+            eta1=cfg.eta1,
+            eta2=cfg.eta2,
+            k=cfg.k,
+            n_task=n,
+            n_hidden=cfg.n_hidden,
+            input_mode=cfg.input_mode,
+            angular=cfg.angular_coordinates,
+        )
         self.distribute = TorqueDistributor(robot, redundancy)
         self.tracker = ConfigurationTracker(robot)
         self._sig: dict[str, FloatArray | float] = {}
@@ -107,38 +124,13 @@ class NNImpedanceController:
         self.command.reset(t0, measurement)
 
     def task_force(self, t: float, m: Measurement) -> FloatArray:
-        cfg = self.config.nn
+        """Task wrench for this tick; advances the weights to the next tick."""
         xc, xc_dot, xc_ddot = self.command.step(t, m)
-        s = self.scale
-        e = s * (xc - m.x)
-        e_dot = s * (xc_dot - m.xdot)
-        r = e_dot + self.Lambda * e
-        y = build_input(
-            e,
-            e_dot,
-            s * xc,
-            s * xc_dot,
-            s * xc_ddot,
-            self.Lambda,
-            cfg.input_mode,
-            cfg.angular_coordinates,
-            out=self._y,
+        F, weights, sig = nn_task_force(
+            NUMPY, self.params, self.net.weights, m.x, m.xdot, xc, xc_dot, xc_ddot, self.dt
         )
-        f_hat = self.net.forward(y)
-        z = self.net.frobenius_norm()
-        robust = self.rho * (z + cfg.ZM) * r
-        F = s * (f_hat + self.Kv * r + robust)
-        # weights for the next tick: (39)-(40) integrated over one control period
-        self.net.update(y, r, self.dt, cfg.eta1, cfg.eta2, cfg.k)
-        self._sig = {
-            "xc": xc,
-            "r": r,
-            "e": e,
-            "f_hat": f_hat,
-            "robust": robust,
-            "z_norm": z,
-            "F_task": F,
-        }
+        self.net.set_weight_list(weights)
+        self._sig = {"xc": xc, **sig, "F_task": F}
         return F
 
     def step(self, t: float, measurement: Measurement) -> FloatArray:

@@ -77,7 +77,9 @@ def input_size(n_task: int, mode: str = "paper", angular: Sequence[int] = ()) ->
     return (3 if mode == "partitioned" else 4) * n_task + n_pose
 
 
-def subnetwork_inputs(n_task: int, mode: str, angular: Sequence[int] = ()) -> tuple[tuple[int, ...], ...]:
+def subnetwork_inputs(
+    n_task: int, mode: str, angular: Sequence[int] = ()
+) -> tuple[tuple[int, ...], ...]:
     """Indices of ``y`` fed to each sub-network: one set (all of ``y``) unless partitioned.
 
     Partitioned (order of :data:`PARTITION_NAMES`): mass ``[ẍ_d + Λė, p(x_d)]``,
@@ -142,11 +144,16 @@ class NNParams:
 
     @staticmethod
     def template(
-        n_task: int, n_hidden: int | Sequence[int] = 10, input_mode: str = "paper", angular: Sequence[int] = ()
+        n_task: int,
+        n_hidden: int | Sequence[int] = 10,
+        input_mode: str = "paper",
+        angular: Sequence[int] = (),
     ) -> NNParams:
         """Zero gains of the right shapes for this structure (slot layout)."""
         z = np.zeros(n_task)
-        nh = n_hidden if isinstance(n_hidden, (int, np.integer)) else tuple(int(h) for h in n_hidden)
+        nh = (
+            n_hidden if isinstance(n_hidden, (int, np.integer)) else tuple(int(h) for h in n_hidden)
+        )
         return NNParams(z, z, z, z, 0.0, 0.0, 0.0, 0.0, int(n_task), nh, input_mode, tuple(angular))
 
     def subnetworks(self) -> tuple[tuple[int, ...], ...]:
@@ -298,7 +305,9 @@ def lewis_force(
     return f_hat + feedback + robust, feedback, robust
 
 
-def networks_forward(xp: Any, weights: Weights, subnets: Sequence[Sequence[int]], y: Any) -> tuple[Any, list[Any]]:
+def networks_forward(
+    xp: Any, weights: Weights, subnets: Sequence[Sequence[int]], y: Any
+) -> tuple[Any, list[Any]]:
     """Sum of the sub-network outputs and each sub-network's input."""
     n_y = xp.size(y)
     f_hat = None
