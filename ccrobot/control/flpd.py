@@ -5,7 +5,9 @@ nominal rigid-body model) the paper's linearizing law (13) is the task wrench
 
 .. math:: F_{task} = \\bar M v + \\bar h \\;(+\\, F_{meas}),
 
-mapped to the actuators by the minimum-norm redundancy resolution. With
+mapped to the actuators by the minimum-norm redundancy resolution. The law
+is :func:`ccrobot.laws.flpd.flpd_task_wrench` (the compiled engine traces
+the same function). With
 ``e = x_c − x`` the printed PD law (16), ``v = … − K_v ė − K_p e``, gives
 ``ë = K_v ė + K_p e``: unstable for positive gains (``ccrobot derive`` checks
 this). We use the stable form
@@ -31,6 +33,8 @@ from ccrobot.control.base import (
     TorqueDistributor,
 )
 from ccrobot.errors import ConfigError
+from ccrobot.laws import NUMPY
+from ccrobot.laws.flpd import FLPDParams, flpd_task_wrench
 from ccrobot.model.robot import RobotModel
 from ccrobot.types import FloatArray, Measurement
 
@@ -72,6 +76,7 @@ class FLPDController:
         self.kv = config.vec("kv", n)
         if self.kp.shape != (n,) or self.kv.shape != (n,):
             raise ConfigError(f"controller.kp / controller.kv need 1 or {n} entries")
+        self.params = FLPDParams(self.kp, self.kv, float(config.force_feedforward))
         self.distribute = TorqueDistributor(robot, redundancy)
         self.tracker = ConfigurationTracker(robot)
         self._sig: dict[str, FloatArray | float] = {}
@@ -82,14 +87,11 @@ class FLPDController:
 
     def task_wrench(self, t: float, m: Measurement) -> FloatArray:
         xc, xc_dot, xc_ddot = self.command.step(t, m)
-        q = self.tracker.update(m.x)
-        e = xc - m.x
-        e_dot = xc_dot - m.xdot
-        v = xc_ddot + self.kv * e_dot + self.kp * e
+        self.tracker.update(m.x)
         Mbar, hbar = self.tracker.task_dynamics(m.xdot)
-        F = Mbar @ v + hbar
-        if self.config.force_feedforward:
-            F = F + m.force
+        F, e = flpd_task_wrench(
+            NUMPY, self.params, m.x, m.xdot, xc, xc_dot, xc_ddot, Mbar, hbar, m.force
+        )
         self._sig = {"xc": xc, "e": e}
         return F
 

@@ -12,8 +12,9 @@ with the weights tuned online by (39)–(40) (:mod:`ccrobot.control.nn`),
 zero initial weights and no offline training; ``F`` is mapped to the
 actuators by the redundancy resolution. The law is
 :func:`ccrobot.laws.nn.nn_task_force` (the compiled engine traces the same
-function); this class holds the weights and the command generator. The controller needs the nominal
-model only for kinematics (``q(x)`` and ``J``), not for dynamics.
+function); this class holds the weights and the command generator. The
+controller needs the nominal model only for kinematics (``q(x)`` and
+``J``), not for dynamics.
 
 Departures from the paper (options; the defaults are the paper's law):
 

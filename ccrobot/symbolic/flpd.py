@@ -38,8 +38,10 @@ cancels the environment's reaction; zero in free space).
 Yaw error: ``x`` and ``xd`` are both unwrapped near the home yaw (the
 :class:`RobotModel` convention), so ``e = xd − x`` is used without wrapping.
 
-Everything physical is a runtime input, so one compiled function serves every
-gain set. The function is named ``flpd`` with inputs :data:`FLPD_INPUTS` and
+The PD law is :func:`ccrobot.laws.flpd.flpd_task_wrench` and the split
+:func:`ccrobot.laws.distribution.min_norm_torque`, traced here with CasADi
+and evaluated with numpy in :func:`flpd_numeric`. Everything physical is a
+runtime input, so one compiled function serves every gain set. The function is named ``flpd`` with inputs :data:`FLPD_INPUTS` and
 outputs :data:`FLPD_OUTPUTS`.
 """
 
@@ -52,8 +54,11 @@ import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ccrobot.errors import ConfigError
-from ccrobot.model.robot import RobotModel
+from ccrobot.errors import ConfigError, SingularConfiguration
+from ccrobot.laws import NUMPY, casadi_namespace
+from ccrobot.laws.distribution import min_norm_torque
+from ccrobot.laws.flpd import FLPDParams, flpd_task_wrench
+from ccrobot.model.robot import RANK_RTOL, RobotModel
 from ccrobot.symbolic.codegen import CompileResult, compile_function_info
 from ccrobot.symbolic.dynamics import SymbolicRobot
 from ccrobot.types import FloatArray
@@ -116,15 +121,12 @@ def flpd_function(robot: RobotModel | SymbolicRobot) -> ca.Function:
     Kv = ca.SX.sym("Kv", nt)
     F_ff = ca.SX.sym("F_ff", nt)
     w = ca.SX.sym("weights", na)
+    xp = casadi_namespace()
     # Stable PD (paper eq. (16) with the feedback signs corrected, see module docstring).
-    v = xd_ddot + Kv * (xd_dot - xdot) + Kp * (xd - x)
-    F_task = ca.mtimes(sym.Mbar, v) + sym.hbar + F_ff
+    gains = FLPDParams(Kp, Kv, 1.0)
+    F_task, _ = flpd_task_wrench(xp, gains, x, xdot, xd, xd_dot, xd_ddot, sym.Mbar, sym.hbar, F_ff)
     # Minimum-norm redundancy resolution τ = W⁻¹ J (Jᵀ W⁻¹ J)⁻¹ F.
-    J = sym.J
-    winv = 1.0 / w
-    WJ = J * ca.repmat(winv, 1, nt)
-    G = ca.mtimes(J.T, WJ)
-    tau = ca.mtimes(WJ, ca.solve(G, F_task))
+    tau, _ = min_norm_torque(xp, sym.J, F_task, 1.0 / w, RANK_RTOL)
     return ca.Function(
         "flpd",
         [q, x, xdot, xd, xd_dot, xd_ddot, Kp, Kv, F_ff, w],
@@ -178,10 +180,13 @@ def flpd_numeric(
     """Numpy/Pinocchio reference of ``flpd`` (same inputs, same outputs).
 
     Uses :meth:`RobotModel.task_dynamics`, :meth:`RobotModel.jacobian_actuated_from_task`
-    and :meth:`RobotModel.resolve_redundancy_with`.
+    and the laws of :func:`flpd_function` evaluated with numpy.
 
     Returns:
         ``(tau_a, F_task)``, shapes (n_act,) [N m] and (n_task,) [N, N m].
+
+    Raises:
+        SingularConfiguration: the actuators cannot produce every task wrench at ``q``.
     """
     vecs = {}
     for name, val in (
@@ -201,13 +206,28 @@ def flpd_numeric(
                 f"got {np.asarray(val).tolist()}"
             )
         vecs[name] = a
+    w = np.asarray(weights, dtype=float)
+    if w.shape != (robot.n_act,) or not np.all(np.isfinite(w)) or np.any(w <= 0):
+        raise ConfigError(f"weights must be {robot.n_act} finite numbers > 0, got {w.tolist()}")
     Mbar, hbar = robot.task_dynamics(q, vecs["xdot"])
-    v = (
-        vecs["xd_ddot"]
-        + vecs["Kv"] * (vecs["xd_dot"] - vecs["xdot"])
-        + vecs["Kp"] * (vecs["xd"] - vecs["x"])
+    gains = FLPDParams(vecs["Kp"], vecs["Kv"], 1.0)
+    F_task, _ = flpd_task_wrench(
+        NUMPY,
+        gains,
+        vecs["x"],
+        vecs["xdot"],
+        vecs["xd"],
+        vecs["xd_dot"],
+        vecs["xd_ddot"],
+        Mbar,
+        hbar,
+        vecs["F_ff"],
     )
-    F_task = Mbar @ v + hbar + vecs["F_ff"]
     J = robot.jacobian_actuated_from_task(q)
-    tau = robot.resolve_redundancy_with(J, F_task, np.asarray(weights, dtype=float))
+    try:
+        tau, ok = min_norm_torque(NUMPY, J, F_task, 1.0 / w, RANK_RTOL)
+    except np.linalg.LinAlgError:
+        ok = False
+    if not ok:
+        raise SingularConfiguration("the actuators cannot produce an arbitrary task wrench at q")
     return tau, F_task
