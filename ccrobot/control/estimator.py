@@ -77,6 +77,12 @@ Identifiability: at rest (``δ̇ = δ̈ = 0``, e.g. steady force control) only
 sinusoid ``δ = a \sin ωt`` (no preload) excites only ``K_e - M_e ω²`` and
 ``B_e``; separating ``K_e`` from ``M_e`` needs a preload or a second
 frequency.
+
+The update is the law :func:`ccrobot.laws.estimator.estimator_step` (the
+compiled engine traces :func:`~ccrobot.laws.estimator.estimator_update`, the
+same step with the first sample selected by ``where``); its parameters come
+from :meth:`StiffnessEstimatorConfig.law_params`. :class:`StiffnessEstimator`
+validates inputs and holds the state.
 """
 
 from __future__ import annotations
@@ -85,18 +91,24 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
 from numpy.typing import NDArray
 
 from ccrobot.errors import ConfigError
+from ccrobot.laws import NUMPY
+from ccrobot.laws.estimator import (
+    EstimatorParams,
+    EstimatorState,
+    estimator_initial_state,
+    estimator_restart,
+    estimator_start,
+    estimator_step,
+    stiffness_estimate,
+)
 
 FloatArray = NDArray[np.float64]
 
 #: Environment models: name -> number of parameters (K_e, B_e, M_e)[:p].
 ESTIMATOR_MODELS = {"mass_spring_damper": 3, "spring_damper": 2, "spring": 1}
-
-#: Filter settling before the first RLS update, in units of 1/λ.
-_WARMUP_TIME_CONSTANTS = 10.0
 
 
 def _check_real(
@@ -219,6 +231,22 @@ class StiffnessEstimatorConfig:
         """Number of estimated parameters (3, 2 or 1)."""
         return ESTIMATOR_MODELS[self.model]
 
+    def law_params(self, dt: float) -> EstimatorParams:
+        """The estimator law's parameters for the sample time ``dt`` [s] (discretization included)."""
+        return EstimatorParams.build(
+            self.filter_bandwidth,
+            self.forgetting_factor,
+            self.covariance_max,
+            self.stiffness_lower_bound,
+            dt,
+            self.n_params,
+        )
+
+    def initial_state(self) -> EstimatorState:
+        """The estimator law's state at :meth:`StiffnessEstimator.reset`."""
+        theta0 = (self.initial_stiffness, self.initial_damping, self.initial_inertia)
+        return estimator_initial_state(theta0[: self.n_params], self.initial_covariance)
+
 
 class StiffnessEstimator:
     """RLS estimate of ``θ = (K_e, B_e, M_e)`` on one contact axis.
@@ -232,31 +260,14 @@ class StiffnessEstimator:
 
     def __init__(self, config: StiffnessEstimatorConfig | None = None) -> None:
         self._config = config if config is not None else StiffnessEstimatorConfig()
-        p = self._config.n_params
-        self._p = p
-        self._lam = self._config.filter_bandwidth
-        self._mu = self._config.forgetting_factor
-        self._cov_max = self._config.covariance_max
-        self._warmup = _WARMUP_TIME_CONSTANTS / self._lam
-        self._theta = np.zeros(p)
-        self._P = np.zeros((p, p))
-        self._phi = np.zeros(p)
-        self._Pphi = np.zeros(p)
-        self._gain = np.zeros(p)
-        self._outer = np.zeros((p, p))
-        self._dt_cached = -1.0
-        self._disc: tuple[float, ...] = ()
-        self.reset()
+        self._p = self._config.n_params
+        self._params: EstimatorParams | None = None  # built for the first sample interval
+        self._state = self._config.initial_state()
 
     # ------------------------------------------------------------------ state
     def reset(self) -> None:
         """Restore the initial estimate and covariance and restart the filters."""
-        cfg = self._config
-        self._theta[:] = (cfg.initial_stiffness, cfg.initial_damping, cfg.initial_inertia)[
-            : self._p
-        ]
-        self._P[:] = cfg.initial_covariance * np.eye(self._p)
-        self.restart_filters()
+        self._state = self._config.initial_state()
 
     def restart_filters(self) -> None:
         """Restart the state-variable filters (keep θ, P), e.g. at a new contact.
@@ -264,29 +275,14 @@ class StiffnessEstimator:
         The next :meth:`update` re-initializes the filters at rest on its
         sample, and RLS updates pause for ``10/λ`` s.
         """
-        self._started = False
-        self._t_filter = 0.0
-        self._d_prev = 0.0
-        self._v_prev = 0.0
-        self._f_prev = 0.0
-        self._xd1 = self._xd2 = 0.0  # δ filter states (δ_f, δ̇_f)
-        self._xf1 = self._xf2 = 0.0  # F filter states (F_f, Ḟ_f)
-        self._dd_f = 0.0
-        self._n_updates = 0
+        self._state = estimator_restart(self._state)
 
-    def _discretize(self, dt: float) -> None:
-        lam = self._lam
-        M = np.zeros((6, 6))
-        M[0, 1] = 1.0
-        M[1, 0] = -lam * lam
-        M[1, 1] = -2.0 * lam
-        M[1, 2] = lam * lam
-        M[2, 3] = 1.0
-        M[3, 4] = 1.0
-        M[4, 5] = 1.0
-        E = scipy.linalg.expm(M * dt)
-        self._disc = tuple(float(v) for v in E[:2, :].ravel())
-        self._dt_cached = dt
+    def params_for(self, dt: float) -> EstimatorParams:
+        """The law's parameters for the sample interval ``dt`` (rebuilt only when ``dt`` changes)."""
+        p = self._params
+        if p is None or abs(dt - p.dt) > 1e-12 * dt:
+            p = self._params = self._config.law_params(dt)
+        return p
 
     # ------------------------------------------------------------------ properties
     @property
@@ -294,46 +290,53 @@ class StiffnessEstimator:
         return self._config
 
     @property
+    def state(self) -> EstimatorState:
+        """The law's state (:class:`ccrobot.laws.estimator.EstimatorState`; arrays are copies)."""
+        st = self._state
+        return st._replace(theta=st.theta.copy(), P=st.P.copy())
+
+    @property
     def estimate(self) -> float:
         """``max(K̂_e, stiffness_lower_bound)`` [N/m], safe to divide by."""
-        return max(float(self._theta[0]), self._config.stiffness_lower_bound)
+        return float(stiffness_estimate(NUMPY, self._state, self._config.stiffness_lower_bound))
 
     @property
     def stiffness(self) -> float:
         """Raw (unbounded) ``K̂_e`` [N/m]."""
-        return float(self._theta[0])
+        return float(self._state.theta[0])
 
     @property
     def damping(self) -> float:
         """``B̂_e`` [N s/m] (0 if the model has no damping)."""
-        return float(self._theta[1]) if self._p >= 2 else 0.0
+        return float(self._state.theta[1]) if self._p >= 2 else 0.0
 
     @property
     def inertia(self) -> float:
         """``M̂_e`` [kg] (0 if the model has no inertia)."""
-        return float(self._theta[2]) if self._p >= 3 else 0.0
+        return float(self._state.theta[2]) if self._p >= 3 else 0.0
 
     @property
     def theta(self) -> FloatArray:
         """``(K̂_e, B̂_e, M̂_e)``, shape (3,), zeros for unmodelled terms (copy)."""
         out = np.zeros(3)
-        out[: self._p] = self._theta
+        out[: self._p] = self._state.theta
         return out
 
     @property
     def covariance(self) -> FloatArray:
         """RLS covariance ``P``, (p, p) (copy)."""
-        return self._P.copy()
+        return self._state.P.copy()
 
     @property
     def filtered_signals(self) -> tuple[float, float, float, float]:
         """Last ``(δ_f, δ̇_f, δ̈_f, F_f)`` of the state-variable filter."""
-        return self._xd1, self._xd2, self._dd_f, self._xf1
+        st = self._state
+        return float(st.xd1), float(st.xd2), float(st.ddf), float(st.xf1)
 
     @property
     def n_updates(self) -> int:
         """RLS updates since the last filter restart."""
-        return self._n_updates
+        return int(self._state.n_updates)
 
     # ------------------------------------------------------------------ update
     def update(self, delta: float, delta_dot: float, F: float, dt: float) -> float:
@@ -346,73 +349,14 @@ class StiffnessEstimator:
                 along the axis [N].
             dt: Time since the previous sample [s] (> 0).
         """
-        d1 = float(delta)
-        v1 = float(delta_dot)
-        f1 = float(F)
-        lam = self._lam
-        if not self._started:
-            # Start at rest on the first sample (transient removed by the warm-up).
-            self._xd1, self._xd2 = d1, 0.0
-            self._xf1, self._xf2 = f1, 0.0
-            self._d_prev, self._v_prev, self._f_prev = d1, v1, f1
-            self._dd_f = 0.0
-            self._started = True
+        d1, v1, f1 = float(delta), float(delta_dot), float(F)
+        if not self._state.started:
+            self._state = estimator_start(NUMPY, self._state, d1, v1, f1)
             return self.estimate
         if not (dt > 0.0 and math.isfinite(dt)):
             raise ConfigError(f"dt: got {dt!r}; the sample interval must be finite and > 0 [s]")
-        if abs(dt - self._dt_cached) > 1e-12 * dt:
-            self._discretize(dt)
-        p00, p01, g00, g01, g02, g03, p10, p11, g10, g11, g12, g13 = self._disc
-
-        # δ: cubic Hermite between (δ, δ̇) samples; derivatives at the interval start.
-        d0, v0 = self._d_prev, self._v_prev
-        slope = (d1 - d0) / dt
-        u2 = 2.0 * (3.0 * slope - 2.0 * v0 - v1) / dt  # δ''(0)
-        u3 = 6.0 * (-2.0 * slope + v0 + v1) / (dt * dt)  # δ'''(0)
-        x1, x2 = self._xd1, self._xd2
-        self._xd1 = p00 * x1 + p01 * x2 + g00 * d0 + g01 * v0 + g02 * u2 + g03 * u3
-        self._xd2 = p10 * x1 + p11 * x2 + g10 * d0 + g11 * v0 + g12 * u2 + g13 * u3
-        self._dd_f = lam * lam * (d1 - self._xd1) - 2.0 * lam * self._xd2
-        # F: linear between samples.
-        f0 = self._f_prev
-        fs = (f1 - f0) / dt
-        x1, x2 = self._xf1, self._xf2
-        self._xf1 = p00 * x1 + p01 * x2 + g00 * f0 + g01 * fs
-        self._xf2 = p10 * x1 + p11 * x2 + g10 * f0 + g11 * fs
-        self._d_prev, self._v_prev, self._f_prev = d1, v1, f1
-
-        self._t_filter += dt
-        if self._t_filter >= self._warmup:
-            self._rls(self._xf1)
+        self._state = estimator_step(NUMPY, self.params_for(dt), self._state, d1, v1, f1)
         return self.estimate
-
-    def _rls(self, y: float) -> None:
-        phi, P, Pphi, gain, outer, theta = (
-            self._phi,
-            self._P,
-            self._Pphi,
-            self._gain,
-            self._outer,
-            self._theta,
-        )
-        p = self._p
-        phi[0] = self._xd1
-        if p >= 2:
-            phi[1] = self._xd2
-        if p >= 3:
-            phi[2] = self._dd_f
-        np.dot(P, phi, out=Pphi)
-        denom = self._mu + float(phi @ Pphi)
-        np.divide(Pphi, denom, out=gain)
-        theta += gain * (y - float(phi @ theta))
-        np.outer(gain, Pphi, out=outer)
-        P -= outer
-        # Keep P symmetric against round-off.
-        np.add(P, P.T, out=outer)
-        np.multiply(outer, 0.5, out=P)
-        if self._mu < 1.0 and float(np.trace(P)) / self._mu <= self._cov_max:
-            P /= self._mu
-        self._n_updates += 1
 
 
 __all__ = ["ESTIMATOR_MODELS", "StiffnessEstimator", "StiffnessEstimatorConfig"]

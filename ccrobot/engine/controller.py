@@ -6,14 +6,14 @@ signals. Each piece follows its numpy reference operation by operation
 (same discretizations, same update order), so the two engines agree to
 rounding:
 
-* desired trajectory (:class:`ccrobot.experiments.trajectory.SineTrajectory`,
-  with the C2 ramp);
+* desired trajectory: :func:`ccrobot.laws.trajectory.desired_trajectory`
+  (slots ``traj_<field>``);
 * :class:`~ccrobot.control.base.CommandGenerator`: the impedance filter
-  (:class:`~ccrobot.control.impedance.ImpedanceFilter`, ``"deviation"``
-  discretization, the held/smooth split per axis with re-basing when an
-  axis changes mode, ``Φ``, ``Γ`` from the numpy filter) and one
-  :class:`~ccrobot.control.estimator.StiffnessEstimator` per force axis
-  (state-variable filter, warm-up, RLS with forgetting and anti-windup);
+  :func:`ccrobot.laws.impedance.impedance_step` (``"deviation"``
+  discretization, slots ``imp_<field>``, state ``imp_z``, ``imp_held``) and
+  per force axis ``i`` the estimator
+  :func:`ccrobot.laws.estimator.estimator_update` (slots ``est_<field>``,
+  state ``est<i>_<field>``);
 * :class:`~ccrobot.control.base.ConfigurationTracker`: ``q(x)`` by Newton
   from the predicted warm start ``q + S (x − x_prev)``,
   :data:`TRACKER_ITERATIONS` conditional steps (``if_else`` on the
@@ -40,6 +40,13 @@ from ccrobot.engine.layout import Layout
 from ccrobot.errors import ConfigError
 from ccrobot.laws import casadi_namespace
 from ccrobot.laws.distribution import DistributionParams, distribute
+from ccrobot.laws.estimator import (
+    EstimatorParams,
+    EstimatorState,
+    estimator_initial_state,
+    estimator_update,
+    stiffness_estimate,
+)
 from ccrobot.laws.flpd import FLPDParams, flpd_task_wrench
 from ccrobot.laws.impedance import ImpedanceParams, ImpedanceState, impedance_step
 from ccrobot.laws.nn import INPUT_MODES, NNParams, nn_task_force
@@ -98,9 +105,7 @@ def controller_parameters(layout: Layout, robot: RobotModel, spec: ControllerSpe
         _add_law_slots(layout, "imp_", ImpedanceParams.template(n))
         layout.add("imp_Fd", n)
     if spec.force_axes:
-        layout.add("est_disc", 12)
-        for k in ("est_lam", "est_mu", "est_cov_max", "est_warmup", "est_lower"):
-            layout.add(k, 1)
+        _add_law_slots(layout, "est_", EstimatorParams.template())
     if spec.kind == "pd":
         _add_law_slots(layout, "", FLPDParams.template(n))
     elif spec.kind == "nn":
@@ -118,10 +123,8 @@ def controller_state(layout: Layout, robot: RobotModel, spec: ControllerSpec) ->
         layout.add("imp_z", 2 * nt)
         layout.add("imp_held", nt)
     for i in spec.force_axes:
-        for k in ("started", "t", "d", "v", "f", "xd1", "xd2", "xf1", "xf2", "ddf"):
-            layout.add(f"est{i}_{k}", 1)
-        layout.add(f"est{i}_theta", 3)
-        layout.add(f"est{i}_P", 3, 3)
+        for k, v in estimator_initial_state(np.zeros(3), 0.0)._asdict().items():
+            layout.add(f"est{i}_{k}", *(np.shape(v) or (1,)))
     if spec.kind == "nn":
         for j, (shape_v, shape_w) in enumerate(_nn_template(spec, nt).weight_shapes()):
             layout.add(f"nn{j}_V", *shape_v)
@@ -183,57 +186,21 @@ class SymbolicController:
         delta: SX,
         delta_dot: SX,
         F: SX,
-        dt: SX,
         P: dict[str, SX],
         S: dict[str, SX],
         out: dict[str, SX],
     ) -> SX:
-        """One :meth:`StiffnessEstimator.update`; writes the next state into ``out``, returns the estimate."""
-        pre = f"est{i}_"
-        d = P["est_disc"]
-        p00, p01, g00, g01, g02, g03, p10, p11, g10, g11, g12, g13 = (d[k] for k in range(12))
-        lam = P["est_lam"]
-        started = S[pre + "started"] > 0.5
-        d1, v1, f1 = delta, delta_dot, F
-        d0, v0, f0 = S[pre + "d"], S[pre + "v"], S[pre + "f"]
-        slope = (d1 - d0) / dt
-        u2 = 2.0 * (3.0 * slope - 2.0 * v0 - v1) / dt
-        u3 = 6.0 * (-2.0 * slope + v0 + v1) / (dt * dt)
-        x1, x2 = S[pre + "xd1"], S[pre + "xd2"]
-        xd1 = p00 * x1 + p01 * x2 + g00 * d0 + g01 * v0 + g02 * u2 + g03 * u3
-        xd2 = p10 * x1 + p11 * x2 + g10 * d0 + g11 * v0 + g12 * u2 + g13 * u3
-        ddf = lam * lam * (d1 - xd1) - 2.0 * lam * xd2
-        fs = (f1 - f0) / dt
-        y1, y2 = S[pre + "xf1"], S[pre + "xf2"]
-        xf1 = p00 * y1 + p01 * y2 + g00 * f0 + g01 * fs
-        xf2 = p10 * y1 + p11 * y2 + g10 * f0 + g11 * fs
-        t_f = S[pre + "t"] + dt
-        # RLS on y = F_f with φ = [δ_f, δ̇_f, δ̈_f]
-        theta, Pm = S[pre + "theta"], S[pre + "P"]
-        phi = ca.vertcat(xd1, xd2, ddf)
-        Pphi = ca.mtimes(Pm, phi)
-        denom = P["est_mu"] + ca.dot(phi, Pphi)
-        gain = Pphi / denom
-        theta_n = theta + gain * (xf1 - ca.dot(phi, theta))
-        Pn = Pm - ca.mtimes(gain, Pphi.T)
-        Pn = (Pn + Pn.T) * 0.5
-        shrink = ca.logic_and(P["est_mu"] < 1.0, ca.trace(Pn) / P["est_mu"] <= P["est_cov_max"])
-        Pn = ca.if_else(shrink, Pn / P["est_mu"], Pn)
-        rls = t_f >= P["est_warmup"]
-        theta_u = ca.if_else(rls, theta_n, theta)
-        P_u = ca.if_else(rls, Pn, Pm)
-        # not started: the filters start at rest on this sample
-        out[pre + "started"] = SX(1.0)
-        out[pre + "t"] = ca.if_else(started, t_f, S[pre + "t"])
-        out[pre + "d"], out[pre + "v"], out[pre + "f"] = d1, v1, f1
-        out[pre + "xd1"] = ca.if_else(started, xd1, d1)
-        out[pre + "xd2"] = ca.if_else(started, xd2, 0.0)
-        out[pre + "xf1"] = ca.if_else(started, xf1, f1)
-        out[pre + "xf2"] = ca.if_else(started, xf2, 0.0)
-        out[pre + "ddf"] = ca.if_else(started, ddf, 0.0)
-        out[pre + "theta"] = ca.if_else(started, theta_u, theta)
-        out[pre + "P"] = ca.if_else(started, P_u, Pm)
-        return ca.fmax(out[pre + "theta"][0], P["est_lower"])
+        """:func:`ccrobot.laws.estimator.estimator_update` on force axis ``i``.
+
+        Writes the next state into ``out`` and returns the bounded estimate.
+        """
+        xp, pre = casadi_namespace(), f"est{i}_"
+        p = _law_params(EstimatorParams.template(), P, "est_")
+        state = EstimatorState(*(S[pre + k] for k in EstimatorState._fields))
+        nxt = estimator_update(xp, p, state, delta, delta_dot, F)
+        for k, v in nxt._asdict().items():
+            out[pre + k] = SX(v)
+        return stiffness_estimate(xp, nxt, p.lower_bound)
 
     def impedance_filter(
         self,
@@ -299,7 +266,7 @@ class SymbolicController:
             return res
         k_hat: dict[int, SX] = {}
         for i in spec.force_axes:
-            k_hat[i] = self.estimator(i, x[i] - x_env[i], xdot[i], F[i], P["period"], P, S, out)
+            k_hat[i] = self.estimator(i, x[i] - x_env[i], xdot[i], F[i], P, S, out)
         if spec.impedance:
             xc, xc_dot, xc_ddot = self.impedance_filter(
                 xd, xd_dot, xd_ddot, F, x_env, k_hat, P, S, out

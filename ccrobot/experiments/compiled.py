@@ -312,18 +312,12 @@ def _controller_values(
             )
         vals.update(_law_values("imp_", cmd.filter.params), imp_Fd=cmd.Fd)
     if spec.force_axes:
-        est = next(iter(cmd.estimators.values()))
-        c = est.config
-        # the estimator's own exact discretization (StiffnessEstimator._discretize) for dt = T
-        est._discretize(T)  # noqa: SLF001 - reuse, do not re-derive, the numpy discretization
-        vals.update(
-            est_disc=np.array(est._disc),
-            est_lam=c.filter_bandwidth,
-            est_mu=c.forgetting_factor,
-            est_cov_max=c.covariance_max,
-            est_warmup=est._warmup,
-            est_lower=c.stiffness_lower_bound,
-        )
+        est = next(iter(cmd.estimators.values())).config.law_params(T)
+        if est.n_params != 3:
+            raise ConfigError(
+                "the compiled engine implements the mass_spring_damper estimator only"
+            )
+        vals.update(_law_values("est_", est))
     if spec.kind == "pd":
         vals.update(
             kp=controller.kp, kv=controller.kv, force_ff=float(controller.config.force_feedforward)
@@ -353,11 +347,9 @@ def _initial_state(
     if spec.impedance:  # the numpy filter's state after its reset
         st = controller.command.filter.state
         vals["imp_z"], vals["imp_held"] = st.z, st.held
-    for i in spec.force_axes:
-        c = controller.command.estimators[i].config
-        theta = np.array([c.initial_stiffness, c.initial_damping, c.initial_inertia])
-        vals[f"est{i}_theta"] = theta
-        vals[f"est{i}_P"] = c.initial_covariance * np.eye(3)
+    for i in spec.force_axes:  # the numpy estimators' states after their reset
+        st = controller.command.estimators[i].state
+        vals.update({f"est{i}_{k}": v for k, v in st._asdict().items()})
     return engine.S.pack(vals)
 
 
