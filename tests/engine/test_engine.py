@@ -57,7 +57,10 @@ def assert_same_run(a, b, *, pos_tol: float = POSITION_TOL) -> dict[str, float]:
         dev[k] = float(np.max(np.abs(np.where(both_nan, 0.0, va - vb))))
     for k in ("q", "x", "xc", "xd"):
         assert dev[k] <= pos_tol, (k, dev[k])
-    assert dev["tau"] <= TORQUE_TOL and dev["tau_cmd"] <= TORQUE_TOL, (dev["tau"], dev["tau_cmd"])
+    assert dev["tau_applied"] <= TORQUE_TOL and dev["tau_cmd"] <= TORQUE_TOL, (
+        dev["tau_applied"],
+        dev["tau_cmd"],
+    )
     assert set(a.metrics) <= set(b.metrics)
     for k, x in a.metrics.items():
         if k in WALL_KEYS:
