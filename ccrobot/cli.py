@@ -1,8 +1,9 @@
 """The ``ccrobot`` command: a thin dispatcher over library functions.
 
 Exit codes: 0 success; 1 built but unusable (``check``) or a run diverged;
-2 unusable input (bad file, key, value or option). Errors print one line on
-stderr, never a traceback.
+2 unusable input (bad file, key, value or option) or an OS-level failure
+(output not writable, disk full, directory removed); 3 a bug. Errors print one
+line on stderr, never a traceback.
 """
 
 from __future__ import annotations
@@ -74,6 +75,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+    except OSError as exc:  # an OS-level failure a command did not name itself
+        if os.environ.get("CCROBOT_DEBUG"):
+            raise
+        print(f"error: {_os_error_line(exc)}", file=sys.stderr)
+        return 2
     except Exception as exc:  # a bug: one line, the traceback only on request
         if os.environ.get("CCROBOT_DEBUG"):
             raise
@@ -82,6 +88,20 @@ def main(argv: Sequence[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 3
+
+
+def _os_error_line(exc: OSError) -> str:
+    """``"<path>: <reason>; <what to do>"`` for an :class:`OSError` (no traceback)."""
+    import errno
+
+    if exc.strerror is None:  # raised with a message only
+        return f"{exc} (check the paths given: they must exist and be readable and writable)"
+    path = exc.filename if exc.filename is not None else "a file or directory"
+    if exc.errno in (errno.ENOSPC, errno.EDQUOT):
+        advice = "free disk space and run the command again"
+    else:
+        advice = "check that it exists and can be read and written, or choose another path"
+    return f"{path}: {exc.strerror.lower()}; {advice}"
 
 
 def entry_point() -> None:

@@ -8,6 +8,8 @@ model/run that was built but is unusable.
 
 from __future__ import annotations
 
+import errno
+
 
 class CcrobotError(Exception):
     """Base class of all ccrobot errors."""
@@ -53,7 +55,29 @@ class SimulationDiverged(CcrobotError, RuntimeError):
 
 
 class OutputError(CcrobotError, OSError):
-    """An output location cannot be used (not writable, not empty, ...)."""
+    """An output location cannot be used (not writable, not empty, disk full, removed, ...)."""
+
+    @classmethod
+    def from_os_error(
+        cls, path: object, exc: OSError, doing: str = "write", option: str | None = None
+    ) -> OutputError:
+        """``"<path>: cannot <doing> (<reason>); <what to do>"`` for an OS-level failure.
+
+        Args:
+            path: The file or directory that could not be used.
+            exc: The operating system's error.
+            doing: What failed, e.g. ``"write the run"``.
+            option: The option that chose the location (``"--out"``), named in the advice.
+        """
+        reason = (exc.strerror or str(exc) or type(exc).__name__).rstrip(".").lower()
+        where = f"another {option}" if option else "another location"
+        if exc.errno in (errno.ENOSPC, errno.EDQUOT):
+            advice = f"free disk space or choose {where}"
+        elif exc.errno == errno.EROFS:
+            advice = f"choose {where} on a writable file system"
+        else:
+            advice = f"choose {where} in a writable directory"
+        return cls(f"{path}: cannot {doing} ({reason}); {advice}")
 
 
 class CompilerUnavailable(CcrobotError, RuntimeError):

@@ -47,6 +47,8 @@ def run(args: argparse.Namespace) -> int:
     html: Path | None = None
     if args.html is not None or not args.live:
         html = Path(args.html) if args.html else run_dir / DEFAULT_HTML_NAME
+    if args.live:
+        _stop_on_first_sigint()
     res = animate_run(run_dir, html=html, live=args.live, fps=args.fps, loop=args.loop)
     if res.html is not None:
         size = res.html.stat().st_size / 1e6
@@ -54,3 +56,14 @@ def run(args: argparse.Namespace) -> int:
             f"animation: {res.html} ({res.n_frames} frames at {res.fps:g} fps, {size:.2f} MB, self-contained)"
         )
     return 0
+
+
+def _stop_on_first_sigint() -> None:
+    """The first Ctrl-C stops the viewer (exit 0); later ones are ignored while the process exits."""
+    import signal
+
+    def handler(signum: int, frame: object) -> None:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGINT, handler)

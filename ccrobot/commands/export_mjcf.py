@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 NAME = "export-mjcf"
 HELP = "Write the MJCF (MuJoCo) model of a robot: the tree, <connect> loop constraints, inertias, friction, motors."
@@ -40,6 +41,8 @@ def run(args: argparse.Namespace) -> int:
     if args.integrator not in _INTEGRATORS:
         raise ConfigError(f"--integrator {args.integrator!r}: valid are {', '.join(_INTEGRATORS)}")
     robot = load_robot(args.robot)
+    if args.out:
+        _check_output_file(Path(args.out))
     text = export_mjcf(
         robot,
         args.out,
@@ -54,3 +57,17 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(text, end="")
     return 0
+
+
+def _check_output_file(out: Path) -> None:
+    """Refuse a directory or device as ``--out`` and an unwritable directory, before writing."""
+    from ccrobot.errors import OutputError
+    from ccrobot.experiments.runner import probe_writable
+
+    try:
+        special = out.is_dir() or (out.exists() and not out.is_file())
+    except OSError as exc:
+        raise OutputError.from_os_error(out, exc, "use it", "--out FILE") from None
+    if special:  # never replace a directory or a device (/dev/full) by the model
+        raise OutputError(f"{out}: exists and is not a regular file; choose another --out FILE")
+    probe_writable(out.parent, "--out FILE", target=out)

@@ -400,35 +400,74 @@ def _clean(o: Any) -> Any:
     return o
 
 
-def prepare_output_dir(out: Path, force: bool) -> None:
-    """Refuse a non-empty directory unless ``force``; check it can be written."""
-    if out.exists():
-        if not out.is_dir():
-            raise OutputError(f"{out}: exists and is not a directory")
-        if any(out.iterdir()) and not force:
+def probe_writable(out: Path, option: str = "--out", *, target: Path | None = None) -> None:
+    """Check that directory ``out`` (existing or not) can be created and written.
+
+    A probe file is created and removed in ``out`` or its nearest existing
+    ancestor: a permission check alone passes for root on read-only and special
+    file systems (``/proc``, ``/sys``), where every write then fails.
+
+    Args:
+        out: The directory.
+        option: The option that chose it, named in the advice.
+        target: The path the message names (default ``out``; e.g. the file to write in ``out``).
+
+    Raises:
+        OutputError: naming ``target``, the reason and what to do.
+    """
+    out = Path(out)
+    named = out if target is None else Path(target)
+    try:
+        probe = out
+        while not probe.exists() and probe != probe.parent:
+            probe = probe.parent
+        if not probe.is_dir():
             raise OutputError(
-                f"{out}: directory is not empty (use --force to overwrite or choose another --out)"
+                f"{named}: not writable ({probe} is a file, not a directory); choose another {option}"
             )
-    probe = out.parent if not out.exists() else out
-    while not probe.exists() and probe != probe.parent:
-        probe = probe.parent
-    if not probe.is_dir():
-        raise OutputError(f"{out}: not writable ({probe} is a file, not a directory)")
-    if not os.access(probe, os.W_OK | os.X_OK):
-        raise OutputError(f"{out}: not writable (no write permission on {probe})")
+        fd, name = tempfile.mkstemp(prefix=".ccrobot-probe-", dir=probe)
+        os.close(fd)
+        os.unlink(name)
+    except OutputError:
+        raise
+    except OSError as exc:
+        where = "write here" if probe == named else f"write in {probe}"
+        raise OutputError.from_os_error(named, exc, where, option) from None
+
+
+def prepare_output_dir(out: Path, force: bool) -> None:
+    """Refuse a non-empty directory unless ``force``; check it can be written (:func:`probe_writable`)."""
+    try:
+        if out.exists():
+            if not out.is_dir():
+                raise OutputError(f"{out}: exists and is not a directory; choose another --out")
+            if any(out.iterdir()) and not force:
+                raise OutputError(
+                    f"{out}: directory is not empty (use --force to overwrite or choose another --out)"
+                )
+    except OSError as exc:
+        if isinstance(exc, OutputError):
+            raise
+        raise OutputError.from_os_error(out, exc, "read the directory", "--out") from None
+    probe_writable(out)
 
 
 def write_run(result: RunResult, out: Path, force: bool = False) -> Path:
     """Write ``config.toml``, ``log.npz``, ``metrics.json``, ``provenance.json`` atomically.
 
     Files go to a temporary sibling directory that replaces ``out`` by a rename,
-    so a crash never leaves a half-written run directory.
+    so a crash or a failed write (disk full, directory removed) never leaves a
+    half-written run directory; an existing ``out`` stays as it was.
+
+    Raises:
+        OutputError: ``out`` cannot be written (one line: path, reason, what to do).
     """
     out = Path(out)
     prepare_output_dir(out, force)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    tmp: Path | None = None
     try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
         (tmp / "config.toml").write_text(result.config.to_toml())
         np.savez_compressed(tmp / "log.npz", **result.log)
         (tmp / "metrics.json").write_text(
@@ -444,13 +483,19 @@ def write_run(result: RunResult, out: Path, force: bool = False) -> Path:
         if out.exists():
             old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old.", dir=out.parent))
             os.replace(out, old / "run")
-            os.replace(tmp, out)
-            shutil.rmtree(old, ignore_errors=True)
+            try:
+                os.replace(tmp, out)
+            except OSError:
+                os.replace(old / "run", out)  # the previous run stays as it was
+                raise
+            finally:
+                shutil.rmtree(old, ignore_errors=True)
         else:
             os.replace(tmp, out)
     except OSError as exc:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise OutputError(f"{out}: cannot write the run ({exc})") from None
+        if tmp is not None:
+            shutil.rmtree(tmp, ignore_errors=True)
+        raise OutputError.from_os_error(out, exc, "write the run", "--out") from None
     return out
 
 

@@ -23,7 +23,12 @@ Rules:
 * the manifest is replaced atomically (temporary file + ``os.replace``) after
   every completed run, so a kill loses at most the runs in flight;
 * :class:`RunSink` writes each ``(run name, config hash)`` at most once per
-  session: a duplicate payload (a task executed twice) is counted and dropped.
+  session: a duplicate payload (a task executed twice) is counted and dropped;
+* an OS-level failure (disk full, read-only or special file system, the
+  directory or a completed run removed while the session runs) is an
+  :class:`~ccrobot.errors.OutputError` naming the path and what to do; the
+  runs completed before it stay recorded, the one being written leaves
+  nothing behind, and a removed directory is never re-created.
 """
 
 from __future__ import annotations
@@ -31,15 +36,23 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import stat
 import time
 import uuid
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from ccrobot.errors import OutputError
 from ccrobot.experiments.config import ScenarioConfig
-from ccrobot.experiments.runner import RunResult, _clean, _json_default, write_run
+from ccrobot.experiments.runner import (
+    RunResult,
+    _clean,
+    _json_default,
+    probe_writable,
+    write_run,
+)
 
 MANIFEST_NAME = "manifest.json"
 #: Lock file held (``flock``) while a reproduce session writes the directory.
@@ -60,21 +73,31 @@ def sha256_file(path: Path) -> str:
 
 
 def atomic_write_bytes(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` via a temporary sibling and ``os.replace`` (mode 0666 & ~umask)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
+    """Write ``data`` to ``path`` via a temporary sibling and ``os.replace`` (mode 0666 & ~umask).
+
+    Raises:
+        OutputError: the file cannot be written (disk full, read-only, ...); ``path``
+            is then unchanged and no temporary file is left.
+    """
     tmp = path.parent / f".{path.name}.{uuid.uuid4().hex[:12]}.tmp"
-    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+    except OSError as exc:
+        raise OutputError.from_os_error(path, exc, "write", "--out") from None
     try:
         with os.fdopen(fd, "wb") as f:
             f.write(data)
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         try:
             os.unlink(tmp)
         except OSError:
             pass
+        if isinstance(exc, OSError):
+            raise OutputError.from_os_error(path, exc, "write", "--out") from None
         raise
 
 
@@ -120,15 +143,16 @@ class Manifest:
             "outputs": {},
             "sessions": [],
         }
-        if out.exists() and not out.is_dir():
-            raise OutputError(f"{out}: exists and is not a directory")
-        probe = out
-        while not probe.exists():
-            probe = probe.parent
-        if not os.access(probe, os.W_OK | os.X_OK):
-            raise OutputError(f"{out}: not writable (no write permission on {probe})")
-        if not out.exists() or not any(p.name != LOCK_NAME for p in out.iterdir()):
-            return cls(out, fresh)
+        try:
+            if out.exists() and not out.is_dir():
+                raise OutputError(f"{out}: exists and is not a directory; choose another --out")
+            probe_writable(out)
+            if not out.exists() or not any(p.name != LOCK_NAME for p in out.iterdir()):
+                return cls(out, fresh)
+        except OSError as exc:
+            if isinstance(exc, OutputError):
+                raise
+            raise OutputError.from_os_error(out, exc, "read the directory", "--out") from None
         mpath = out / MANIFEST_NAME
         if not mpath.is_file():
             raise OutputError(
@@ -169,8 +193,12 @@ class Manifest:
             import fcntl
         except ImportError:  # pragma: no cover - no flock (Windows): no protection
             return
-        self.out.mkdir(parents=True, exist_ok=True)
-        f = open(self.out / LOCK_NAME, "a+")  # noqa: SIM115 - held for the session
+        try:
+            self.out.mkdir(parents=True, exist_ok=True)
+            f = open(self.out / LOCK_NAME, "a+")  # noqa: SIM115 - held for the session
+            st = os.stat(self.out)
+        except OSError as exc:
+            raise OutputError.from_os_error(self.out, exc, "write the directory", "--out") from None
         try:
             fcntl.flock(f.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError:
@@ -179,6 +207,7 @@ class Manifest:
                 f"{self.out}: another ccrobot reproduce is writing this directory"
             ) from None
         self._lock = f
+        self._identity = (st.st_dev, st.st_ino)
 
     def unlock(self) -> None:
         f = getattr(self, "_lock", None)
@@ -191,13 +220,46 @@ class Manifest:
         import shutil
 
         runs = self.out / "runs"
-        if runs.is_dir():
-            for p in runs.iterdir():
-                if p.name.startswith(".") and p.is_dir():
-                    shutil.rmtree(p, ignore_errors=True)
+        try:
+            stale = [p for p in runs.iterdir() if p.name.startswith(".") and p.is_dir()]
+        except OSError:  # no runs/ yet (or unreadable: writing it will say so)
+            return
+        for p in stale:
+            shutil.rmtree(p, ignore_errors=True)
+
+    def check_present(self, written: Iterable[str] = ()) -> None:
+        """Refuse to go on when the directory, or a run written this session, was removed.
+
+        The directory must still be the one :meth:`lock` opened (same device and
+        inode): a removed (or replaced) output directory is never re-created.
+
+        Raises:
+            OutputError: naming the removed path and what to do.
+        """
+        ident = getattr(self, "_identity", None)
+        try:
+            st = os.stat(self.out)
+            gone = not stat.S_ISDIR(st.st_mode) or (
+                ident is not None and (st.st_dev, st.st_ino) != ident
+            )
+        except OSError:
+            gone = True
+        if gone:
+            raise OutputError(
+                f"{self.out}: removed while ccrobot was writing it; nothing more was written "
+                "(run the command again to start over)"
+            )
+        for name in written:
+            d = self.run_dir(name)
+            if not (d / "COMPLETE").is_file():
+                raise OutputError(
+                    f"{d}: removed while ccrobot was writing {self.out}; run the command again "
+                    "with the same --out to recompute it (the other completed runs are kept)"
+                )
 
     def save(self) -> None:
-        """Replace ``manifest.json`` atomically."""
+        """Replace ``manifest.json`` atomically (after :meth:`check_present`)."""
+        self.check_present()
         self.data["updated_unix"] = time.time()
         text = (
             json.dumps(_clean(self.data), indent=2, sort_keys=False, default=_json_default) + "\n"
@@ -255,13 +317,22 @@ class RunSink:
     received: int = 0
     _done: set[tuple[str, str]] = field(default_factory=set)
 
+    def check_intact(self) -> None:
+        """:meth:`Manifest.check_present` for the directory and the runs written this session."""
+        self.manifest.check_present(name for name, _ in sorted(self._done))
+
     def accept(self, payload: dict[str, Any]) -> str:
         """Record one payload; returns ``"written"``, ``"failed"``, ``"duplicate"`` or ``"unknown"``.
 
         A payload whose ``(name, config_hash)`` was already recorded in this
         session is a duplicate (a re-executed task) and changes nothing; a
         failure never overwrites a result.
+
+        Raises:
+            OutputError: the directory or a run written before was removed, or
+                the run cannot be written (nothing of it is left behind).
         """
+        self.check_intact()
         self.received += 1
         name, h = str(payload.get("name")), str(payload.get("config_hash"))
         cfg = self.configs.get(name)

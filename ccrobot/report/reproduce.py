@@ -286,6 +286,7 @@ def _write_session(plan: _Plan) -> ReproduceSummary:
         if bar is not None:
             bar.close()
     runs_wall = time.perf_counter() - t_runs
+    sink.check_intact()  # a run removed meanwhile is an error, not a "missing" result
 
     R = Results.from_directory(out, specs, configs, manifest.runs)
     engine_note = _engine_note(out, engine, [s.name for s in todo])

@@ -449,6 +449,7 @@ def sweep(
             sink = RunSink(manifest, by_name)
             tasks = [make_task(c.name, c, engine) for c in todo]
             dispatch(executor, tasks, sink, fn=fn, on_result=on_result)
+            sink.check_intact()
             failed = sorted(
                 c.name for c in todo if manifest.runs.get(c.name, {}).get("status") == "failed"
             )

@@ -22,6 +22,11 @@ Robustness:
   rename wins and every process loads a complete library.
 * **Corruption.** A library whose checksum does not match its sidecar, or that
   fails to load, is recompiled (never a crash).
+* **Unusable cache directory.** If the cache directory cannot be created or
+  written (read-only, a special file system, a file), the function is
+  compiled in a private temporary directory of the process instead (removed
+  at exit) with a one-line :class:`RuntimeWarning` per directory: the run goes
+  on at compiled speed, only the compiled code is not kept.
 * **No compiler.** If no working compiler is found (``$CC``, else ``cc``,
   ``gcc``, ``clang`` on ``PATH``) or compilation fails, the CasADi virtual
   machine (the original function) is returned with a one-line
@@ -277,11 +282,11 @@ def compile_function_info(
         return _fallback(f, str(exc), "", fallback)
     key = _key(f, key_extra, compiler, flags)
     d = Path(directory).expanduser() if directory is not None else cache_dir()
+    stem = f"{name}_{key[:24]}"  # a C identifier (CodeGenerator requires one)
     try:
         d.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        return _fallback(f, f"cache directory {d} is not usable ({exc})", key, fallback)
-    stem = f"{name}_{key[:24]}"  # a C identifier (CodeGenerator requires one)
+        return _compile_elsewhere(f, d, exc, stem, key, compiler, flags, fallback)
     lib, sidecar = d / f"{stem}.so", d / f"{stem}.so.sha256"
     loaded, reason = _try_load(name, lib, sidecar)
     if loaded is not None:
@@ -290,8 +295,8 @@ def compile_function_info(
         _build(f, d, stem, compiler, flags)
     except CompilerUnavailable as exc:
         return _fallback(f, str(exc), key, fallback)
-    except OSError as exc:
-        return _fallback(f, f"cannot write the cache entry in {d} ({exc})", key, fallback)
+    except OSError as exc:  # read-only, full, removed meanwhile, ...
+        return _compile_elsewhere(f, d, exc, stem, key, compiler, flags, fallback)
     loaded, why = _try_load(name, lib, sidecar)
     if loaded is None:
         # Another process replaced the entry between our rename and load with a differing
@@ -300,6 +305,61 @@ def compile_function_info(
             loaded = ca.external(name, str(lib))
         except RuntimeError:
             return _fallback(f, f"freshly compiled {lib.name} does not load ({why})", key, fallback)
+    return CompileResult(loaded, "compiled", key, lib, reason)
+
+
+@functools.lru_cache(maxsize=1)
+def _process_temporary_dir() -> Path:
+    """This process's private compile directory (removed at exit), for an unusable cache."""
+    import atexit
+
+    d = Path(tempfile.mkdtemp(prefix="ccrobot-codegen-"))
+    atexit.register(shutil.rmtree, d, ignore_errors=True)
+    return d
+
+
+#: Cache directories already reported unusable by this process (one warning each).
+_REPORTED_UNUSABLE: set[str] = set()
+
+
+def _compile_elsewhere(
+    f: ca.Function,
+    unusable: Path,
+    exc: OSError,
+    stem: str,
+    key: str,
+    compiler: Compiler,
+    flags: Sequence[str],
+    fallback: bool,
+) -> CompileResult:
+    """Compile ``f`` in :func:`_process_temporary_dir` because ``unusable`` cannot be written."""
+    reason = f"cache directory {unusable} is not usable ({(exc.strerror or str(exc)).lower()})"
+    try:
+        d = _process_temporary_dir()
+    except OSError as exc2:
+        return _fallback(f, f"{reason}, nor is a temporary directory ({exc2})", key, fallback)
+    if str(unusable) not in _REPORTED_UNUSABLE:
+        _REPORTED_UNUSABLE.add(str(unusable))
+        warnings.warn(
+            f"ccrobot: {reason}; compiling in the temporary directory {d} instead "
+            f"(removed at exit: set {CACHE_ENV} to a writable directory to keep the compiled code)",
+            RuntimeWarning,
+            stacklevel=3,
+        )
+    name = f.name()
+    lib, sidecar = d / f"{stem}.so", d / f"{stem}.so.sha256"
+    loaded, _ = _try_load(name, lib, sidecar)
+    if loaded is not None:  # compiled earlier in this process
+        return CompileResult(loaded, "hit", key, lib, reason)
+    try:
+        _build(f, d, stem, compiler, flags)
+    except CompilerUnavailable as exc2:
+        return _fallback(f, str(exc2), key, fallback)
+    except OSError as exc2:
+        return _fallback(f, f"{reason}, nor is {d} ({exc2})", key, fallback)
+    loaded, why = _try_load(name, lib, sidecar)
+    if loaded is None:
+        return _fallback(f, f"freshly compiled {lib.name} does not load ({why})", key, fallback)
     return CompileResult(loaded, "compiled", key, lib, reason)
 
 

@@ -455,14 +455,32 @@ def animate_run(
         print(f"meshcat viewer for {d}: {server.url}  (listening on {LOOPBACK} only)", flush=True)
         if block:
             print("serving; press Ctrl-C to stop", flush=True)
-            try:
-                while True:
-                    time.sleep(0.5)
-            except KeyboardInterrupt:
-                print("stopped", flush=True)
-            finally:
-                result.close()
+            _serve_until_interrupted(result)
     return result
+
+
+def _serve_until_interrupted(result: AnimationResult) -> None:
+    """Sleep until Ctrl-C (SIGINT), then close the server: its ports are free on return.
+
+    A second Ctrl-C while the sockets close is ignored (then the previous
+    handler is restored), so an impatient double Ctrl-C still stops cleanly.
+    """
+    import signal
+
+    previous: Any = None
+    try:
+        while True:
+            time.sleep(0.5)
+    except KeyboardInterrupt:
+        if threading.current_thread() is threading.main_thread():
+            previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+        print("stopped", flush=True)
+    finally:
+        try:
+            result.close()
+        finally:
+            if previous is not None:
+                signal.signal(signal.SIGINT, previous)
 
 
 def _write_page(scene: RunScene, out: Path, fps: float, loop: bool) -> Path:
@@ -472,13 +490,22 @@ def _write_page(scene: RunScene, out: Path, fps: float, loop: bool) -> Path:
     draw_animation(vis, scene, fps, loop=loop)
     page = vis.static_html()
     _check_self_contained(page)
+    tmp = out.with_name(f".{out.name}.tmp")
     try:
+        if out.is_dir() or (out.exists() and not out.is_file()):
+            # never replace a directory or a device (/dev/full) by a page
+            raise OutputError(
+                f"{out}: exists and is not a regular file; choose another --html FILE"
+            )
         out.parent.mkdir(parents=True, exist_ok=True)
-        tmp = out.with_name(f".{out.name}.tmp")
         tmp.write_text(page, encoding="utf-8")
         tmp.replace(out)
     except OSError as exc:
-        raise OutputError(f"{out}: cannot write the animation ({exc})") from None
+        if isinstance(exc, OutputError):
+            raise
+        with contextlib.suppress(OSError):
+            tmp.unlink()  # a partial page (disk full) is not left behind
+        raise OutputError.from_os_error(out, exc, "write the animation", "--html FILE") from None
     return out
 
 
