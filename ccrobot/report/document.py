@@ -298,7 +298,7 @@ def build_document(
                 ),
                 *_history(info),
                 Para(
-                    f"Claims: {verdicts['PASS']} PASS, {verdicts['PARTIAL']} PARTIAL, {verdicts['FAIL']} FAIL. Thresholds are fixed in ccrobot/report/claims.py and stated in every claim; verdicts follow mechanically."
+                    f"Claims: {verdicts['PASS']} PASS, {verdicts['PARTIAL']} PARTIAL, {verdicts['FAIL']} FAIL. Thresholds are fixed in ccrobot/report/claims/thresholds.py and stated in every claim; verdicts follow mechanically."
                 ),
                 Para(
                     "Durations: the paper does not state simulation lengths. Headline runs and sweeps are budgeted for about 5 minutes on 2 cores with the numpy engine (≈ 1× real time):"
