@@ -9,11 +9,12 @@ Every controller here follows the paper's structure: a desired trajectory
 the measured contact force and gives the commanded trajectory ``x_c``; a
 position-tracking law (FL-PD or Lewis NN) makes ``x`` follow ``x_c``; the
 task wrench is mapped to the actuators by the redundancy resolution
-(the paper's augmented Jacobian, :meth:`RobotModel.resolve_redundancy`).
+(the paper's augmented Jacobian, :mod:`ccrobot.control.redundancy`).
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Protocol
@@ -23,7 +24,13 @@ from numpy.typing import NDArray
 
 from ccrobot.control.estimator import StiffnessEstimator, StiffnessEstimatorConfig
 from ccrobot.control.impedance import ImpedanceConfig, ImpedanceFilter
+from ccrobot.control.redundancy import (
+    distribution_params,
+    min_norm_split,
+    resolve_redundancy_bounded,
+)
 from ccrobot.errors import ConfigError
+from ccrobot.laws.distribution import FAULT_TIME_EPS
 from ccrobot.laws.tracker import task_dynamics, track
 from ccrobot.laws.xp import NUMPY
 from ccrobot.model.robot import RobotModel
@@ -176,7 +183,13 @@ class RedundancyConfig:
 
 
 class TorqueDistributor:
-    """Applies a :class:`RedundancyConfig` (``J``-based, allocation-light)."""
+    """Applies a :class:`RedundancyConfig` (``J``-based).
+
+    ``min_norm`` evaluates the law :func:`ccrobot.laws.distribution.distribute`
+    with :attr:`params` (weights, the known failures from ``failed_from`` on);
+    ``bounded_qp`` solves the torque-limit QP
+    (:func:`~ccrobot.control.redundancy.resolve_redundancy_bounded`).
+    """
 
     def __init__(self, robot: RobotModel, config: RedundancyConfig | None = None):
         self.robot = robot
@@ -187,15 +200,18 @@ class TorqueDistributor:
         mask = np.ones(robot.n_act, dtype=bool)
         mask[list(self.config.failed)] = False
         self._failed_mask = mask
+        failed_from = self.config.failed_from if self.config.failed else math.inf
+        self.params = distribution_params(robot, self.weights, mask, failed_from)
         self._reduced = robot.effort_limit.astype(float).copy()
         if self.config.reduced_limit is not None:
             self._reduced[list(self.config.failed)] = self.config.reduced_limit
         self.qp_exact = True
 
     def _failed_now(self, t: float) -> bool:
-        return bool(self.config.failed) and t + 1e-12 >= self.config.failed_from
+        return bool(self.config.failed) and t + FAULT_TIME_EPS >= self.config.failed_from
 
     def active(self, t: float) -> NDArray[np.bool_] | None:
+        """Working-actuator mask at ``t`` (``None``: all; failed ones kept within a reduced limit)."""
         if self._failed_now(t) and not (
             self.config.method == "bounded_qp" and self.config.reduced_limit is not None
         ):
@@ -203,14 +219,13 @@ class TorqueDistributor:
         return None
 
     def __call__(self, t: float, J: FloatArray, F: FloatArray) -> FloatArray:
-        active = self.active(t)
         if self.config.method == "bounded_qp":
             limits = self._reduced if self._failed_now(t) else None
-            tau, self.qp_exact = self.robot.resolve_redundancy_bounded(
-                None, F, limits=limits, weights=self.weights, active=active, J=J
+            tau, self.qp_exact = resolve_redundancy_bounded(
+                self.robot, None, F, limits=limits, weights=self.weights, active=self.active(t), J=J
             )
             return tau
-        return self.robot.resolve_redundancy_with(J, F, self.weights, self.config.preload, active)
+        return min_norm_split(self.robot, self.params, t, J, F, self.config.preload)
 
 
 class ConfigurationTracker:

@@ -12,6 +12,7 @@ from ccrobot.control.flpd import FLPDConfig, FLPDController
 from ccrobot.control.impedance import ImpedanceConfig
 from ccrobot.control.nn import NNConfig
 from ccrobot.control.nn_impedance import NNImpedanceConfig, NNImpedanceController
+from ccrobot.control.redundancy import resolve_redundancy
 from ccrobot.control.zero import ZeroController
 from ccrobot.errors import ConfigError, SingularConfiguration
 from ccrobot.experiments.config import ScenarioConfig, matrix, vector
@@ -276,7 +277,7 @@ def check_trajectory(
                 "reduce trajectory.amplitude or move trajectory.center"
             )
         Mbar, hbar = robot.task_dynamics(q, xd_dot)
-        tau = robot.resolve_redundancy(q, Mbar @ xd_ddot + hbar)
+        tau = resolve_redundancy(robot, q, Mbar @ xd_ddot + hbar)
         ratio = float(np.max(np.abs(tau) / np.where(limit > 0, limit, math.inf)))
         worst_tau = max(worst_tau, ratio)
         if ratio > 1.0:
@@ -299,6 +300,7 @@ __all__ = [
     "controller_from_config",
     "environment_from_config",
     "plant_from_config",
+    "resolve_redundancy",
     "robots_for",
     "trajectory_from_config",
 ]

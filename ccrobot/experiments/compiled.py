@@ -61,8 +61,9 @@ from ccrobot.experiments.runner import (
     provenance,
     run_scenario,
 )
+from ccrobot.laws.distribution import DistributionParams
 from ccrobot.laws.params import runtime_values
-from ccrobot.model.robot import RobotModel
+from ccrobot.model.robot import RANK_RTOL, RobotModel
 from ccrobot.sim.plant import NEWTON_TOLERANCE
 from ccrobot.symbolic.codegen import FastCall
 
@@ -288,22 +289,13 @@ def _law_values(prefix: str, params: Any) -> dict[str, np.ndarray]:
 def _controller_values(
     spec: ControllerSpec, controller: Any, traj: Any, T: float, robot: RobotModel
 ) -> dict[str, Any]:
-    na = robot.n_act
     vals: dict[str, Any] = {
         **_law_values("traj_", traj.params),
-        "weights_inv": np.ones(na),
-        "active_after": np.ones(na),
-        "failed_from": math.inf,
+        **_law_values("", DistributionParams.template(robot.n_act, RANK_RTOL)),
     }
     if spec.kind == "none":
         return vals
-    dist = controller.distribute
-    if dist.weights is not None:
-        vals["weights_inv"] = 1.0 / np.asarray(dist.weights, dtype=float)
-    if dist.config.failed:
-        mask = np.ones(na)
-        mask[list(dist.config.failed)] = 0.0
-        vals["active_after"], vals["failed_from"] = mask, dist.config.failed_from
+    vals.update(_law_values("", controller.distribute.params))
     cmd = controller.command
     if spec.impedance:
         if cmd.filter.params.hold_all:
@@ -319,21 +311,9 @@ def _controller_values(
             )
         vals.update(_law_values("est_", est))
     if spec.kind == "pd":
-        vals.update(
-            kp=controller.kp, kv=controller.kv, force_ff=float(controller.config.force_feedforward)
-        )
+        vals.update(_law_values("", controller.params))
     else:
-        nn = controller.config.nn
-        vals.update(
-            nn_Lambda=controller.Lambda,
-            nn_Kv=controller.Kv,
-            nn_rho=controller.rho,
-            nn_scale=controller.scale,
-            nn_ZM=nn.ZM,
-            nn_eta1=nn.eta1,
-            nn_eta2=nn.eta2,
-            nn_k=nn.k,
-        )
+        vals.update(_law_values("nn_", controller.params))
     return vals
 
 

@@ -48,6 +48,7 @@ from typing import Any
 
 import numpy as np
 
+from ccrobot.control.redundancy import resolve_redundancy
 from ccrobot.errors import ConfigError
 from ccrobot.symbolic.section2 import Section2SingularError
 from ccrobot.types import FloatArray
@@ -180,7 +181,7 @@ def run_fixed_point(
         terms = section2_terms(Mbar, Me, Be, Ke, Kp, Kv, vn=np.zeros(n), **state)
         if mode == "fixed_point":  # v_n = Δ(v_n), solved in closed form
             terms = section2_terms(Mbar, Me, Be, Ke, Kp, Kv, vn=terms.vn_fixed_point, **state)
-        tau = robot.resolve_redundancy(q, Mbar @ terms.v + hbar)
+        tau = resolve_redundancy(robot, q, Mbar @ terms.v + hbar)
         xdd = plant.task_acceleration(tau)  # the plant's own KKT solution
         F_plant = Me @ xdd + Be @ delta_dot + Ke @ delta
         # corrected (21): e_ddot + Kv e_dot + Kp e = A Delta

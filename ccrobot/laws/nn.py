@@ -58,6 +58,9 @@ INPUT_MODES = ("paper", "preprocessed", "partitioned")
 #: Names of the sub-networks of the ``"partitioned"`` mode (paper eq. 33 terms).
 PARTITION_NAMES = ("mass", "coriolis", "friction")
 
+#: Largest exponent of :func:`sigmoid` (``e^{700}`` is finite in double precision).
+SIGMOID_EXP_LIMIT = 700.0
+
 #: Below this ``c Δt`` the decay is taken as 1 and the gain as ``Δt`` (the ``c → 0`` limit).
 SMALL_DECAY = 1e-12
 
@@ -213,8 +216,12 @@ def nn_input(
 
 # ---------------------------------------------------------------------- one network
 def sigmoid(xp: Any, a: Any) -> Any:
-    """Logistic sigmoid ``s(a) = 1 / (1 + e^{−a})`` elementwise."""
-    return 1.0 / (1.0 + xp.exp(-a))
+    """Logistic sigmoid ``s(a) = 1 / (1 + e^{−a})`` elementwise.
+
+    The exponent is capped at :data:`SIGMOID_EXP_LIMIT` (``s ≈ 1e-304``
+    instead of an overflow to ``e^{−a} = inf`` for ``a < −709``).
+    """
+    return 1.0 / (1.0 + xp.exp(xp.minimum(-a, SIGMOID_EXP_LIMIT)))
 
 
 def hidden_layer(xp: Any, a: Any) -> Any:
@@ -365,6 +372,7 @@ def nn_task_force(
 __all__ = [
     "INPUT_MODES",
     "PARTITION_NAMES",
+    "SIGMOID_EXP_LIMIT",
     "NNParams",
     "backprop_terms",
     "decay_and_gain",

@@ -43,7 +43,6 @@ from ccrobot.errors import (
     ConfigError,
     InconsistentActuation,
     ModelProblem,
-    SingularConfiguration,
     UnreachablePose,
     UrdfError,
 )
@@ -626,13 +625,24 @@ class RobotModel:
         return Mbar, hbar
 
     # ------------------------------------------------------------------ redundancy
-    def null_space_direction(self, q: ArrayLike, active: ArrayLike | None = None) -> FloatArray:
+    def null_space_direction(
+        self, q: ArrayLike | None, active: ArrayLike | None = None, J: FloatArray | None = None
+    ) -> FloatArray:
         """Unit vector ``n`` with ``Jᵀ n = 0`` (largest-magnitude entry positive).
+
+        The direction of internal preload: actuator torques along ``n``
+        produce no task wrench (redundancy resolution:
+        :mod:`ccrobot.control.redundancy`).
+
+        Args:
+            q: Closed configuration (ignored when ``J`` is given).
+            active: Boolean mask of working actuators (failed ones get 0).
+            J: Precomputed ``jacobian_actuated_from_task(q)``.
 
         Raises:
             ConfigError: the (active) actuation has no one-dimensional null space.
         """
-        J = self.jacobian_actuated_from_task(q)
+        J = self.jacobian_actuated_from_task(q) if J is None else J
         mask = self._active_mask(active)
         Ja = J[mask]
         _, s, Vt = np.linalg.svd(Ja.T)
@@ -655,152 +665,6 @@ class RobotModel:
         if m.shape != (self.n_act,) or m.dtype != bool:
             raise ConfigError(f"active must be a boolean mask of shape ({self.n_act},), got {m!r}")
         return m
-
-    def resolve_redundancy(
-        self,
-        q: ArrayLike,
-        F_task: ArrayLike,
-        weights: ArrayLike | None = None,
-        preload: float = 0.0,
-        active: ArrayLike | None = None,
-    ) -> FloatArray:
-        """Actuator torques producing the task wrench ``F_task``.
-
-        .. math:: \\min_\\tau \\tau^T W \\tau \\;\\text{s.t.}\\; J^T \\tau = F,
-                  \\quad \\tau = W^{-1} J (J^T W^{-1} J)^{-1} F + p\\, n
-
-        Args:
-            q: Closed configuration, shape (n_tree,).
-            F_task: Task wrench, shape (n_task,) [N, N m].
-            weights: Positive diagonal of ``W``, shape (n_act,) (default ones).
-            preload: Internal preload ``p`` along the unit null-space vector ``n``
-                of ``Jᵀ`` (largest-magnitude component positive) [N m].
-            active: Boolean mask of working actuators; failed ones get 0 torque.
-
-        Returns:
-            ``tau_actuated``, shape (n_act,) [N m].
-
-        Raises:
-            ConfigError: bad shapes/values, or preload without redundancy.
-            SingularConfiguration: the active actuators cannot produce every task wrench.
-        """
-        F = self._check_task(F_task, "F_task")
-        J = self.jacobian_actuated_from_task(q)
-        return self.resolve_redundancy_with(J, F, weights, preload, active)
-
-    def resolve_redundancy_with(
-        self,
-        J: FloatArray,
-        F: FloatArray,
-        weights: ArrayLike | None = None,
-        preload: float = 0.0,
-        active: ArrayLike | None = None,
-    ) -> FloatArray:
-        """:meth:`resolve_redundancy` with a precomputed ``J`` (hot loops)."""
-        mask = self._active_mask(active)
-        if weights is None:
-            w = np.ones(self.n_act)
-        else:
-            w = np.asarray(weights, dtype=float)
-            if w.shape != (self.n_act,) or not np.all(np.isfinite(w)) or np.any(w <= 0):
-                raise ConfigError(
-                    f"weights must be {self.n_act} finite numbers > 0, got {w.tolist()}"
-                )
-        if not math.isfinite(preload):
-            raise ConfigError(f"preload must be finite, got {preload}")
-        Ja = J[mask]
-        winv = 1.0 / w[mask]
-        G = Ja.T @ (winv[:, None] * Ja)
-        try:
-            # Cholesky succeeds for SPD G; a (numerically) rank-deficient actuation fails it or
-            # leaves a tiny pivot relative to the largest diagonal entry.
-            L = np.linalg.cholesky(G)
-            ok = float(np.min(np.diag(L))) ** 2 > RANK_RTOL * float(np.max(np.diag(G)))
-        except np.linalg.LinAlgError:
-            ok = False
-        if not ok:
-            s = np.linalg.svd(G, compute_uv=False)
-            raise SingularConfiguration(
-                f"the active actuators {np.flatnonzero(mask).tolist()} cannot produce an arbitrary task wrench here "
-                f"(singular actuation, singular values {np.round(s, 12).tolist()})"
-            )
-        tau = np.zeros(self.n_act)
-        tau[mask] = winv * (Ja @ np.linalg.solve(G, F))
-        if preload != 0.0:
-            red = int(mask.sum()) - self.n_task
-            if red < 1:
-                raise ConfigError(
-                    f"preload={preload} needs actuation redundancy; the active actuators give none"
-                )
-            _, _, Vt = np.linalg.svd(Ja.T)
-            if red != 1:
-                raise ConfigError(
-                    f"preload needs exactly one redundant actuator, the active actuation has {red}"
-                )
-            nvec = np.zeros(self.n_act)
-            nvec[mask] = Vt[-1]
-            if nvec[np.argmax(np.abs(nvec))] < 0:
-                nvec = -nvec
-            tau += preload * nvec
-        return tau
-
-    def resolve_redundancy_bounded(
-        self,
-        q: ArrayLike,
-        F_task: ArrayLike,
-        limits: ArrayLike | None = None,
-        weights: ArrayLike | None = None,
-        active: ArrayLike | None = None,
-        J: FloatArray | None = None,
-    ) -> tuple[FloatArray, bool]:
-        """Torque-limit-aware redundancy resolution (load sharing).
-
-        .. math:: \\min_\\tau \\tfrac12 \\tau^T W \\tau \\;\\text{s.t.}\\;
-                  J^T \\tau = F,\\; |\\tau_i| \\le \\bar\\tau_i,\\; \\tau_i = 0 \\text{ for failed } i
-
-        solved with ``quadprog`` (Goldfarb–Idnani dual active set). When no
-        torque within the limits produces ``F`` exactly, the closest wrench is
-        produced instead (bounded least squares ``min ‖Jᵀτ − F‖`` with
-        :func:`scipy.optimize.lsq_linear`) and ``exact`` is False.
-
-        Args:
-            q: Closed configuration (ignored when ``J`` is given).
-            F_task: Task wrench, (n_task,).
-            limits: Torque limits (n_act,) [N m]; default the URDF effort limits.
-            weights: Diagonal of ``W`` (n_act,), default ones.
-            active: Boolean mask of working actuators.
-            J: Precomputed ``jacobian_actuated_from_task(q)``.
-
-        Returns:
-            ``(tau_actuated, exact)``.
-        """
-        import quadprog
-        from scipy.optimize import lsq_linear
-
-        F = self._check_task(F_task, "F_task")
-        J = self.jacobian_actuated_from_task(q) if J is None else J
-        mask = self._active_mask(active)
-        lim = self.effort_limit if limits is None else np.asarray(limits, dtype=float)
-        if lim.shape != (self.n_act,) or not np.all(lim > 0):
-            raise ConfigError(
-                f"limits must be {self.n_act} numbers > 0, got {np.asarray(lim).tolist()}"
-            )
-        w = np.ones(self.n_act) if weights is None else np.asarray(weights, dtype=float)
-        if w.shape != (self.n_act,) or np.any(w <= 0) or not np.all(np.isfinite(w)):
-            raise ConfigError(f"weights must be {self.n_act} finite numbers > 0")
-        Ja, la, wa = J[mask], lim[mask], w[mask]
-        na = Ja.shape[0]
-        C = np.hstack([Ja, np.eye(na), -np.eye(na)])
-        b = np.concatenate([F, -la, -la])
-        tau = np.zeros(self.n_act)
-        try:
-            sol = quadprog.solve_qp(np.diag(wa), np.zeros(na), C, b, meq=self.n_task)[0]
-            tau[mask] = sol
-            return tau, True
-        except ValueError:
-            res = lsq_linear(Ja.T, F, bounds=(-la, la), method="bvls")
-            tau[mask] = res.x
-            return tau, False
 
     # ---------------------------------------------------------------- singularity
     def singularity_measure(self, q: ArrayLike) -> float:

@@ -3,11 +3,12 @@
 Quick start::
 
     import ccrobot
+    from ccrobot.control.redundancy import resolve_redundancy
     from ccrobot.sim import MassSpringDamper, Plant
 
     robot = ccrobot.load_robot("planar_4rrr")
     plant = Plant(robot, environment=MassSpringDamper.paper())
-    plant.step(robot.resolve_redundancy(plant.q, [1.0, 0.0, 0.0]), 1e-3)
+    plant.step(resolve_redundancy(robot, plant.q, [1.0, 0.0, 0.0]), 1e-3)
     meas = plant.measure()
 """
 

@@ -24,7 +24,7 @@ when :math:`F_{ff}` equals the contact wrench :math:`F`. Here
 more joints than task coordinates), the drift :math:`\\dot J_h\\dot q` lives
 in :math:`\\bar h` through :math:`a_0`, and :math:`\\tau_a` is the
 minimum-:math:`W`-norm solution of :math:`J^T\\tau_a = F_{task}` (the same
-map as :meth:`RobotModel.resolve_redundancy`), since the robot is redundantly
+map as :func:`ccrobot.control.redundancy.resolve_redundancy`), since the robot is redundantly
 actuated.
 
 Departure from the paper: eq. (16) as printed is

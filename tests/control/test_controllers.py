@@ -20,6 +20,7 @@ from ccrobot.control.base import CommandConfig, CommandGenerator, RedundancyConf
 from ccrobot.control.flpd import FLPDConfig, FLPDController
 from ccrobot.control.nn import NNConfig
 from ccrobot.control.nn_impedance import NNImpedanceConfig, NNImpedanceController
+from ccrobot.control.redundancy import resolve_redundancy
 from ccrobot.experiments.build import controller_from_config, robots_for
 from ccrobot.experiments.config import load_scenario
 from ccrobot.experiments.runner import run_scenario
@@ -98,7 +99,7 @@ def test_zero_weights_give_exactly_the_robust_pd_torque(robot4, mode):
     F = scale * ((Kv + rho * ZM) * r_scaled)
     q = robot.inverse_kinematics(m.x)
     np.testing.assert_allclose(ctrl.signals()["F_task"], F, rtol=1e-13, atol=1e-13)
-    np.testing.assert_allclose(tau, robot.resolve_redundancy(q, F), rtol=1e-9, atol=1e-11)
+    np.testing.assert_allclose(tau, resolve_redundancy(robot, q, F), rtol=1e-9, atol=1e-11)
     assert np.all(ctrl.signals()["f_hat"] == 0.0)
     # learning is on: the next tick is no longer the robust PD
     m2 = random_measurement(robot, rng, t + T, traj)

@@ -33,6 +33,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from ccrobot.control.redundancy import resolve_redundancy
 from ccrobot.experiments.build import robots_for, trajectory_from_config
 from ccrobot.experiments.config import load_scenario, matrix
 from ccrobot.experiments.runner import run_scenario
@@ -91,7 +92,7 @@ def required_torque_ratio(cfg) -> float:
         xd, v, a = traj(float(t))
         q = robot.inverse_kinematics(xd, q)
         M, h = robot.task_dynamics(q, v)
-        tau = robot.resolve_redundancy(q, (M + Me) @ a + h + Be @ v + Ke @ (xd - rest))
+        tau = resolve_redundancy(robot, q, (M + Me) @ a + h + Be @ v + Ke @ (xd - rest))
         worst = max(worst, float(np.max(np.abs(tau) / robot.effort_limit)))
     return worst
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from ccrobot.control.redundancy import resolve_redundancy
 from ccrobot.errors import ConfigError
 from ccrobot.sim import MassSpringDamper, Plant, Wall
 
@@ -113,7 +114,7 @@ def test_static_equilibrium_under_constant_task_force(robot4):
     p = Plant(robot4, environment=MassSpringDamper(Me=0.5, Be=Be, Ke=Ke), friction=False)
     F0 = np.array([1.0, -0.5, 0.02])
     for _ in range(600):
-        p.step(robot4.resolve_redundancy(p.q, F0), 5e-3)
+        p.step(resolve_redundancy(robot4, p.q, F0), 5e-3)
     delta = p.task_state().x - robot4.home_pose
     assert np.max(np.abs(delta - F0 / Ke)) <= 1e-7
     assert np.max(np.abs(p.contact_force() - F0)) <= 1e-5

@@ -16,6 +16,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
+from ccrobot.control.redundancy import resolve_redundancy
 from ccrobot.errors import CcrobotError, ConfigError, SimulationDiverged, UnreachablePose
 from ccrobot.laws.friction import FrictionParams, friction_torque
 from ccrobot.laws.xp import NUMPY
@@ -210,7 +211,7 @@ def test_loop_residual_stays_tiny_over_10s(robot4):
 def accuracy_case(robot4):
     """Constant torques from rest: the platform travels 0.17 m and 0.22 rad in 0.5 s (0.55 m/s)."""
     q0 = robot4.inverse_kinematics(robot4.home_pose)
-    tau = robot4.resolve_redundancy(q0, np.array([2.0, 1.0, 0.02]))
+    tau = resolve_redundancy(robot4, q0, np.array([2.0, 1.0, 0.02]))
     ts = np.linspace(0.0, 0.5, 51)
     qs = [q0.copy()]
 

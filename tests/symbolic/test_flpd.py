@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from ccrobot.control.redundancy import resolve_redundancy
 from ccrobot.errors import CompilerUnavailable, ConfigError
 from ccrobot.symbolic.codegen import CACHE_ENV, FastCall, find_compiler
 from ccrobot.symbolic.dynamics import SymbolicRobot
@@ -150,7 +151,7 @@ def test_weights_shift_effort(robots, backends):
     t1 = np.array(fast(q, x, z, x, z, z, z, z, F_ff, np.ones(4))[0]).copy()
     t2 = np.array(fast(q, x, z, x, z, z, z, z, F_ff, np.array([100.0, 1.0, 1.0, 1.0]))[0]).copy()
     assert abs(t2[0]) < abs(t1[0])
-    np.testing.assert_allclose(t1, robot.resolve_redundancy(q, F_ff), atol=1e-12)
+    np.testing.assert_allclose(t1, resolve_redundancy(robot, q, F_ff), atol=1e-12)
 
 
 def test_numeric_validates_inputs(robots):

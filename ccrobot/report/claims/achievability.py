@@ -45,6 +45,7 @@ def impedance_achievable(cfg, n_samples: int = 40) -> tuple[bool, float]:
     """
     import json
 
+    from ccrobot.experiments.build import resolve_redundancy
     from ccrobot.experiments.config import matrix, vector
 
     keys = (
@@ -73,6 +74,6 @@ def impedance_achievable(cfg, n_samples: int = 40) -> tuple[bool, float]:
     peak = 0.0
     for q, xd, xd_dot, xd_ddot, Mbar, hbar in rows:
         wrench = Mbar @ xd_ddot + hbar + Me @ xd_ddot + Be @ xd_dot + Ke @ (xd - x_env)
-        tau = robot.resolve_redundancy(q, wrench)
+        tau = resolve_redundancy(robot, q, wrench)
         peak = max(peak, float(np.max(np.abs(tau) / limit)))
     return peak <= 1.0, peak
