@@ -316,6 +316,34 @@ def test_directory_removed_during_sweep_raises_output_error(tmp_path):
     assert not out.exists()
 
 
+# ----------------------------------------------------------------------------- compile cache
+@needs_linux
+@pytest.mark.slow
+def test_unusable_cache_directory_warns_and_the_compiled_run_goes_on(tmp_path):
+    """End to end (a cold compilation, ~20 s): tests/symbolic/test_codegen_cache_dir.py is the quick variant."""
+    import subprocess
+    import sys
+
+    from ccrobot.symbolic.codegen import CACHE_ENV
+
+    unusable = "/proc/ccrobot-test-cache"
+    out = tmp_path / "run"
+    env = dict(os.environ, **{CACHE_ENV: unusable})
+    res = subprocess.run(
+        [sys.executable, "-m", "ccrobot.cli", *RUN[:-3], "--engine", "compiled", "--quiet"]
+        + ["--out", str(out)],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=900,
+    )
+    assert res.returncode == 0, res.stderr
+    assert f"cache directory {unusable} is not usable" in res.stderr
+    assert "compiling in the temporary directory" in res.stderr and "Traceback" not in res.stderr
+    engine = json.loads((out / "provenance.json").read_text())["engine"]
+    assert engine["name"] == "compiled"
+
+
 # ----------------------------------------------------------------------------- the safety net
 def test_unnamed_os_error_is_one_line_exit_2(monkeypatch):
     import ccrobot.commands.list as list_command

@@ -50,9 +50,14 @@ def chromium_executable() -> str | None:
     return shutil.which("chromium") or shutil.which("chromium-browser")
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def browser() -> Iterator[Any]:
-    """The session's headless Chromium (a playwright ``Browser``); WebGL is checked at launch."""
+    """Headless Chromium (a playwright ``Browser``) for one test module.
+
+    Module scope, not session: while playwright's synchronous API is active its
+    event loop counts as running in the main thread, and ``asyncio.run`` in
+    later tests (tests/viz) would fail.
+    """
     try:
         from playwright.sync_api import sync_playwright
     except ImportError:
@@ -120,7 +125,7 @@ def open_offline(browser: Any, path: Path) -> Iterator[Visit]:
         context.close()
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def open_page(browser: Any) -> Any:
     """``open_page(path)``: :func:`open_offline` in the session's browser (a context manager)."""
     return lambda path: open_offline(browser, path)
