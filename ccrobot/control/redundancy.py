@@ -99,18 +99,16 @@ def min_norm_split(
     """
     if not math.isfinite(preload):
         raise ConfigError(f"preload must be finite, got {preload}")
-    try:
-        tau, ok = distribute(NUMPY, params, t, J, F)
-    except np.linalg.LinAlgError:  # Jᵀ W⁻¹ J not positive definite
-        ok = False
-    mask = np.asarray(active_mask(NUMPY, params, t)) > 0.5
+    tau, ok = distribute(NUMPY, params, t, J, F)
     if not ok:
+        mask = np.asarray(active_mask(NUMPY, params, t)) > 0.5
         s = np.linalg.svd(J[mask], compute_uv=False)
         raise SingularConfiguration(
             f"the active actuators {np.flatnonzero(mask).tolist()} cannot produce an arbitrary task wrench here "
             f"(singular actuation, singular values of J {np.round(s, 12).tolist()})"
         )
     if preload != 0.0:
+        mask = np.asarray(active_mask(NUMPY, params, t)) > 0.5
         red = int(mask.sum()) - robot.n_task
         if red < 1:
             raise ConfigError(

@@ -91,14 +91,15 @@ def min_norm_torque(xp: Any, J: Any, F: Any, winv: Any, rank_rtol: float) -> tup
 
     Returns:
         ``τ`` (n_act,) [N m] and ``ok``: the working actuators can produce
-        every task wrench (``τ`` is meaningless otherwise; numpy raises
-        :class:`numpy.linalg.LinAlgError` when ``G`` is not positive definite).
+        every task wrench (``τ`` is meaningless otherwise, NaN when ``G`` is
+        not positive definite).
     """
     WJ = xp.scale_rows(J, winv)
     G = xp.mm(xp.tr(J), WJ)
     D = xp.ldl_pivots(G)
     ok = xp.vmin(D) > rank_rtol * xp.vmax(xp.diagonal(G))
-    tau = winv * xp.mv(J, xp.solve_spd(G, F))
+    factor, _ = xp.factor_spd(G)
+    tau = winv * xp.mv(J, xp.solve_factored(factor, F))
     return tau, ok
 
 

@@ -224,10 +224,7 @@ def flpd_numeric(
         vecs["F_ff"],
     )
     J = robot.jacobian_actuated_from_task(q)
-    try:
-        tau, ok = min_norm_torque(NUMPY, J, F_task, 1.0 / w, RANK_RTOL)
-    except np.linalg.LinAlgError:
-        ok = False
+    tau, ok = min_norm_torque(NUMPY, J, F_task, 1.0 / w, RANK_RTOL)
     if not ok:
         raise SingularConfiguration("the actuators cannot produce an arbitrary task wrench at q")
     return tau, F_task
