@@ -31,6 +31,9 @@ from ccrobot.experiments.build import robots_for
 from ccrobot.experiments.config import load_scenario, parse_set_options
 from ccrobot.experiments.runner import load_run, run_scenario, write_run
 
+#: The NN runs never command beyond the effort limit (measured max |τ_cmd| 6.07 and 9.78 of 10 N m).
+TAU_CMD_BOUND = 1.0
+
 PKG = Path(ccrobot.__file__).resolve().parent
 REPO = PKG.parent
 SOURCES = sorted(PKG.rglob("*.py"))
@@ -88,7 +91,7 @@ def test_same_seed_gives_bit_identical_logs(noisy_runs):
 def test_different_seeds_differ(noisy_runs):
     a, c = _log(noisy_runs["a"]), _log(noisy_runs["other_seed"])
     assert np.array_equal(a["t"], c["t"]) and np.array_equal(a["xd"], c["xd"])
-    for k in ("x", "q", "tau", "signal.z_norm"):
+    for k in ("x", "q", "tau_applied", "signal.z_norm"):
         assert not np.array_equal(a[k], c[k]), k
     # the difference is the 10 µm noise, not a different run
     assert 0 < np.max(np.abs(a["x"] - c["x"])) < 1e-3
@@ -335,9 +338,10 @@ def _bounded(scenario: str, duration: float) -> dict[str, float]:
     assert float(np.max(log["residual"])) <= 1e-9
     limit = robots_for(cfg).effort_limit
     assert np.all(limit > 0)
-    for k in ("tau", "tau_cmd", "x", "xdot", "q", "signal.z_norm", "F"):
+    for k in ("tau_applied", "tau_cmd", "x", "xdot", "q", "signal.z_norm", "F"):
         assert np.all(np.isfinite(log[k])), k
-    assert np.all(np.abs(log["tau"]) <= limit + 1e-12)
+    # the controller's command itself stays bounded (the applied torque is clipped by construction)
+    assert float(np.max(np.abs(log["tau_cmd"]))) <= TAU_CMD_BOUND * float(np.max(limit))
     z = log["signal.z_norm"]
     n = z.size
     z_first, z_last = float(np.max(z[: n // 2])), float(np.max(z[n // 2 :]))
@@ -368,7 +372,7 @@ BOUNDS = {
 def _check_bounds(scenario: str, r: dict[str, float], long: bool) -> None:
     z_bound, e_bound = BOUNDS[scenario]
     assert r["z_max"] < z_bound, r
-    assert r["max_torque_Nm"] <= r["torque_limit_Nm"] + 1e-12, r
+    assert r["saturation_events"] == 0, r
     assert r["max_position_error_m"] < e_bound, r
     assert r["max_actuation_condition"] < 100, r
     if long:  # no drift: the second half's weights are no larger than the first half's by much

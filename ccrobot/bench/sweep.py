@@ -27,7 +27,8 @@ def _sweep_worker(args: tuple[int, float, int]) -> dict[str, Any]:
     times, rms = [], []
     for _ in range(n):
         point = prep.with_params(
-            Ke=np.diag(rng.uniform(5.0, 20.0, 3)), nn_Kv=rng.uniform(8.0, 12.0, 3)
+            {"plant.environment.Ke": np.diag(rng.uniform(5.0, 20.0, 3))},
+            nn_Kv=rng.uniform(8.0, 12.0, 3),
         )
         c0, w0 = time.process_time(), time.perf_counter()
         out = run_prepared(point, log=False)

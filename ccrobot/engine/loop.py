@@ -41,7 +41,6 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
-import math
 import warnings
 from dataclasses import dataclass
 from typing import Any
@@ -56,12 +55,20 @@ from ccrobot.engine.controller import (
     signal_names,
 )
 from ccrobot.engine.layout import Layout
-from ccrobot.engine.plant import FAIL_ACTUATION, SymbolicPlant, plant_parameters
+from ccrobot.engine.plant import (
+    FAIL_ACTUATION,
+    PLANT_PREFIX,
+    SymbolicPlant,
+    plant_parameters,
+    symbolic_params,
+    template_plant_params,
+)
 from ccrobot.errors import ConfigError
 from ccrobot.laws import plant as plant_law
-from ccrobot.laws._sxlinalg import block_solve
 from ccrobot.laws.actuation import applied_torque, clip_to_limit
 from ccrobot.laws.integrator import rk4_step
+from ccrobot.laws.metrics import ACCUMULATORS, MetricParams, accumulate, actuation_condition
+from ccrobot.laws.params import runtime_values
 from ccrobot.laws.xp import casadi_namespace
 from ccrobot.model.robot import RobotModel
 from ccrobot.symbolic.codegen import CompileResult, FastCall, compile_function_info
@@ -71,6 +78,12 @@ SX, MX = ca.SX, ca.MX
 
 #: Compiler flags of the engine library (``-O3``; ``-fno-math-errno`` lets sqrt inline).
 ENGINE_FLAGS: tuple[str, ...] = ("-O2", "-march=native", "-fno-math-errno", "-fPIC", "-shared")
+
+#: Largest number of RK4 sub-steps per tick unrolled in the tick (more run as a loop).
+UNROLL_SUBSTEPS = 4
+
+#: Prefix of the metrics law's slots in the parameter vector.
+METRICS_PREFIX = "metrics."
 
 #: Bump when the generated engine changes meaning (part of the cache key).
 ENGINE_FORMAT = "ccrobot-engine-1"
@@ -144,8 +157,18 @@ class Engine:
         P = Layout("params")
         plant_parameters(P, robot)
         controller_parameters(P, robot, spec.controller)
-        P.add("win", 2)  # metrics window [t0, t1]
-        P.add("fd_metric", 1)  # desired force on the first force axis
+        coords = robot.task_coordinates
+        fa = spec.controller.force_axes
+        #: The metrics law's parameter structure (shapes and structure; values packed per run).
+        self.metric_template = MetricParams(
+            window=(0.0, 0.0),
+            fd=0.0,
+            position_axes=tuple(i for i, c in enumerate(coords) if c in ("x", "y")),
+            yaw_axis=coords.index("yaw") if "yaw" in coords else -1,
+            force_axis=fa[0] if fa else -1,
+        )
+        for name, a in runtime_values(self.metric_template).items():
+            P.add(METRICS_PREFIX + name, *a.shape)
         P.add("char_length", 1)
         self.P = P
         S = Layout("state")
@@ -167,14 +190,7 @@ class Engine:
             "sing_t",
             "sing_c",
             "unconverged",
-            "m_n",
-            "m_ep2",
-            "m_epmax",
-            "m_ed2",
-            "m_ey2",
-            "m_eyd2",
-            "m_ef2",
-            "m_f",
+            *(f"m_{a}" for a in ACCUMULATORS),
         ):
             S.add(k, 1)
         self.S = S
@@ -183,7 +199,7 @@ class Engine:
         for k in ("x", "xdot", "xd", "xc", "x_env", "F", "F_meas"):
             R.add(k, nt)
         R.add("tau_cmd", na)
-        R.add("tau", na)
+        R.add("tau_applied", na)
         R.add("residual", 1)
         self.signals = signal_names(spec.controller)
         for s in self.signals:
@@ -203,40 +219,18 @@ class Engine:
 
     # ------------------------------------------------------------------ SX pieces
     def _cond_function(self) -> ca.Function:
-        """Actuation condition number (RobotModel.singularity_measure) at ``q``."""
+        """Actuation condition number at ``q`` (:func:`ccrobot.laws.metrics.actuation_condition`)."""
         sym, robot = self.sym, self.robot
+        xp = casadi_namespace()
         p = self.plant.p
         Pd = self.P.sx(p)
-        A = ca.sparsify(ca.vertcat(sym.Jc, sym.Jt))
+        _, _, A = self.plant.terms.kinematics(sym.q)
         nc, nt = sym.n_c, sym.n_task
-        rhs = SX.zeros(sym.n_tree, nt)
-        for j in range(nt):
-            rhs[nc + j, j] = 1.0
-        J = block_solve(A, ca.sparsify(rhs))[[int(i) for i in robot.actuated_index], :]
-        if "yaw" in robot.task_coordinates:
-            j = robot.task_coordinates.index("yaw")
-            cols = [J[:, i] for i in range(nt)]
-            cols[j] = cols[j] / Pd["char_length"]
-            J = ca.horzcat(*cols)
-        G = ca.densify(ca.mtimes(J.T, J))
-        if nt == 2:
-            tr = G[0, 0] + G[1, 1]
-            disc = ca.sqrt(((G[0, 0] - G[1, 1]) / 2) ** 2 + G[0, 1] ** 2)
-            lmax, lmin = tr / 2 + disc, tr / 2 - disc
-        else:
-            p1 = G[0, 1] ** 2 + G[0, 2] ** 2 + G[1, 2] ** 2
-            qm = (G[0, 0] + G[1, 1] + G[2, 2]) / 3
-            p2 = (G[0, 0] - qm) ** 2 + (G[1, 1] - qm) ** 2 + (G[2, 2] - qm) ** 2 + 2 * p1
-            pp = ca.sqrt(p2 / 6)
-            B = (G - qm * SX.eye(3)) / pp
-            r = ca.fmin(1.0, ca.fmax(-1.0, ca.det(B) / 2))
-            phi = ca.acos(r) / 3
-            lmax = qm + 2 * pp * ca.cos(phi)
-            lmin = qm + 2 * pp * ca.cos(phi + 2 * math.pi / 3)
-            iso = p2 <= 1e-300
-            lmax = ca.if_else(iso, qm, lmax)
-            lmin = ca.if_else(iso, qm, lmin)
-        cond = ca.if_else(lmin <= 1e-300 * ca.fmax(lmax, 1.0), ca.inf, ca.sqrt(lmax / lmin))
+        E = xp.set_entries(SX(sym.n_tree, nt), [(nc + j, j, 1.0) for j in range(nt)])
+        J = xp.take(xp.solve(A, E), [int(i) for i in robot.actuated_index])
+        coords = robot.task_coordinates
+        yaw = coords.index("yaw") if "yaw" in coords else -1
+        cond = actuation_condition(xp, J, yaw, Pd["char_length"])
         return ca.Function(
             "actuation_condition", [sym.q, p], [cond], ["q", "p"], ["cond"], {"cse": True}
         )
@@ -266,8 +260,7 @@ class Engine:
         t_ctrl = Sd["k"] * Pd["period"]
         law = self.controller.build(xm, xdm, Fm, xem, t_ctrl, Pd, Sd)
         tau_cmd = law["tau"]
-        # the command clipped at the effort limit (logged); the plant applies faults, then saturation
-        tau_log = clip_to_limit(xp, pp.actuation, tau_cmd)
+        # what the plant integrates: faults, then saturation (reduced limits last)
         tau_app, clipped = applied_torque(xp, pp.actuation, Sd["t"], tau_cmd)
         carry = Layout("carry")
         parts: dict[str, Any] = {}
@@ -278,7 +271,6 @@ class Engine:
             parts[name] = e
 
         put("tau_cmd", tau_cmd)
-        put("tau_log", tau_log)
         put("tau_app", tau_app)
         put("sat", clipped)
         put("F_true", F_true)
@@ -338,20 +330,12 @@ class Engine:
         fail_now = ca.if_else(alive, ca.if_else(ctrl_fail, FAIL_ACTUATION, fail_plant), fail_prev)
         # a row counts when the run was alive and the controller produced a torque (runner semantics)
         logged = ca.logic_and(alive, ca.logic_not(ctrl_fail))
-        w0, w1 = Pd["win"][0], Pd["win"][1]
-        inwin = ca.logic_and(logged, ca.logic_and(t >= w0 - 1e-12, t <= w1 + 1e-12))
-        coords = robot.task_coordinates
-        pos = [i for i, c in enumerate(coords) if c in ("x", "y")]
         xc, xd = Cd["xc"], Cd["xd"]
-        ep = ca.norm_2(ca.vertcat(*[x[i] - xc[i] for i in pos]))
-        ed = ca.norm_2(ca.vertcat(*[x[i] - xd[i] for i in pos]))
-        if "yaw" in coords:
-            j = coords.index("yaw")
-            ey, eyd = x[j] - xc[j], x[j] - xd[j]
-        else:
-            ey = eyd = SX(0)
-        fa = self.spec.controller.force_axes
-        fval = Cd["F_true"][fa[0]] if fa else SX(0)
+        xp = casadi_namespace()
+        mp = symbolic_params(self.metric_template, Pd, METRICS_PREFIX)
+        acc_next = accumulate(
+            xp, mp, {a: Sd[f"m_{a}"] for a in ACCUMULATORS}, t, x, xc, xd, Cd["F_true"], logged
+        )
         nxt: dict[str, Any] = {}
         for key in S.slots:
             nxt[key] = Sd[key]
@@ -365,7 +349,7 @@ class Engine:
             if f"cs.{key}" in C:
                 nxt[key] = Cd[f"cs.{key}"]
 
-        def acc(name: str, val: Any, cond_: Any = inwin) -> None:
+        def acc(name: str, val: Any, cond_: Any) -> None:
             nxt[name] = ca.if_else(cond_, Sd[name] + val, Sd[name])
 
         def accmax(name: str, val: Any, cond_: Any = logged) -> None:
@@ -373,7 +357,7 @@ class Engine:
 
         acc("sat", Cd["sat"], logged)
         accmax("max_res", residual)
-        accmax("max_tau", ca.mmax(ca.fabs(Cd["tau_log"])))
+        accmax("max_tau", casadi_namespace().max_abs(Cd["tau_app"]))
         accmax("max_proj_res", proj_res)
         every = float(self.spec.singularity_every)
         check = ca.logic_and(logged, ca.fmod(k, every) == 0)
@@ -384,14 +368,8 @@ class Engine:
         nxt["sing_c"] = ca.if_else(first, cond, Sd["sing_c"])
         acc("sing_n", SX(1), warn)
         acc("unconverged", ca.if_else(Cd["converged"] > 0.5, 0, 1), logged)
-        acc("m_n", SX(1))
-        acc("m_ep2", ep**2)
-        accmax("m_epmax", ep, inwin)
-        acc("m_ed2", ed**2)
-        acc("m_ey2", ey**2)
-        acc("m_eyd2", eyd**2)
-        acc("m_ef2", (fval - Pd["fd_metric"]) ** 2)
-        acc("m_f", fval)
+        for a in ACCUMULATORS:
+            nxt[f"m_{a}"] = acc_next[a]
         row = {
             "q": Sd["q"],
             "x": x,
@@ -402,7 +380,7 @@ class Engine:
             "F": Cd["F_true"],
             "F_meas": Cd["F_meas"],
             "tau_cmd": Cd["tau_cmd"],
-            "tau": Cd["tau_log"],
+            "tau_applied": Cd["tau_app"],
             "residual": residual,
         }
         for sig in self.signals:
@@ -451,6 +429,49 @@ class Engine:
         fail = self.check_fn(q_rk, v_rk, pr["q_new"], pr["v_new"], pr["residual"], okall, fail)
         return pr["q_new"], pr["v_new"], pr["residual"], fail
 
+    def _substeps(
+        self, q: Any, v: Any, t0: Any, h: Any, tau: Any, p: Any, a1: Any, ok: Any
+    ) -> tuple[Any, Any, Any, Any]:
+        """All RK4 sub-steps of one control period; the first starts from ``a1`` (stage reuse).
+
+        Returns ``(q, v, max projection residual, fail)``. Up to
+        :data:`UNROLL_SUBSTEPS` sub-steps are unrolled; more (a stiff plant:
+        hundreds of µs-steps per tick) run as a ``mapaccum`` loop over one
+        sub-step function, so the generated code stays small whatever the
+        count. The sub-step time is ``t0 + i h`` in both (as in the numpy plant).
+        """
+        nsub = self.spec.substeps
+        q, v, res, fail = self._rk4_substep(q, v, t0, h, tau, p, a1, ok, MX(0))
+        proj_res: Any = res
+        if nsub <= UNROLL_SUBSTEPS:
+            for i in range(1, nsub):
+                ti = t0 + i * h
+                o = self.plant.accel(q=q, v=v, t=ti, tau=tau, p=p)
+                q, v, res, fail = self._rk4_substep(q, v, ti, h, tau, p, o["qdd"], o["ok"], fail)
+                proj_res = ca.fmax(proj_res, res)
+            return q, v, proj_res, fail
+        acc = ca.vertcat(q, v, MX(1), fail, proj_res, t0, h, tau, p)
+        out = self._substep_loop()(acc)
+        n = self.robot.n_tree
+        return out[:n], out[n : 2 * n], out[2 * n + 2], out[2 * n + 1]
+
+    def _substep_loop(self) -> ca.Function:
+        """``mapaccum`` of one later sub-step over ``substeps − 1`` iterations (see :meth:`_substeps`)."""
+        if getattr(self, "_loop_fn", None) is not None:
+            return self._loop_fn
+        n, na, npar = self.robot.n_tree, self.robot.n_act, self.P.size
+        acc = MX.sym("acc", 2 * n + 5 + na + npar)
+        q, v, i = acc[:n], acc[n : 2 * n], acc[2 * n]
+        fail, proj_res, t0, h = acc[2 * n + 1], acc[2 * n + 2], acc[2 * n + 3], acc[2 * n + 4]
+        tau, p = acc[2 * n + 5 : 2 * n + 5 + na], acc[2 * n + 5 + na :]
+        ti = t0 + i * h
+        o = self.plant.accel(q=q, v=v, t=ti, tau=tau, p=p)
+        q2, v2, res, fail2 = self._rk4_substep(q, v, ti, h, tau, p, o["qdd"], o["ok"], fail)
+        nxt = ca.vertcat(q2, v2, i + 1, fail2, ca.fmax(proj_res, res), acc[2 * n + 3 :])
+        step = ca.Function("ccrobot_substep", [acc], [nxt], ["acc"], ["acc_next"])
+        self._loop_fn = step.fold(self.spec.substeps - 1)
+        return self._loop_fn
+
     def _tick_function(self) -> ca.Function:
         plant, S, Pl = self.plant, self.S, self.P
         s = MX.sym("s", S.size)
@@ -462,20 +483,8 @@ class Engine:
         carry = self.pre_fn(s, p, *[st[nm] for nm in names])
         Cd = self.carry.sx(carry)
         tau = Cd["tau_app"]
-        h = Pd["h"]
-        nsub = self.spec.substeps
-        fail: Any = MX(0)
-        proj_res: Any = MX(0)
-        for i in range(nsub):
-            ti = t0 + i * h if i else t0
-            if i == 0:
-                a1 = st["qdd0"] + ca.mtimes(st["Z"], tau)
-                ok = st["ok"]
-            else:
-                o = plant.accel(q=q, v=v, t=ti, tau=tau, p=p)
-                a1, ok = o["qdd"], o["ok"]
-            q, v, res, fail = self._rk4_substep(q, v, ti, h, tau, p, a1, ok, fail)
-            proj_res = ca.fmax(proj_res, res)
+        a1 = st["qdd0"] + ca.mtimes(st["Z"], tau)
+        q, v, proj_res, fail = self._substeps(q, v, t0, Pd["h"], tau, p, a1, st["ok"])
         every = float(self.spec.singularity_every)
         cond = ca.if_else(ca.fmod(Sd["k"], every) == 0, self.cond_fn(Sd["q"], p), 0, True)
         s_next, row = self.post_fn(
@@ -497,19 +506,11 @@ class Engine:
         p = MX.sym("p", self.P.size)
         Pd = self.P.sx(p)
         q, v, t0 = y[:n], y[n : 2 * n], y[2 * n]
-        tau = clip_to_limit(casadi_namespace(), self.plant.params_sx.actuation, tau_in)
-        h = Pd["h"]
-        fail, proj_res = MX(0), MX(0)
-        for i in range(self.spec.substeps):
-            ti = t0 + i * h if i else t0
-            if i == 0:
-                st = plant.stage_full(q=q, v=v, t=ti, p=p)
-                a1, ok = st["qdd0"] + ca.mtimes(st["Z"], tau), st["ok"]
-            else:
-                o = plant.accel(q=q, v=v, t=ti, tau=tau, p=p)
-                a1, ok = o["qdd"], o["ok"]
-            q, v, res, fail = self._rk4_substep(q, v, ti, h, tau, p, a1, ok, fail)
-            proj_res = ca.fmax(proj_res, res)
+        pp = symbolic_params(template_plant_params(self.robot), Pd, PLANT_PREFIX)
+        tau = clip_to_limit(casadi_namespace(), pp.actuation, tau_in)
+        st = plant.stage_full(q=q, v=v, t=t0, p=p)
+        a1 = st["qdd0"] + ca.mtimes(st["Z"], tau)
+        q, v, proj_res, fail = self._substeps(q, v, t0, Pd["h"], tau, p, a1, st["ok"])
         y_next = ca.vertcat(q, v, t0 + Pd["period"])
         return ca.Function(
             "ccrobot_plant",

@@ -45,7 +45,7 @@ from typing import Any
 import numpy as np
 
 from ccrobot.engine.controller import ControllerSpec
-from ccrobot.engine.loop import Engine, EngineSpec, get_engine
+from ccrobot.engine.loop import METRICS_PREFIX, Engine, EngineSpec, get_engine
 from ccrobot.engine.plant import FAIL_MESSAGES, plant_values
 from ccrobot.errors import ConfigError
 from ccrobot.experiments.build import (
@@ -58,10 +58,12 @@ from ccrobot.experiments.runner import (
     SINGULARITY_WARNING_CONDITION,
     RunResult,
     compute_metrics,
+    metric_params,
     provenance,
     run_scenario,
 )
 from ccrobot.laws.distribution import DistributionParams
+from ccrobot.laws.metrics import ACCUMULATORS, finish
 from ccrobot.laws.params import runtime_values
 from ccrobot.model.robot import RANK_RTOL, RobotModel
 from ccrobot.sim.plant import NEWTON_TOLERANCE
@@ -234,10 +236,10 @@ class Prepared:
     energy0: float
     trajectory: Any
 
-    def with_params(self, **values: Any) -> Prepared:
+    def with_params(self, values: dict[str, Any] | None = None, **more: Any) -> Prepared:
         """A copy with runtime parameters replaced by slot name (no recompilation).
 
-        Example: ``prep.with_params(Ke=np.diag([20, 10, 10]), nn_Kv=[12, 12, 12])``.
+        Example: ``prep.with_params({"plant.environment.Ke": np.diag([20, 10, 10])}, nn_Kv=[12, 12, 12])``.
         Slots are those of ``engine.P`` (``engine.P.slots``); matrices as (n, n).
         Quantities derived from others (the filter's ``imp_Phi``/``imp_Gamma``
         from ``imp_Md/Bd/Kd``, the sub-step from the stiffness) are not
@@ -245,7 +247,7 @@ class Prepared:
         (same structure: the compiled engine is reused, ~0.1 s).
         """
         p = self.params.copy()
-        self.engine.P.pack(values, out=p)
+        self.engine.P.pack({**(values or {}), **more}, out=p)
         return dataclasses.replace(self, params=p)
 
 
@@ -356,13 +358,9 @@ def prepare(
     vals = _plant_values(cfg, plant, robot, T, spec.substeps)
     vals.update(_controller_values(spec.controller, controller, traj, T, robot))
     fd, force_axes = setup.Fd, setup.force_axes
-    t0w = float(cfg["metrics.eval_start"])
-    t1w = float(cfg["metrics.eval_end"]) or float(cfg["duration"])
-    t_last = (n_ticks - 1) * T
-    if n_ticks and t0w >= t_last:
-        t0w = 0.0
-    vals["win"] = np.array([t0w, t1w])
-    vals["fd_metric"] = fd[force_axes[0]] if force_axes else 0.0
+    t_last = (n_ticks - 1) * T if n_ticks else None
+    mparams = metric_params(cfg, robot, force_axes, fd, t_last)
+    vals.update(_law_values(METRICS_PREFIX, mparams))
     vals["char_length"] = plant.robot.characteristic_length
     params = engine.P.pack(vals)
     state = _initial_state(engine, plant, controller, traj, m0, spec.controller)
@@ -495,7 +493,19 @@ def _log_from_rows(
     R = eng.R
     nrow = rows.shape[0]
     out: dict[str, np.ndarray] = {"t": np.arange(nrow) * T}
-    for key in ("q", "x", "xdot", "xd", "xc", "x_env", "F", "F_meas", "tau_cmd", "tau", "residual"):
+    for key in (
+        "q",
+        "x",
+        "xdot",
+        "xd",
+        "xc",
+        "x_env",
+        "F",
+        "F_meas",
+        "tau_cmd",
+        "tau_applied",
+        "residual",
+    ):
         out[key] = R.get(rows, key) if key != "residual" else R.get(rows, key)[:, 0]
     out["Fd"] = np.tile(fd, (nrow, 1))
     for sig in eng.signals:
@@ -624,34 +634,15 @@ def _metrics_from_state(
     def g(k: str) -> float:
         return float(S.get(s, k)[0])
 
-    t0, t1 = (float(v) for v in prep.params[eng.P.slots["win"].offset : eng.P.slots["win"].stop])
-    out: dict[str, Any] = {"eval_window_s": [t0, t1]}
-    m = g("m_n")
-    keys = (
-        "rms_position_error_m",
-        "max_position_error_m",
-        "rms_position_error_desired_m",
-        "rms_orientation_error_rad",
-        "rms_orientation_error_desired_rad",
-        "rms_force_error_N",
-        "mean_force_N",
+    p = metric_params(
+        cfg,
+        prep.robot,
+        prep.force_axes,
+        prep.fd,
+        (prep.n_ticks - 1) * prep.period if prep.n_ticks else None,
     )
-    if m <= 0:
-        return {**out, **dict.fromkeys(keys)}
-    out["rms_position_error_m"] = math.sqrt(g("m_ep2") / m)
-    out["max_position_error_m"] = g("m_epmax")
-    out["rms_position_error_desired_m"] = math.sqrt(g("m_ed2") / m)
-    if "yaw" in prep.robot.task_coordinates:
-        out["rms_orientation_error_rad"] = math.sqrt(g("m_ey2") / m)
-        out["rms_orientation_error_desired_rad"] = math.sqrt(g("m_eyd2") / m)
-    else:
-        out["rms_orientation_error_rad"] = out["rms_orientation_error_desired_rad"] = None
-    if prep.force_axes:
-        out["rms_force_error_N"] = math.sqrt(g("m_ef2") / m)
-        out["mean_force_N"] = g("m_f") / m
-    else:
-        out["rms_force_error_N"] = out["mean_force_N"] = None
-    return out
+    acc = {k: g(f"m_{k}") for k in ACCUMULATORS}
+    return {"eval_window_s": [float(v) for v in p.window], **finish(p, acc)}
 
 
 __all__ = [

@@ -53,8 +53,18 @@ from ccrobot.experiments.build import (
     trajectory_from_config,
 )
 from ccrobot.experiments.config import ScenarioConfig, load_scenario_text, vector
+from ccrobot.laws.metrics import (
+    MetricParams,
+    accumulate,
+    actuation_condition,
+    evaluation_window,
+    finish,
+    initial_accumulators,
+)
+from ccrobot.laws.xp import NUMPY
 
-LOG_FORMAT_VERSION = 1
+#: Version of the log.npz layout (2: ``tau`` replaced by ``tau_applied``, what the plant integrates).
+LOG_FORMAT_VERSION = 2
 #: Actuation condition number above which a running simulation logs a singularity warning.
 SINGULARITY_WARNING_CONDITION = 100.0
 #: Ticks between singularity checks of the plant configuration.
@@ -198,7 +208,7 @@ def run_scenario(
             "F",
             "F_meas",
             "tau_cmd",
-            "tau",
+            "tau_applied",
             "residual",
         )
     }
@@ -213,7 +223,8 @@ def run_scenario(
         bar = tqdm(
             total=n_ticks, desc=cfg.name, unit="tick", mininterval=0.5, file=sys.stderr, leave=False
         )
-    limit = np.where(robot.effort_limit > 0, robot.effort_limit, np.inf)
+    coords = robot.task_coordinates
+    yaw_axis = coords.index("yaw") if "yaw" in coords else -1
     t_wall = time.perf_counter()
     k = 0
     max_res = 0.0
@@ -229,7 +240,7 @@ def run_scenario(
                 raise SimulationDiverged(
                     f"controller returned a non-finite torque at t = {t:.4f} s", t=t
                 )
-            tau = np.clip(tau_cmd, -limit, limit)
+            tau = plant.applied_torque(tau_cmd)
             res = plant.constraint_residual()
             max_res = max(max_res, res)
             max_tau = max(max_tau, float(np.max(np.abs(tau))))
@@ -247,7 +258,7 @@ def run_scenario(
                 rows["F"].append(plant.contact_force())
                 rows["F_meas"].append(m.force)
                 rows["tau_cmd"].append(tau_cmd)
-                rows["tau"].append(tau)
+                rows["tau_applied"].append(tau)
                 rows["residual"].append(res)
                 if log_lambda:
                     rows.setdefault("constraint_force", []).append(
@@ -258,7 +269,14 @@ def run_scenario(
                         continue
                     sig_rows.setdefault(name, []).append(np.asarray(val, dtype=float))
             if k % SINGULARITY_CHECK_EVERY == 0:
-                cond = plant.robot.singularity_measure(plant.q)
+                cond = float(
+                    actuation_condition(
+                        NUMPY,
+                        plant.robot.jacobian_actuated_from_task(plant.q),
+                        yaw_axis,
+                        plant.robot.characteristic_length,
+                    )
+                )
                 max_cond = max(max_cond, cond)
                 if not cond < SINGULARITY_WARNING_CONDITION:
                     if sing_warnings == 0:
@@ -320,64 +338,35 @@ def _finish_log(
     return out
 
 
-def _window(cfg: ScenarioConfig, t: np.ndarray) -> np.ndarray:
-    t0 = float(cfg["metrics.eval_start"])
-    t1 = float(cfg["metrics.eval_end"]) or float(cfg["duration"])
-    if t.size and t0 >= t[-1]:
-        t0 = 0.0
-    return (t >= t0 - 1e-12) & (t <= t1 + 1e-12)
+def metric_params(
+    cfg: ScenarioConfig, robot, force_axes: list[int], fd: np.ndarray, t_last
+) -> MetricParams:
+    """The metrics law's parameters of a run (window, desired force, axes)."""
+    coords = robot.task_coordinates
+    return MetricParams(
+        window=np.array(
+            evaluation_window(
+                cfg["metrics.eval_start"], cfg["metrics.eval_end"], cfg["duration"], t_last
+            )
+        ),
+        fd=float(fd[force_axes[0]]) if force_axes else 0.0,
+        position_axes=tuple(i for i, c in enumerate(coords) if c in ("x", "y")),
+        yaw_axis=coords.index("yaw") if "yaw" in coords else -1,
+        force_axis=force_axes[0] if force_axes else -1,
+    )
 
 
 def compute_metrics(
     cfg: ScenarioConfig, robot, log: dict[str, np.ndarray], force_axes: list[int], fd: np.ndarray
 ) -> dict[str, Any]:
-    """Tracking metrics over the evaluation window (formulas in the module docstring)."""
+    """Tracking metrics over the evaluation window: the log rows through the metrics law."""
     t = log["t"]
-    t0 = float(cfg["metrics.eval_start"])
-    t1 = float(cfg["metrics.eval_end"]) or float(cfg["duration"])
-    if t.size and t0 >= t[-1]:
-        t0 = 0.0
-    w = _window(cfg, t)
-    coords = robot.task_coordinates
-    pos = [i for i, c in enumerate(coords) if c in ("x", "y")]
-    out: dict[str, Any] = {"eval_window_s": [t0, t1]}
-
-    def rms(a: np.ndarray) -> float | None:
-        return float(np.sqrt(np.mean(a**2))) if a.size else None
-
-    if w.any():
-        ep = np.linalg.norm(log["x"][w][:, pos] - log["xc"][w][:, pos], axis=1)
-        ed = np.linalg.norm(log["x"][w][:, pos] - log["xd"][w][:, pos], axis=1)
-        out["rms_position_error_m"] = rms(ep)
-        out["max_position_error_m"] = float(np.max(ep))
-        out["rms_position_error_desired_m"] = rms(ed)
-        if "yaw" in coords:
-            j = coords.index("yaw")
-            out["rms_orientation_error_rad"] = rms(log["x"][w][:, j] - log["xc"][w][:, j])
-            out["rms_orientation_error_desired_rad"] = rms(log["x"][w][:, j] - log["xd"][w][:, j])
-        else:
-            out["rms_orientation_error_rad"] = None
-            out["rms_orientation_error_desired_rad"] = None
-        if force_axes:
-            i = force_axes[0]
-            f = log["F"][w][:, i]
-            out["rms_force_error_N"] = rms(f - fd[i])
-            out["mean_force_N"] = float(np.mean(f))
-        else:
-            out["rms_force_error_N"] = None
-            out["mean_force_N"] = None
-    else:
-        for key in (
-            "rms_position_error_m",
-            "max_position_error_m",
-            "rms_position_error_desired_m",
-            "rms_orientation_error_rad",
-            "rms_orientation_error_desired_rad",
-            "rms_force_error_N",
-            "mean_force_N",
-        ):
-            out[key] = None
-    return out
+    p = metric_params(cfg, robot, force_axes, fd, float(t[-1]) if t.size else None)
+    acc = initial_accumulators()
+    x, xc, xd, F = log["x"], log["xc"], log["xd"], log["F"]
+    for k in range(t.size):
+        acc = accumulate(NUMPY, p, acc, float(t[k]), x[k], xc[k], xd[k], F[k], True)
+    return {"eval_window_s": [float(v) for v in p.window], **finish(p, acc)}
 
 
 # ----------------------------------------------------------------------------- run directories
@@ -508,6 +497,12 @@ def load_run(directory: str | Path) -> RunResult:
         cfg = load_scenario_text((d / "config.toml").read_text(), str(d / "config.toml"))
         with np.load(d / "log.npz", allow_pickle=False) as z:
             logd = {k: z[k] for k in z.files}
+        version = int(logd["format_version"]) if "format_version" in logd else 0
+        if version != LOG_FORMAT_VERSION:
+            raise CcrobotError(
+                f"{d}: the log has format version {version}; this ccrobot reads version "
+                f"{LOG_FORMAT_VERSION} (re-run the scenario to regenerate it)"
+            )
         metrics = json.loads((d / "metrics.json").read_text())
         prov = json.loads((d / "provenance.json").read_text())
     except (OSError, ValueError, ConfigError) as exc:

@@ -606,6 +606,10 @@ class Plant:
         tau, clipped = applied_torque(NUMPY, self.params.actuation, self.t, tau)
         return tau, bool(clipped)
 
+    def applied_torque(self, tau_a: ArrayLike) -> FloatArray:
+        """What the actuators would produce now for the command ``tau_a`` (faults, saturation), no side effects."""
+        return self._effective_torque(self._check_tau(tau_a))[0]
+
     def constraint_forces(self, tau_a: ArrayLike | None = None) -> FloatArray:
         """Loop-closure forces at the current state, shape (n_loops, 2) [N].
 

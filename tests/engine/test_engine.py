@@ -325,7 +325,7 @@ def test_runtime_parameters_need_no_recompilation():
     """A sweep point set through the parameter vector equals a fresh scenario with that value."""
     base = load_scenario("nn_position", {"duration": 0.2})
     prep = prepare(base, check=False)
-    point = prep.with_params(Ke=20.0 * np.eye(3), nn_Kv=[12.0, 12.0, 12.0])
+    point = prep.with_params({"plant.environment.Ke": 20.0 * np.eye(3)}, nn_Kv=[12.0, 12.0, 12.0])
     swept = run_prepared(point)
     assert swept["compile"]["status"] in (["hit"], ["compiled"])  # one library (map over 100 ticks)
     fresh = run_scenario_compiled(

@@ -49,7 +49,7 @@ def test_load_sharing_beats_min_norm_under_a_weak_actuator(runs):
     assert e[("bounded_qp", True)] < 3e-3
     assert not any(r.diverged for r in runs.values())
     # the weak actuator is used within its reduced limit, not dropped
-    tau2 = np.abs(qp.log["tau"][:, 1])
+    tau2 = np.abs(qp.log["tau_applied"][:, 1])
     assert tau2.max() <= 1.0 + 1e-9 and tau2.max() > 0.5
 
 

@@ -36,7 +36,20 @@ METRIC_KEYS = {
     "realtime_factor",
     "diverged",
 }
-LOG_KEYS = {"t", "q", "x", "xdot", "xd", "xc", "x_env", "F", "Fd", "tau", "format_version"}
+LOG_KEYS = {
+    "t",
+    "q",
+    "x",
+    "xdot",
+    "xd",
+    "xc",
+    "x_env",
+    "F",
+    "Fd",
+    "tau_cmd",
+    "tau_applied",
+    "format_version",
+}
 DURATION = 0.3
 EVAL_START = 0.1
 
@@ -102,7 +115,7 @@ def test_log_loads_without_pickle_and_has_every_channel(force_run):
     np.testing.assert_allclose(log["t"], np.arange(n) * 1e-3, rtol=0, atol=1e-12)
     for k in ("x", "xdot", "xd", "xc", "x_env", "F", "Fd"):
         assert log[k].shape == (n, 3), k
-    assert log["tau"].shape == (n, 4) and log["q"].shape[0] == n
+    assert log["tau_applied"].shape == (n, 4) and log["q"].shape[0] == n
     assert int(log["format_version"]) >= 1
     assert all(log[k].dtype == np.float64 for k in log if k != "format_version")
     np.testing.assert_array_equal(log["Fd"][:, 1], 1.0)
@@ -133,7 +146,7 @@ def test_metrics_recomputed_from_the_log(force_run):
     fy = log["F"][w, 1]
     assert m["mean_force_N"] == pytest.approx(np.mean(fy), rel=1e-12)
     assert m["rms_force_error_N"] == pytest.approx(np.sqrt(np.mean((fy - 1.0) ** 2)), rel=1e-12)
-    assert m["max_torque_Nm"] == pytest.approx(np.max(np.abs(log["tau"])), rel=1e-12)
+    assert m["max_torque_Nm"] == pytest.approx(np.max(np.abs(log["tau_applied"])), rel=1e-12)
     assert (
         m["max_constraint_residual_m"] >= np.max(log["residual"])
         and m["max_constraint_residual_m"] < 1e-9
@@ -179,7 +192,7 @@ def test_same_scenario_and_seed_are_bit_identical():
         np.testing.assert_array_equal(a.log[k], b.log[k], err_msg=k)
     c = run_scenario(load_scenario("nn_force", {**over, "seed": 5}))
     assert not np.array_equal(a.log["x"], c.log["x"]) or not np.array_equal(
-        a.log["tau"], c.log["tau"]
+        a.log["tau_applied"], c.log["tau_applied"]
     )
     np.testing.assert_array_equal(a.log["xd"], c.log["xd"])
 

@@ -1,0 +1,191 @@
+"""Tracking metrics and the actuation condition number, written once.
+
+Per control tick in the evaluation window ``[t0, t1]`` (``metrics.eval_start``,
+``metrics.eval_end``), :func:`accumulate` adds the squared errors to running
+sums; :func:`finish` turns them into the metrics of ``metrics.json``:
+
+* ``rms_position_error_m`` = RMS of ``‖(x, y) − (x_c, y_c)‖`` and
+  ``max_position_error_m`` its maximum; ``rms_position_error_desired_m``
+  against ``x_d``;
+* ``rms_orientation_error_rad`` = RMS of ``ψ − ψ_c`` (and ``…_desired_rad``
+  against ``ψ_d``), null without a yaw coordinate;
+* ``rms_force_error_N`` and ``mean_force_N`` on the first force-controlled
+  axis (true contact force against ``F_d``), null without one.
+
+The numpy runner feeds its log rows through :func:`accumulate`; the compiled
+engine traces it into its tick and keeps the sums in its state.
+
+:func:`actuation_condition` is the condition number of the actuation map
+``J`` (yaw column divided by a characteristic length) from the closed-form
+eigenvalues of ``JᵀJ`` (1 to 3 task coordinates).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from ccrobot.laws.params import runtime, structural
+
+#: Accumulator names (the engine's state slots are ``m_<name>``).
+ACCUMULATORS = ("n", "ep2", "epmax", "ed2", "ey2", "eyd2", "ef2", "f")
+
+METRIC_KEYS = (
+    "rms_position_error_m",
+    "max_position_error_m",
+    "rms_position_error_desired_m",
+    "rms_orientation_error_rad",
+    "rms_orientation_error_desired_rad",
+    "rms_force_error_N",
+    "mean_force_N",
+)
+
+
+@dataclass(frozen=True)
+class MetricParams:
+    """What the metrics measure.
+
+    Attributes:
+        window: ``[t0, t1]`` [s].
+        fd: Desired force on the first force axis [N] (0 without one).
+        position_axes: Task indices of ``x``, ``y``.
+        yaw_axis: Task index of ``yaw`` (-1: none).
+        force_axis: First force-controlled task axis (-1: none).
+    """
+
+    window: Any = runtime()
+    fd: Any = runtime()
+    position_axes: tuple[int, ...] = structural()
+    yaw_axis: int = structural(default=-1)
+    force_axis: int = structural(default=-1)
+
+
+def evaluation_window(
+    start: float, end: float, duration: float, t_last: float | None
+) -> list[float]:
+    """``[t0, t1]``: ``end = 0`` means the duration; a start after the last sample means 0."""
+    t0 = float(start)
+    t1 = float(end) or float(duration)
+    if t_last is not None and t0 >= t_last:
+        t0 = 0.0
+    return [t0, t1]
+
+
+def initial_accumulators() -> dict[str, float]:
+    return dict.fromkeys(ACCUMULATORS, 0.0)
+
+
+def accumulate(
+    xp: Any,
+    p: MetricParams,
+    acc: dict[str, Any],
+    t: Any,
+    x: Any,
+    xc: Any,
+    xd: Any,
+    F: Any,
+    counted: Any,
+) -> dict[str, Any]:
+    """The sums after one tick (``counted``: the tick produced a logged row)."""
+    inwin = xp.logical_and(
+        counted, xp.logical_and(t >= p.window[0] - 1e-12, t <= p.window[1] + 1e-12)
+    )
+    pos = list(p.position_axes)
+    ep = xp.norm(xp.take(x, pos) - xp.take(xc, pos))
+    ed = xp.norm(xp.take(x, pos) - xp.take(xd, pos))
+    if p.yaw_axis >= 0:
+        ey, eyd = x[p.yaw_axis] - xc[p.yaw_axis], x[p.yaw_axis] - xd[p.yaw_axis]
+    else:
+        ey = eyd = 0.0
+    fval = F[p.force_axis] if p.force_axis >= 0 else 0.0
+    terms = {
+        "n": 1.0,
+        "ep2": ep**2,
+        "ed2": ed**2,
+        "ey2": ey**2,
+        "eyd2": eyd**2,
+        "ef2": (fval - p.fd) ** 2,
+        "f": fval,
+    }
+    out = {k: xp.where(inwin, acc[k] + v, acc[k]) for k, v in terms.items()}
+    out["epmax"] = xp.where(inwin, xp.maximum(acc["epmax"], ep), acc["epmax"])
+    return out
+
+
+def finish(p: MetricParams, acc: dict[str, float]) -> dict[str, float | None]:
+    """Metric values from the sums (null where undefined)."""
+    m = float(acc["n"])
+    if m <= 0:
+        return dict.fromkeys(METRIC_KEYS)
+    out: dict[str, float | None] = {
+        "rms_position_error_m": math.sqrt(float(acc["ep2"]) / m),
+        "max_position_error_m": float(acc["epmax"]),
+        "rms_position_error_desired_m": math.sqrt(float(acc["ed2"]) / m),
+    }
+    if p.yaw_axis >= 0:
+        out["rms_orientation_error_rad"] = math.sqrt(float(acc["ey2"]) / m)
+        out["rms_orientation_error_desired_rad"] = math.sqrt(float(acc["eyd2"]) / m)
+    else:
+        out["rms_orientation_error_rad"] = out["rms_orientation_error_desired_rad"] = None
+    if p.force_axis >= 0:
+        out["rms_force_error_N"] = math.sqrt(float(acc["ef2"]) / m)
+        out["mean_force_N"] = float(acc["f"]) / m
+    else:
+        out["rms_force_error_N"] = out["mean_force_N"] = None
+    return out
+
+
+def actuation_condition(xp: Any, J: Any, yaw_index: int, char_length: Any) -> Any:
+    """``σ_max/σ_min`` of ``J`` (n_act, n_task ≤ 3) with the yaw column divided by ``char_length``.
+
+    ``inf`` at a singularity (smallest eigenvalue of ``JᵀJ`` ≤ 1e-300 × the largest).
+    """
+    nt = J.shape[1]
+    cols = [J[:, i] for i in range(nt)]
+    if yaw_index >= 0:
+        cols[yaw_index] = cols[yaw_index] / char_length
+    Js = xp.hstack(cols)
+    G = xp.mm(xp.tr(Js), Js)
+    if nt == 1:
+        return 1.0
+    if nt == 2:
+        tr = G[0, 0] + G[1, 1]
+        disc = xp.sqrt(((G[0, 0] - G[1, 1]) / 2) ** 2 + G[0, 1] ** 2)
+        lmax, lmin = tr / 2 + disc, tr / 2 - disc
+    elif nt == 3:
+        # eigenvalues of a symmetric 3x3 matrix (trigonometric form)
+        p1 = G[0, 1] ** 2 + G[0, 2] ** 2 + G[1, 2] ** 2
+        qm = (G[0, 0] + G[1, 1] + G[2, 2]) / 3
+        p2 = (G[0, 0] - qm) ** 2 + (G[1, 1] - qm) ** 2 + (G[2, 2] - qm) ** 2 + 2 * p1
+        pp = xp.sqrt(p2 / 6)
+        iso = p2 <= 1e-300
+        B = (G - qm * xp.eye(3)) / xp.where(iso, 1.0, pp)
+        det = (
+            B[0, 0] * (B[1, 1] * B[2, 2] - B[1, 2] * B[2, 1])
+            - B[0, 1] * (B[1, 0] * B[2, 2] - B[1, 2] * B[2, 0])
+            + B[0, 2] * (B[1, 0] * B[2, 1] - B[1, 1] * B[2, 0])
+        )
+        r = xp.minimum(1.0, xp.maximum(-1.0, det / 2))
+        phi = xp.acos(r) / 3
+        lmax = xp.where(iso, qm, qm + 2 * pp * xp.cos(phi))
+        lmin = xp.where(iso, qm, qm + 2 * pp * xp.cos(phi + 2 * math.pi / 3))
+    else:
+        raise ValueError(f"actuation_condition supports 1 to 3 task coordinates, got {nt}")
+    return xp.where(
+        lmin <= 1e-300 * xp.maximum(lmax, 1.0),
+        xp.inf,
+        xp.sqrt(lmax / xp.where(lmin > 0, lmin, 1.0)),
+    )
+
+
+__all__ = [
+    "ACCUMULATORS",
+    "METRIC_KEYS",
+    "MetricParams",
+    "accumulate",
+    "actuation_condition",
+    "evaluation_window",
+    "finish",
+    "initial_accumulators",
+]
