@@ -1,0 +1,243 @@
+"""Tests of ccrobot/laws/metrics.py: accumulated metrics vs direct numpy statistics; the actuation condition.
+
+``accumulate``/``finish`` over random logs against RMS / max / mean
+computed from the whole arrays; ``actuation_condition`` (closed-form
+eigenvalues of ``JᵀJ``) against ``numpy.linalg.cond`` (SVD) of the scaled
+``J``; numpy vs SX for both.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from ccrobot.laws import NUMPY
+from ccrobot.laws.metrics import (
+    ACCUMULATORS,
+    METRIC_KEYS,
+    MetricParams,
+    accumulate,
+    actuation_condition,
+    evaluation_window,
+    finish,
+    initial_accumulators,
+)
+
+from .sx import assert_agree, sx_evaluate
+
+#: actuation_condition vs numpy.linalg.cond (relative), for condition numbers up to ~100.
+COND_RTOL = 1e-10
+
+
+def random_log(rng, n_rows, n_task):
+    t = np.linspace(0.0, 4.0, n_rows)
+    x, xc, xd, F = (rng.normal(scale=0.05, size=(n_rows, n_task)) for _ in range(4))
+    F = 10.0 * F
+    return t, x, xc, xd, F
+
+
+def run(p, t, x, xc, xd, F, counted=None):
+    acc = initial_accumulators()
+    for k in range(len(t)):
+        ok = True if counted is None else bool(counted[k])
+        acc = accumulate(NUMPY, p, acc, float(t[k]), x[k], xc[k], xd[k], F[k], ok)
+    return finish(p, acc)
+
+
+@pytest.mark.parametrize(
+    ("n_task", "yaw_axis", "force_axis"), [(3, 2, -1), (3, 2, 1), (2, -1, -1), (2, -1, 0)]
+)
+def test_metrics_against_direct_statistics(n_task, yaw_axis, force_axis):
+    rng = np.random.default_rng(10 * n_task + force_axis)
+    t, x, xc, xd, F = random_log(rng, 200, n_task)
+    p = MetricParams(
+        window=[1.0, 3.0], fd=1.5, position_axes=(0, 1), yaw_axis=yaw_axis, force_axis=force_axis
+    )
+    counted = rng.uniform(size=t.size) > 0.2  # ticks without a logged row do not count
+    m = run(p, t, x, xc, xd, F, counted)
+    sel = (t >= 1.0) & (t <= 3.0) & counted
+    ep = np.linalg.norm(x[sel][:, :2] - xc[sel][:, :2], axis=1)
+    ed = np.linalg.norm(x[sel][:, :2] - xd[sel][:, :2], axis=1)
+    expected = {
+        "rms_position_error_m": math.sqrt(np.mean(ep**2)),
+        "max_position_error_m": float(np.max(ep)),
+        "rms_position_error_desired_m": math.sqrt(np.mean(ed**2)),
+        "rms_orientation_error_rad": None,
+        "rms_orientation_error_desired_rad": None,
+        "rms_force_error_N": None,
+        "mean_force_N": None,
+    }
+    if yaw_axis >= 0:
+        expected["rms_orientation_error_rad"] = math.sqrt(np.mean((x[sel, 2] - xc[sel, 2]) ** 2))
+        expected["rms_orientation_error_desired_rad"] = math.sqrt(
+            np.mean((x[sel, 2] - xd[sel, 2]) ** 2)
+        )
+    if force_axis >= 0:
+        f = F[sel, force_axis]
+        expected["rms_force_error_N"] = math.sqrt(np.mean((f - 1.5) ** 2))
+        expected["mean_force_N"] = float(np.mean(f))
+    assert set(m) == set(METRIC_KEYS)
+    for key, val in expected.items():
+        if val is None:
+            assert m[key] is None, key
+        else:
+            assert m[key] == pytest.approx(val, rel=1e-12), key
+
+
+def test_window_edges_and_empty_window():
+    p = MetricParams(window=[1.0, 2.0], fd=0.0, position_axes=(0, 1), yaw_axis=2)
+    t = np.array([1.0 - 2e-12, 1.0 - 5e-13, 1.5, 2.0 + 5e-13, 2.0 + 2e-12])
+    x = np.zeros((5, 3))
+    xc = np.zeros((5, 3))
+    xc[:, 0] = [100.0, 3.0, 4.0, 0.0, 100.0]  # the outer two are outside the window
+    m = run(p, t, x, xc, xc, x)
+    assert m["max_position_error_m"] == 4.0
+    assert m["rms_position_error_m"] == pytest.approx(math.sqrt(25.0 / 3.0), rel=1e-15)
+    empty = run(MetricParams([5.0, 6.0], 0.0, (0, 1)), t, x, xc, xc, x)
+    assert empty == dict.fromkeys(METRIC_KEYS)
+    assert evaluation_window(2.0, 0.0, 10.0, 9.9) == [2.0, 10.0]
+    assert evaluation_window(2.0, 5.0, 10.0, 1.5) == [0.0, 5.0]  # a start after the last sample
+
+
+def test_accumulate_numpy_and_sx_agree():
+    rng = np.random.default_rng(5)
+    p = MetricParams(window=[0.5, 2.0], fd=-0.7, position_axes=(0, 1), yaw_axis=2, force_axis=1)
+
+    def law(xp, p, *u):
+        acc = dict(zip(ACCUMULATORS, u[: len(ACCUMULATORS)], strict=True))
+        out = accumulate(xp, p, acc, *u[len(ACCUMULATORS) :])
+        return [out[k] for k in ACCUMULATORS]
+
+    for t, counted in ((1.0, 1.0), (1.0, 0.0), (0.2, 1.0), (2.0 + 1e-13, 1.0)):
+        acc = list(rng.uniform(0.0, 2.0, len(ACCUMULATORS)))
+        x, xc, xd, F = (rng.normal(size=3) for _ in range(4))
+        inputs = [*acc, t, x, xc, xd, F, counted]
+        ref = law(NUMPY, p, *inputs)
+        assert_agree(ref, sx_evaluate(law, p, inputs))
+        changed = [float(a) != b for a, b in zip(ref, acc, strict=True)]
+        assert any(changed) == (counted == 1.0 and 0.5 <= t <= 2.0 + 1e-12)
+
+
+def condition_law(yaw_index, char_length):
+    def law(xp, _p, J):
+        return [actuation_condition(xp, J, yaw_index, char_length)]
+
+    return law
+
+
+def reference_condition(J, yaw_index, char_length):
+    Js = J.copy()
+    if yaw_index >= 0:
+        Js[:, yaw_index] /= char_length
+    return float(np.linalg.cond(Js))
+
+
+def matrix_with_singular_values(rng, n_act, sigmas):
+    U, _ = np.linalg.qr(rng.normal(size=(n_act, n_act)))
+    V, _ = np.linalg.qr(rng.normal(size=(len(sigmas), len(sigmas))))
+    return U[:, : len(sigmas)] @ np.diag(sigmas) @ V.T
+
+
+@pytest.mark.parametrize(
+    ("n_act", "n_task", "yaw_index"), [(2, 2, -1), (4, 2, -1), (3, 3, 2), (4, 3, 2), (4, 3, -1)]
+)
+def test_actuation_condition_against_svd(n_act, n_task, yaw_index):
+    rng = np.random.default_rng(n_act * 10 + n_task)
+    p = MetricParams([0.0, 1.0], 0.0, (0, 1))
+    L = 0.15
+    law = condition_law(yaw_index, L)
+    worst = worst_sx = 0.0
+    for trial in range(12):
+        if trial < 6:
+            J = rng.normal(size=(n_act, n_task))
+        else:  # a controlled spread of the scaled J's singular values, condition up to 30
+            sig = np.sort(rng.uniform(1.0, 30.0, n_task))[::-1]
+            sig[-1] = 1.0
+            J = matrix_with_singular_values(rng, n_act, sig)
+            if yaw_index >= 0:
+                J[:, yaw_index] *= L
+        ref = reference_condition(J, yaw_index, L)
+        if ref > 30.0:
+            continue
+        val = float(law(NUMPY, p, J)[0])
+        sx = float(sx_evaluate(law, p, [J])[0][0])
+        worst = max(worst, abs(val - ref) / ref)
+        worst_sx = max(worst_sx, abs(sx - val) / val)
+    print(n_act, n_task, f"actuation_condition vs cond {worst:.1e}, numpy vs SX {worst_sx:.1e}")
+    assert worst <= COND_RTOL
+    # the trigonometric eigenvalue formula amplifies rounding: numpy and SX agree to COND_RTOL,
+    # not to 1e-12 (measured 1e-12 at condition 27)
+    assert worst_sx <= COND_RTOL
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="closed-form eigenvalues lose accuracy like eps*cond^4 (4e-5 relative at condition 1e3, "
+    "10 % at 1e5; RobotModel.singularity_measure, SVD, is exact to rounding)",
+)
+def test_actuation_condition_ill_conditioned():
+    rng = np.random.default_rng(1)
+    p = MetricParams([0.0, 1.0], 0.0, (0, 1))
+    law = condition_law(-1, 1.0)
+    for _ in range(20):
+        J = matrix_with_singular_values(rng, 4, [1e3, float(rng.uniform(1.0, 1e3)), 1.0])
+        ref = reference_condition(J, -1, 1.0)
+        assert float(law(NUMPY, p, J)[0]) == pytest.approx(ref, rel=COND_RTOL)
+
+
+@pytest.mark.parametrize("n_task", [2, 3])
+def test_actuation_condition_isotropic(n_task):
+    """Orthonormal columns (times a scale): condition 1, the isotropic branch of the 3x3 formula."""
+    rng = np.random.default_rng(n_task)
+    p = MetricParams([0.0, 1.0], 0.0, (0, 1))
+    law = condition_law(-1, 1.0)
+    for scale in (1.0, 3.7, 1e-3):
+        Q, _ = np.linalg.qr(rng.normal(size=(4, n_task)))
+        J = scale * Q
+        val = float(law(NUMPY, p, J)[0])
+        assert val == pytest.approx(1.0, abs=1e-12)
+        assert val == pytest.approx(reference_condition(J, -1, 1.0), abs=1e-12)
+        assert float(sx_evaluate(law, p, [J])[0][0]) == pytest.approx(1.0, abs=1e-12)
+    # the yaw scaling makes a column of length L isotropic (exactly: p2 = 0 in the 3x3 formula)
+    J = np.zeros((3, n_task))
+    for i in range(n_task):
+        J[i, i] = 2.0
+    J[n_task - 1, n_task - 1] = 0.3
+    law = condition_law(n_task - 1, 0.15)
+    assert float(law(NUMPY, p, J)[0]) == 1.0
+    assert float(sx_evaluate(law, p, [J])[0][0]) == 1.0
+
+
+def singular_matrices(rng, n_task):
+    zero_col = rng.normal(size=(4, n_task))
+    zero_col[:, -1] = 0.0
+    repeated = rng.normal(size=(4, n_task))
+    repeated[:, 1] = repeated[:, 0]
+    return {"zero column": zero_col, "repeated column": repeated, "zero": np.zeros((4, n_task))}
+
+
+@pytest.mark.parametrize("n_task", [2, 3])
+def test_actuation_condition_singular(n_task):
+    """Rank-deficient J: far above the runner's warning level (100) in both namespaces; inf for 2 coordinates."""
+    p = MetricParams([0.0, 1.0], 0.0, (0, 1))
+    law = condition_law(-1, 1.0)
+    for what, J in singular_matrices(np.random.default_rng(9), n_task).items():
+        assert reference_condition(J, -1, 1.0) > 1e15, what
+        for val in (float(law(NUMPY, p, J)[0]), float(sx_evaluate(law, p, [J])[0][0])):
+            assert val > 1e7, what
+            if n_task == 2 or what == "zero":
+                assert val == math.inf, what
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="the 3x3 closed form's smallest eigenvalue of a singular JᵀJ is ~1e-16 λmax, not <= 1e-300 λmax: "
+    "finite ~1e8 instead of the documented inf",
+)
+def test_actuation_condition_singular_three_coordinates_is_inf():
+    p = MetricParams([0.0, 1.0], 0.0, (0, 1))
+    law = condition_law(-1, 1.0)
+    for J in singular_matrices(np.random.default_rng(9), 3).values():
+        assert float(law(NUMPY, p, J)[0]) == math.inf
