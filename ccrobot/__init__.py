@@ -20,6 +20,14 @@ def __getattr__(name: str):
         from ccrobot import experiments
 
         return getattr(experiments, name)
+    if name == "experiments":
+        import ccrobot.experiments as experiments
+
+        return experiments
+    if name == "register_controller":
+        from ccrobot.control.registry import register_controller
+
+        return register_controller
     raise AttributeError(f"module 'ccrobot' has no attribute {name!r}")
 
 
@@ -31,5 +39,6 @@ __all__ = [
     "load_robot",
     "load_run",
     "load_scenario",
+    "register_controller",
     "run_scenario",
 ]

@@ -30,12 +30,13 @@ rounding:
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
 import casadi as ca
 import numpy as np
 
+from ccrobot.control.registry import TaskContext
 from ccrobot.engine.layout import Layout
 from ccrobot.errors import ConfigError
 from ccrobot.laws import casadi_namespace
@@ -60,6 +61,9 @@ from ccrobot.symbolic.terms import SymbolicTerms
 SX = ca.SX
 LawParams = TypeVar("LawParams")
 
+#: Parameter slots of a registered task law (``law.<field>``) and its state (``law_<name>``).
+LAW_PREFIX = "law."
+LAW_STATE_PREFIX = "law_"
 
 
 @dataclass(frozen=True)
@@ -81,10 +85,31 @@ class ControllerSpec:
     nn_hidden: int = 10
     nn_mode: str = "preprocessed"
     nn_angular: tuple[int, ...] = ()
+    #: ``kind == "law"``: the task law, a template of its parameters, its state shapes
+    #: ``((name, rows, cols), ...)`` and a text identifying the law's code and structure.
+    law: Any = field(default=None, compare=False, repr=False)
+    law_params: Any = field(default=None, compare=False, repr=False)
+    law_state: tuple[tuple[str, int, int], ...] = ()
+    law_key: str = ""
 
     def __post_init__(self) -> None:
-        if self.kind not in ("pd", "nn", "none"):
-            raise ConfigError(f"controller kind {self.kind!r}: valid are 'pd', 'nn', 'none'")
+        if self.kind not in ("pd", "nn", "none", "law"):
+            raise ConfigError(f"controller kind {self.kind!r}: valid are 'pd', 'nn', 'none', 'law'")
+        if self.kind == "law" and (self.law is None or self.law_params is None):
+            raise ConfigError("a 'law' controller needs its task law and parameter template")
+
+    def key(self) -> tuple:
+        """Everything structural (the cache-key part)."""
+        return (
+            self.kind,
+            self.impedance,
+            self.force_axes,
+            self.nn_hidden,
+            self.nn_mode,
+            self.nn_angular,
+            self.law_state,
+            self.law_key,
+        )
         if self.nn_mode not in INPUT_MODES:
             raise ConfigError(f"nn_mode {self.nn_mode!r}: valid are {', '.join(INPUT_MODES)}")
         if self.force_axes and not self.impedance:
@@ -110,6 +135,8 @@ def controller_parameters(layout: Layout, robot: RobotModel, spec: ControllerSpe
         _add_law_slots(layout, "", FLPDParams.template(n))
     elif spec.kind == "nn":
         _add_law_slots(layout, "nn_", _nn_template(spec, n))
+    elif spec.kind == "law":
+        _add_law_slots(layout, LAW_PREFIX, spec.law_params)
 
 
 def controller_state(layout: Layout, robot: RobotModel, spec: ControllerSpec) -> None:
@@ -129,10 +156,24 @@ def controller_state(layout: Layout, robot: RobotModel, spec: ControllerSpec) ->
         for j, (shape_v, shape_w) in enumerate(_nn_template(spec, nt).weight_shapes()):
             layout.add(f"nn{j}_V", *shape_v)
             layout.add(f"nn{j}_W", *shape_w)
+    for name, rows, cols in spec.law_state:
+        layout.add(LAW_STATE_PREFIX + name, rows, cols)
+
+
+def signal_sizes(spec: ControllerSpec, n_task: int) -> dict[str, int]:
+    """Length of every logged signal (:func:`signal_names`)."""
+    sizes = {s: n_task for s in signal_names(spec)}
+    if spec.kind == "nn":
+        sizes["z_norm"] = 1
+    if spec.kind == "law":
+        sizes.update({k: n_task if v == "task" else int(v) for k, v in spec.law.signals.items()})
+    return sizes
 
 
 def signal_names(spec: ControllerSpec) -> list[str]:
     """Logged controller signals (``signal.<name>`` log keys), in the runner's order."""
+    if spec.kind == "law":
+        return [*spec.law.signals, "F_task"]
     if spec.kind == "pd":
         return ["e", "F_task"]
     if spec.kind == "nn":
@@ -276,7 +317,17 @@ class SymbolicController:
         q, Smap, converged = self.track(x, S, out)
         J = Smap[self.act, :]
         xp = casadi_namespace()
-        if spec.kind == "pd":
+        if spec.kind == "law":
+            p_law = _law_params(spec.law_params, P, LAW_PREFIX)
+            state = {name: S[LAW_STATE_PREFIX + name] for name, _, _ in spec.law_state}
+            ctx = TaskContext(
+                t, P["period"], x, xdot, F, xc, xc_dot, xc_ddot, q, Smap, self._A, self.terms
+            )
+            Ft, nxt, sig = spec.law.wrench(xp, p_law, state, ctx)
+            for name, rows, cols in spec.law_state:
+                out[LAW_STATE_PREFIX + name] = ca.reshape(SX(nxt[name]), rows, cols)
+            res.update({k: SX(v) for k, v in sig.items()}, F_task=SX(Ft))
+        elif spec.kind == "pd":
             Mbar, hbar = self.task_dynamics(q, self._A, Smap, xdot)
             pd = _law_params(FLPDParams.template(n), P, "")
             Ft, e = flpd_task_wrench(xp, pd, x, xdot, xc, xc_dot, xc_ddot, Mbar, hbar, F)
@@ -311,4 +362,5 @@ __all__ = [
     "controller_parameters",
     "controller_state",
     "signal_names",
+    "signal_sizes",
 ]

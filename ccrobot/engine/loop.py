@@ -53,6 +53,7 @@ from ccrobot.engine.controller import (
     controller_parameters,
     controller_state,
     signal_names,
+    signal_sizes,
 )
 from ccrobot.engine.layout import Layout
 from ccrobot.engine.plant import (
@@ -69,6 +70,7 @@ from ccrobot.laws.actuation import applied_torque, clip_to_limit
 from ccrobot.laws.integrator import rk4_step
 from ccrobot.laws.metrics import ACCUMULATORS, MetricParams, accumulate, actuation_condition
 from ccrobot.laws.params import runtime_values
+from ccrobot.laws.tracker import velocity_map
 from ccrobot.laws.xp import casadi_namespace
 from ccrobot.model.robot import RobotModel
 from ccrobot.symbolic.codegen import CompileResult, FastCall, compile_function_info
@@ -104,7 +106,7 @@ class EngineSpec:
     singularity_every: int = 20
 
     def key(self) -> str:
-        return repr(dataclasses.astuple(self))
+        return repr((self.controller.key(), self.substeps, self.singularity_every))
 
 
 def cpu_key() -> str:
@@ -202,8 +204,9 @@ class Engine:
         R.add("tau_applied", na)
         R.add("residual", 1)
         self.signals = signal_names(spec.controller)
+        sizes = signal_sizes(spec.controller, nt)
         for s in self.signals:
-            R.add(f"signal.{s}", 1 if s == "z_norm" else nt)
+            R.add(f"signal.{s}", sizes[s])
         self.R = R
         self.plant = SymbolicPlant(robot, self.sym, P)
         self.controller = SymbolicController(robot, self.sym, spec.controller, P, S)
@@ -225,9 +228,8 @@ class Engine:
         p = self.plant.p
         Pd = self.P.sx(p)
         _, _, A = self.plant.terms.kinematics(sym.q)
-        nc, nt = sym.n_c, sym.n_task
-        E = xp.set_entries(SX(sym.n_tree, nt), [(nc + j, j, 1.0) for j in range(nt)])
-        J = xp.take(xp.solve(A, E), [int(i) for i in robot.actuated_index])
+        S = velocity_map(xp, A, sym.n_tree, sym.n_c, sym.n_task)
+        J = xp.take(S, [int(i) for i in robot.actuated_index])
         coords = robot.task_coordinates
         yaw = coords.index("yaw") if "yaw" in coords else -1
         cond = actuation_condition(xp, J, yaw, Pd["char_length"])
@@ -249,9 +251,8 @@ class Engine:
         # measurement (Plant.measure with the torque held by the last step)
         xp = casadi_namespace()
         pp = self.plant.params_sx
-        qdd_prev = st["qdd0"] + ca.mtimes(st["Z"], Sd["tau_prev"])
-        xdd = ca.mtimes(st["Jt"], qdd_prev) + st["dtt"]
-        F_true = st["Fr"] + ca.mtimes(pp.environment.Me, xdd)
+        qdd_prev = plant_law.mapped_acceleration(xp, st["qdd0"], st["Z"], Sd["tau_prev"])
+        F_true = plant_law.contact_wrench_of(xp, pp, st["Jt"], st["dtt"], st["Fr"], qdd_prev)
         x_env_true = self.plant.env_pose(st["x"])
         xm = st["x"] + Pd["bias_x"]
         xdm = st["xdot"] + Pd["bias_xdot"]
@@ -483,7 +484,7 @@ class Engine:
         carry = self.pre_fn(s, p, *[st[nm] for nm in names])
         Cd = self.carry.sx(carry)
         tau = Cd["tau_app"]
-        a1 = st["qdd0"] + ca.mtimes(st["Z"], tau)
+        a1 = plant_law.mapped_acceleration(casadi_namespace(), st["qdd0"], st["Z"], tau)
         q, v, proj_res, fail = self._substeps(q, v, t0, Pd["h"], tau, p, a1, st["ok"])
         every = float(self.spec.singularity_every)
         cond = ca.if_else(ca.fmod(Sd["k"], every) == 0, self.cond_fn(Sd["q"], p), 0, True)
@@ -509,7 +510,7 @@ class Engine:
         pp = symbolic_params(template_plant_params(self.robot), Pd, PLANT_PREFIX)
         tau = clip_to_limit(casadi_namespace(), pp.actuation, tau_in)
         st = plant.stage_full(q=q, v=v, t=t0, p=p)
-        a1 = st["qdd0"] + ca.mtimes(st["Z"], tau)
+        a1 = plant_law.mapped_acceleration(casadi_namespace(), st["qdd0"], st["Z"], tau)
         q, v, proj_res, fail = self._substeps(q, v, t0, Pd["h"], tau, p, a1, st["ok"])
         y_next = ca.vertcat(q, v, t0 + Pd["period"])
         return ca.Function(

@@ -141,7 +141,7 @@ class SymbolicPlant:
         q, v, t = sym.q, sym.v, self.t
         st = plant_law.stage(xp, self.terms, pp, t, q, v)
         if full:
-            qdd0, _ = plant_law.kkt_solve(xp, st.kkt, st.Q, st.dc)
+            qdd0 = plant_law.free_acceleration(xp, st)
             Z = plant_law.actuator_map(xp, pp, st, self.n)
             residual = self.terms.loop_mismatch(q)
             outs = [qdd0, Z, st.x, st.xdot, st.Fr, st.Jt, st.dt, residual, st.ok]

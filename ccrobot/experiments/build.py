@@ -8,11 +8,9 @@ import numpy as np
 
 from ccrobot.control.base import CommandConfig, CommandGenerator, Controller
 from ccrobot.control.estimator import StiffnessEstimatorConfig
-from ccrobot.control.flpd import FLPDConfig, FLPDController
 from ccrobot.control.impedance import ImpedanceConfig
-from ccrobot.control.nn import NNConfig
-from ccrobot.control.nn_impedance import NNImpedanceConfig, NNImpedanceController
 from ccrobot.control.redundancy import resolve_redundancy
+from ccrobot.control.registry import BuildContext, get_controller_type
 from ccrobot.control.zero import ZeroController
 from ccrobot.errors import ConfigError, SingularConfiguration
 from ccrobot.experiments.config import ScenarioConfig, matrix, vector
@@ -187,50 +185,14 @@ def command_from_config(
 def controller_from_config(
     cfg: ScenarioConfig, robot: RobotModel, trajectory: SineTrajectory
 ) -> Controller:
-    """Controller on the nominal ``robot``."""
+    """Controller on the nominal ``robot``: the builder registered for ``controller.type``."""
+    ct = get_controller_type(cfg["controller.type"])
     dt = cfg.control_period
-    kind = cfg["controller.type"]
-    if kind == "none":
-        return ZeroController(robot.n_act)
+    if ct.name == "none":
+        return ct.build(BuildContext(cfg, robot, None, dt, None))
     red = redundancy_from_config(cfg, robot)
     command = command_from_config(cfg, robot, trajectory, dt)
-    n = robot.n_task
-    if kind == "pd":
-        kp, kv = (
-            vector(cfg["controller.kp"], n, "controller.kp"),
-            vector(cfg["controller.kv"], n, "controller.kv"),
-        )
-        return FLPDController(
-            robot,
-            FLPDConfig(tuple(kp), tuple(kv), bool(cfg["controller.force_feedforward"])),
-            command,
-            red,
-        )
-    lam = vector(cfg["controller.lambda"], n, "controller.lambda")
-    kv = vector(cfg["controller.kv"], n, "controller.kv")
-    rho = vector(cfg["controller.rho"], n, "controller.rho")
-    mode = "partitioned" if cfg["controller.partitioned"] else cfg["controller.preprocess"]
-    angular = (
-        (robot.task_coordinates.index("yaw"),)
-        if cfg["controller.angle_features"] and "yaw" in robot.task_coordinates
-        else ()
-    )
-    nn = NNConfig(
-        n_hidden=int(cfg["controller.hidden"]),
-        Lambda=tuple(lam),
-        Kv=tuple(kv),
-        rho=float(np.max(rho)),
-        ZM=float(cfg["controller.zm"]),
-        eta1=float(cfg["controller.eta1"]),
-        eta2=float(cfg["controller.eta2"]),
-        k=float(cfg["controller.k"]),
-        input_mode=mode,
-        angular_coordinates=angular,
-    )
-    scale = vector(cfg["controller.task_scale"], n, "controller.task_scale")
-    return NNImpedanceController(
-        robot, NNImpedanceConfig(nn, tuple(rho), tuple(scale)), command, dt, red
-    )
+    return ct.build(BuildContext(cfg, robot, command, dt, red))
 
 
 def check_trajectory(

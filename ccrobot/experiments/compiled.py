@@ -44,7 +44,8 @@ from typing import Any
 
 import numpy as np
 
-from ccrobot.engine.controller import ControllerSpec
+from ccrobot.control.registry import get_controller_type
+from ccrobot.engine.controller import LAW_PREFIX, LAW_STATE_PREFIX, ControllerSpec
 from ccrobot.engine.loop import METRICS_PREFIX, Engine, EngineSpec, get_engine
 from ccrobot.engine.plant import FAIL_MESSAGES, plant_values
 from ccrobot.errors import ConfigError
@@ -64,7 +65,7 @@ from ccrobot.experiments.runner import (
 )
 from ccrobot.laws.distribution import DistributionParams
 from ccrobot.laws.metrics import ACCUMULATORS, finish
-from ccrobot.laws.params import runtime_values
+from ccrobot.laws.params import runtime_values, structural_key
 from ccrobot.model.robot import RANK_RTOL, RobotModel
 from ccrobot.sim.plant import NEWTON_TOLERANCE
 from ccrobot.symbolic.codegen import FastCall
@@ -112,98 +113,14 @@ def unsupported_features(cfg: ScenarioConfig, robot: RobotModel | None = None) -
             out.append(
                 f"robot {robot.name} (the engine needs a square [Jc; Jt] and 2 or 3 task coordinates)"
             )
-    known = set(_KNOWN_KEYS)
-    extra = [k for k in cfg.values if k not in known]
-    for k in extra:
-        spec_default = _schema_default(k)
-        if cfg[k] != spec_default:
-            out.append(f"{k} (not known to the compiled engine)")
+    ct = get_controller_type(cfg["controller.type"])
+    if ct.engine == "numpy":
+        out.append(f"controller.type = {ct.name!r} (no traceable law)")
     return out
-
-
-_KNOWN_KEYS = (
-    "log.constraint_forces",
-    "name",
-    "description",
-    "robot",
-    "seed",
-    "duration",
-    "control.rate_hz",
-    "plant.dt",
-    "plant.initial",
-    "plant.mass_scale",
-    "plant.friction",
-    "environment.kind",
-    "environment.Me",
-    "environment.Be",
-    "environment.Ke",
-    "environment.attached",
-    "environment.rest_pose",
-    "environment.wall_normal",
-    "environment.wall_offset",
-    "environment.wall_stiffness",
-    "environment.wall_damping",
-    "disturbance.kind",
-    "disturbance.amplitude",
-    "disturbance.frequency_hz",
-    "sensors.position_noise_std",
-    "sensors.velocity_noise_std",
-    "sensors.force_noise_std",
-    "sensors.force_offset",
-    "sensors.dropout_time",
-    "sensors.dropout_duration",
-    "faults.actuators",
-    "faults.kind",
-    "faults.time",
-    "faults.value",
-    "faults.controller_aware",
-    "trajectory.kind",
-    "trajectory.center",
-    "trajectory.amplitude",
-    "trajectory.frequency_hz",
-    "trajectory.phase",
-    "trajectory.ramp_s",
-    "controller.type",
-    "controller.kp",
-    "controller.kv",
-    "controller.force_feedforward",
-    "controller.lambda",
-    "controller.rho",
-    "controller.zm",
-    "controller.eta1",
-    "controller.eta2",
-    "controller.k",
-    "controller.task_scale",
-    "controller.hidden",
-    "controller.preprocess",
-    "controller.angle_features",
-    "controller.partitioned",
-    "impedance.enabled",
-    "impedance.Md",
-    "impedance.Bd",
-    "impedance.Kd",
-    "impedance.mode",
-    "impedance.Fd",
-    "estimator.initial_stiffness",
-    "estimator.lower_bound",
-    "estimator.forgetting",
-    "estimator.bandwidth",
-    "redundancy.weights",
-    "redundancy.method",
-    "redundancy.preload",
-    "metrics.eval_start",
-    "metrics.eval_end",
-)
 
 
 def _has(cfg: ScenarioConfig, key: str) -> bool:
     return key in cfg.values
-
-
-def _schema_default(key: str) -> Any:
-    from ccrobot.experiments.config import SCHEMA
-
-    return SCHEMA[key].default if key in SCHEMA else None
 
 
 # ---------------------------------------------------------------------------- preparation
@@ -258,10 +175,26 @@ def engine_spec(cfg: ScenarioConfig, robot: RobotModel, plant: Any, controller: 
     force_axes = (
         tuple(i for i, m in enumerate(cfg["impedance.mode"]) if m == "force") if imp else ()
     )
+    ct = get_controller_type(kind)
     if kind == "nn":
         nn = controller.config.nn
         cspec = ControllerSpec(
             "nn", imp, force_axes, nn.n_hidden, nn.input_mode, tuple(nn.angular_coordinates)
+        )
+    elif ct.engine == "law":
+        state = controller.law_state()
+        shapes = tuple(
+            (k, *(np.shape(v) + (1, 1))[:2]) if np.ndim(v) < 2 else (k, *np.shape(v))
+            for k, v in state.items()
+        )
+        cspec = ControllerSpec(
+            "law",
+            imp,
+            force_axes,
+            law=ct.task_law,
+            law_params=controller.law_params,
+            law_state=shapes,
+            law_key=f"{kind}:{_code_key(ct.task_law)}:{structural_key(controller.law_params)}",
         )
     else:
         cspec = ControllerSpec(kind, imp, force_axes)
@@ -314,9 +247,23 @@ def _controller_values(
         vals.update(_law_values("est_", est))
     if spec.kind == "pd":
         vals.update(_law_values("", controller.params))
+    elif spec.kind == "law":
+        vals.update(_law_values(LAW_PREFIX, controller.law_params))
     else:
         vals.update(_law_values("nn_", controller.params))
     return vals
+
+
+def _code_key(law: Any) -> str:
+    """Digest of a task law's source (the compiled code depends on it)."""
+    import hashlib
+    import inspect
+
+    try:
+        src = inspect.getsource(type(law))
+    except (OSError, TypeError):
+        src = repr(type(law))
+    return hashlib.sha256(src.encode("utf-8")).hexdigest()[:16]
 
 
 def _initial_state(
@@ -332,6 +279,8 @@ def _initial_state(
     for i in spec.force_axes:  # the numpy estimators' states after their reset
         st = controller.command.estimators[i].state
         vals.update({f"est{i}_{k}": v for k, v in st._asdict().items()})
+    if spec.kind == "law":
+        vals.update({LAW_STATE_PREFIX + k: v for k, v in controller.law_state().items()})
     return engine.S.pack(vals)
 
 
@@ -510,7 +459,7 @@ def _log_from_rows(
     out["Fd"] = np.tile(fd, (nrow, 1))
     for sig in eng.signals:
         v = R.get(rows, f"signal.{sig}")
-        out[f"signal.{sig}"] = v[:, 0] if sig == "z_norm" else v
+        out[f"signal.{sig}"] = v[:, 0] if v.ndim == 2 and v.shape[1] == 1 else v
     out["format_version"] = np.array(LOG_FORMAT_VERSION)
     return out
 

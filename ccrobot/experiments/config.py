@@ -10,6 +10,7 @@ unknown keys). Shipped scenarios live in ``ccrobot/scenarios/*.toml``.
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import hashlib
 import json
@@ -21,9 +22,11 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from ccrobot.errors import CcrobotError, ConfigError
+from ccrobot.keys import Key as Key
+from ccrobot.keys import _is_number
+from ccrobot.keys import matrix as matrix
+from ccrobot.keys import vector as vector
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -33,61 +36,10 @@ else:  # pragma: no cover
 PI = math.pi
 
 
-@dataclass(frozen=True)
-class Key:
-    """One configuration key.
-
-    Attributes:
-        default: Default value (TOML-representable).
-        kind: ``float``, ``int``, ``bool``, ``str``, ``vector`` (number or list,
-            scalars broadcast), ``matrix`` (number, diagonal list or nested list),
-            ``strlist``.
-        doc: One-line description with units.
-        lo / lo_open / hi: Range of numbers (each element for vectors).
-        choices: Valid strings (``str``/``strlist``).
-        spd: For matrices: ``"pd"`` positive definite, ``"psd"`` positive semidefinite.
-    """
-
-    default: Any
-    kind: str
-    doc: str
-    lo: float | None = None
-    lo_open: bool = False
-    hi: float | None = None
-    choices: tuple[str, ...] | None = None
-    spd: str | None = None
-
-    def valid_text(self) -> str:
-        if self.choices:
-            return "one of " + ", ".join(repr(c) for c in self.choices)
-        if self.kind == "bool":
-            return "true or false"
-        parts = []
-        if self.lo is not None:
-            parts.append(("> " if self.lo_open else ">= ") + f"{self.lo:g}")
-        if self.hi is not None:
-            parts.append(f"<= {self.hi:g}")
-        rng = " and ".join(parts) if parts else "any finite value"
-        if self.kind == "vector":
-            return f"a number or list of numbers, each {rng}"
-        if self.kind == "matrix":
-            what = {"pd": "positive definite", "psd": "positive semidefinite"}.get(
-                self.spd or "", ""
-            )
-            return f"a number, a diagonal list or a symmetric {what} matrix (nested list)".replace(
-                "  ", " "
-            )
-        if self.kind == "int":
-            return f"an integer {rng}"
-        if self.kind == "str":
-            return "a string"
-        return f"a number {rng}"
-
-
 _MODES = ("position", "force")
 
 #: Every scenario key, its default and its valid range.
-SCHEMA: dict[str, Key] = {
+_BASE_SCHEMA: dict[str, Key] = {
     "name": Key("custom", "str", "scenario name"),
     "description": Key("", "str", "one-line description"),
     "robot": Key("planar_4rrr", "str", "shipped robot name or URDF path"),
@@ -197,50 +149,7 @@ SCHEMA: dict[str, Key] = {
     "trajectory.ramp_s": Key(
         0.0, "float", "smooth (C2) ramp-in time of the oscillation [s]; 0 = none", lo=0.0
     ),
-    "controller.type": Key("pd", "str", "controller", choices=("pd", "nn", "none")),
-    "controller.kp": Key(200.0, "vector", "FL-PD proportional gain [1/s^2]", lo=0.0, lo_open=True),
-    "controller.kv": Key(
-        10.0,
-        "vector",
-        "FL-PD derivative gain [1/s]; NN: gain Kv on r [N s/m]",
-        lo=0.0,
-        lo_open=True,
-    ),
-    "controller.force_feedforward": Key(
-        False, "bool", "FL-PD: add the measured contact force to the task wrench"
-    ),
-    "controller.lambda": Key(
-        100.0,
-        "vector",
-        "NN: filtered-error gain Lambda [1/s] (r = e_dot + Lambda e)",
-        lo=0.0,
-        lo_open=True,
-    ),
-    "controller.rho": Key(1.0, "vector", "NN: robustifying gain rho (eq. 38)", lo=0.0),
-    "controller.zm": Key(10.0, "float", "NN: weight bound Z_M (eq. 38)", lo=0.0),
-    "controller.eta1": Key(50.0, "float", "NN: learning rate of V (eq. 40)", lo=0.0),
-    "controller.eta2": Key(10.0, "float", "NN: learning rate of W (eq. 39)", lo=0.0),
-    "controller.k": Key(0.1, "float", "NN: e-modification gain k", lo=0.0),
-    "controller.task_scale": Key(
-        1.0,
-        "vector",
-        "NN: per-axis coordinate scale s (works in s*x, wrench F/s); e.g. [1, 1, 0.06] makes the yaw inertia comparable to x, y [m/rad on yaw]",
-        lo=0.0,
-        lo_open=True,
-    ),
-    "controller.hidden": Key(10, "int", "NN: hidden sigmoid neurons", lo=1),
-    "controller.preprocess": Key(
-        "preprocessed",
-        "str",
-        "NN input y: paper eq. (34), or (xd_dot + Lambda e), (xd_ddot + Lambda e_dot) in place of e, e_dot (paper Sec. 4)",
-        choices=("paper", "preprocessed"),
-    ),
-    "controller.angle_features": Key(
-        False, "bool", "NN: sin/cos of the yaw coordinate in the input"
-    ),
-    "controller.partitioned": Key(
-        False, "bool", "NN: three 2-layer NNs (inertia, Coriolis, friction terms)"
-    ),
+    "controller.type": Key("pd", "str", "controller type (ccrobot.control.registry)"),
     "impedance.enabled": Key(
         False, "bool", "impedance filter (paper eqs. 23/24) turns xd into the commanded xc"
     ),
@@ -282,6 +191,47 @@ SCHEMA: dict[str, Key] = {
     "metrics.eval_start": Key(2.0, "float", "evaluation window start [s]", lo=0.0),
     "metrics.eval_end": Key(0.0, "float", "evaluation window end [s]; 0 = end of run", lo=0.0),
 }
+
+
+class _Schema(Mapping[str, Key]):
+    """The scenario schema: the base keys plus every registered controller's ``controller.*`` keys.
+
+    Re-assembled when a controller type is registered (the single list of keys:
+    each controller module supplies its own).
+    """
+
+    def __init__(self) -> None:
+        self._version = -1
+        self._keys: dict[str, Key] = {}
+
+    def _current(self) -> dict[str, Key]:
+        from ccrobot.control.registry import controller_keys, controller_types, registry_version
+
+        v = registry_version()
+        if v != self._version:
+            out: dict[str, Key] = {}
+            for k, key in _BASE_SCHEMA.items():
+                if k == "controller.type":
+                    names = tuple(controller_types())
+                    out[k] = dataclasses.replace(key, choices=names)
+                    out.update(controller_keys())
+                else:
+                    out[k] = key
+            self._keys, self._version = out, v
+        return self._keys
+
+    def __getitem__(self, key: str) -> Key:
+        return self._current()[key]
+
+    def __iter__(self):
+        return iter(self._current())
+
+    def __len__(self) -> int:
+        return len(self._current())
+
+
+#: Every configuration key with its default, type and range.
+SCHEMA: Mapping[str, Key] = _Schema()
 
 
 _FINGERPRINT: list[str] = []
@@ -332,10 +282,6 @@ def _unknown(key: str, where: str) -> ConfigError:
     close = difflib.get_close_matches(key, list(SCHEMA), n=1, cutoff=0.5)
     hint = f"; did you mean {close[0]!r}?" if close else f"; valid keys: {', '.join(SCHEMA)}"
     return ConfigError(f"{where}: unknown key {key!r}{hint}")
-
-
-def _is_number(v: Any) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool)
 
 
 def _check_value(key: str, spec: Key, value: Any, where: str) -> Any:
@@ -415,44 +361,6 @@ def parse_set_value(text: str) -> Any:
         return tomllib.loads(f"v = {text}")["v"]
     except tomllib.TOMLDecodeError:
         return text
-
-
-def vector(value: Any, n: int, key: str) -> np.ndarray:
-    """Broadcast a ``vector`` key to length ``n``."""
-    if isinstance(value, list):
-        if len(value) != n:
-            raise ConfigError(
-                f"{key} = {value} must have {n} entries (one per axis/actuator) or be a single number"
-            )
-        return np.array(value, dtype=float)
-    return np.full(n, float(value))
-
-
-def matrix(value: Any, n: int, key: str, spd: str | None = None) -> np.ndarray:
-    """Broadcast a ``matrix`` key to an n×n symmetric matrix and check definiteness."""
-    if _is_number(value):
-        M = float(value) * np.eye(n)
-    elif value and not isinstance(value[0], list):
-        if len(value) != n:
-            raise ConfigError(f"{key} = {value}: a diagonal needs {n} entries")
-        M = np.diag(np.asarray(value, dtype=float))
-    else:
-        M = np.asarray(value, dtype=float)
-        if M.shape != (n, n):
-            raise ConfigError(f"{key}: matrix must be {n}x{n}, got {M.shape}")
-        if not np.allclose(M, M.T, rtol=0, atol=1e-12 * max(1.0, float(np.max(np.abs(M))))):
-            raise ConfigError(f"{key} = {value} must be symmetric")
-    if spd:
-        eig = np.linalg.eigvalsh(0.5 * (M + M.T))
-        if spd == "pd" and eig[0] <= 0:
-            raise ConfigError(
-                f"{key} = {value} must be positive definite (eigenvalues {np.round(eig, 9).tolist()})"
-            )
-        if spd == "psd" and eig[0] < -1e-12 * max(1.0, float(eig[-1])):
-            raise ConfigError(
-                f"{key} = {value} must be positive semidefinite (eigenvalues {np.round(eig, 9).tolist()})"
-            )
-    return M
 
 
 @dataclass(frozen=True)

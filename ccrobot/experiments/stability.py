@@ -79,9 +79,7 @@ from typing import Any
 import numpy as np
 import scipy.linalg
 
-from ccrobot.control.flpd import FLPDController
-from ccrobot.control.nn import input_size
-from ccrobot.control.nn_impedance import NNImpedanceController
+from ccrobot.control.registry import get_controller_type
 from ccrobot.errors import ConfigError
 from ccrobot.experiments.build import controller_from_config, robots_for, trajectory_from_config
 from ccrobot.experiments.config import ScenarioConfig, matrix, vector
@@ -336,42 +334,18 @@ def zero_weight_loop(
     Mbar = plant_robot.task_dynamics(plant_robot.q_home, np.zeros(n))[0]
     Mbar = 0.5 * (Mbar + Mbar.T)
     where, Me, Be, Ke = _environment(cfg, robot, contact)
-    Z = np.zeros((n, n))
     kind = cfg["controller.type"]
     filt = None
     G = None
-    learn = None
-    if isinstance(ctrl, NNImpedanceController):
-        S = np.diag(ctrl.scale)
-        D = np.diag(ctrl.Kv + ctrl.rho * ctrl.config.nn.ZM)
-        Lam = np.diag(ctrl.Lambda)
-        K_vel = S @ D @ S
-        K_pos = K_vel @ Lam
-        K_acc, K_force = Z, Z
-        if learning:
-            nncfg = ctrl.config.nn
-            y = np.zeros(input_size(n, nncfg.input_mode, nncfg.angular_coordinates))
-            L = np.zeros((n, n))
-            eps = 1e-9
-            for i in range(n):
-                ctrl.net.reset()
-                r = np.zeros(n)
-                r[i] = eps
-                ctrl.net.update(y, r, T, nncfg.eta1, nncfg.eta2, nncfg.k)
-                L[:, i] = ctrl.net.forward(y) / eps
-            ctrl.net.reset()
-            # eta2 = 0 freezes W exactly: no learning state (it would be a spurious eigenvalue 1)
-            learn = (S, L, np.hstack([S @ Lam, S])) if np.any(L) else None
-        command = ctrl.command
-    elif isinstance(ctrl, FLPDController):
-        Mn = robot.task_dynamics(robot.q_home, np.zeros(n))[0]
-        Mn = 0.5 * (Mn + Mn.T)
-        K_pos, K_vel, K_acc = Mn @ np.diag(ctrl.kp), Mn @ np.diag(ctrl.kv), Mn
-        K_force = np.eye(n) if ctrl.config.force_feedforward else Z
-        command = ctrl.command
-    else:
-        K_pos = K_vel = K_acc = K_force = Z
-        command = None
+    ct = get_controller_type(kind)
+    if ct.stability is None:
+        raise ConfigError(
+            f"controller.type = {kind!r} provides no stability hook (ControllerType.stability)"
+        )
+    gains = ct.stability(ctrl, robot, T, learning)
+    K_pos, K_vel, K_acc, K_force = gains.K_pos, gains.K_vel, gains.K_acc, gains.K_force
+    learn = gains.learning
+    command = getattr(ctrl, "command", None)
     if command is not None and command.filter is not None:
         f = command.filter
         Md, Bd, Kd = f.matrices

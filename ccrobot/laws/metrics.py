@@ -136,12 +136,25 @@ def finish(p: MetricParams, acc: dict[str, float]) -> dict[str, float | None]:
     return out
 
 
+#: Relative size of ``λ_min(JᵀJ)`` below which the actuation map counts as singular (cond > 1e7).
+SINGULAR_EIGENVALUE_RTOL = 1e-14
+
+
+def _det2(a: Any, b: Any, c: Any, d: Any) -> Any:
+    return a * d - b * c
+
+
 def actuation_condition(xp: Any, J: Any, yaw_index: int, char_length: Any) -> Any:
     """``σ_max/σ_min`` of ``J`` (n_act, n_task ≤ 3) with the yaw column divided by ``char_length``.
 
-    ``inf`` at a singularity (smallest eigenvalue of ``JᵀJ`` ≤ 1e-300 × the largest).
+    From the eigenvalues of ``G = JᵀJ``: the largest (and, for 3 coordinates, the
+    middle one) in closed form, the smallest as ``det G / (λ_max λ_mid)`` with
+    ``det G`` by the Cauchy–Binet formula (sum of the squared maximal minors of
+    ``J``), which keeps its relative accuracy near ``ε cond²`` instead of the
+    ``ε cond⁴`` of the closed-form smallest root. ``inf`` when
+    ``λ_min ≤`` :data:`SINGULAR_EIGENVALUE_RTOL` ``λ_max`` (cond above 1e7).
     """
-    nt = J.shape[1]
+    n_act, nt = J.shape
     cols = [J[:, i] for i in range(nt)]
     if yaw_index >= 0:
         cols[yaw_index] = cols[yaw_index] / char_length
@@ -149,39 +162,56 @@ def actuation_condition(xp: Any, J: Any, yaw_index: int, char_length: Any) -> An
     G = xp.mm(xp.tr(Js), Js)
     if nt == 1:
         return 1.0
+    rows = range(n_act)
     if nt == 2:
         tr = G[0, 0] + G[1, 1]
         disc = xp.sqrt(((G[0, 0] - G[1, 1]) / 2) ** 2 + G[0, 1] ** 2)
-        lmax, lmin = tr / 2 + disc, tr / 2 - disc
+        lmax = tr / 2 + disc
+        det = 0.0
+        for i in rows:
+            for j in range(i + 1, n_act):
+                det = det + _det2(Js[i, 0], Js[i, 1], Js[j, 0], Js[j, 1]) ** 2
+        lmid = 1.0
     elif nt == 3:
-        # eigenvalues of a symmetric 3x3 matrix (trigonometric form)
+        # largest and middle eigenvalues of a symmetric 3x3 matrix (trigonometric form)
         p1 = G[0, 1] ** 2 + G[0, 2] ** 2 + G[1, 2] ** 2
         qm = (G[0, 0] + G[1, 1] + G[2, 2]) / 3
         p2 = (G[0, 0] - qm) ** 2 + (G[1, 1] - qm) ** 2 + (G[2, 2] - qm) ** 2 + 2 * p1
         pp = xp.sqrt(p2 / 6)
         iso = p2 <= 1e-300
         B = (G - qm * xp.eye(3)) / xp.where(iso, 1.0, pp)
-        det = (
+        detB = (
             B[0, 0] * (B[1, 1] * B[2, 2] - B[1, 2] * B[2, 1])
             - B[0, 1] * (B[1, 0] * B[2, 2] - B[1, 2] * B[2, 0])
             + B[0, 2] * (B[1, 0] * B[2, 1] - B[1, 1] * B[2, 0])
         )
-        r = xp.minimum(1.0, xp.maximum(-1.0, det / 2))
+        r = xp.minimum(1.0, xp.maximum(-1.0, detB / 2))
         phi = xp.acos(r) / 3
         lmax = xp.where(iso, qm, qm + 2 * pp * xp.cos(phi))
-        lmin = xp.where(iso, qm, qm + 2 * pp * xp.cos(phi + 2 * math.pi / 3))
+        lsmall = xp.where(iso, qm, qm + 2 * pp * xp.cos(phi + 2 * math.pi / 3))
+        lmid = xp.maximum(3 * qm - lmax - lsmall, lsmall)
+        det = 0.0
+        for i in rows:
+            for j in range(i + 1, n_act):
+                for k in range(j + 1, n_act):
+                    m = (
+                        Js[i, 0] * _det2(Js[j, 1], Js[j, 2], Js[k, 1], Js[k, 2])
+                        - Js[i, 1] * _det2(Js[j, 0], Js[j, 2], Js[k, 0], Js[k, 2])
+                        + Js[i, 2] * _det2(Js[j, 0], Js[j, 1], Js[k, 0], Js[k, 1])
+                    )
+                    det = det + m**2
     else:
         raise ValueError(f"actuation_condition supports 1 to 3 task coordinates, got {nt}")
-    return xp.where(
-        lmin <= 1e-300 * xp.maximum(lmax, 1.0),
-        xp.inf,
-        xp.sqrt(lmax / xp.where(lmin > 0, lmin, 1.0)),
-    )
+    denom = lmax * lmid
+    lmin = det / xp.where(denom > 0, denom, 1.0)
+    singular = lmin <= SINGULAR_EIGENVALUE_RTOL * xp.maximum(lmax, 1e-300)
+    return xp.where(singular, xp.inf, xp.sqrt(lmax / xp.where(singular, 1.0, lmin)))
 
 
 __all__ = [
     "ACCUMULATORS",
     "METRIC_KEYS",
+    "SINGULAR_EIGENVALUE_RTOL",
     "MetricParams",
     "accumulate",
     "actuation_condition",

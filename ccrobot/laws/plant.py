@@ -182,6 +182,11 @@ def acceleration(xp: Any, p: PlantParams, st: Stage, tau: Any, n_tree: int) -> t
     return kkt_solve(xp, st.kkt, r, st.dc)
 
 
+def free_acceleration(xp: Any, st: Stage) -> Any:
+    """``q̈₀``: the tree acceleration with zero actuator torque at the stage ``st``."""
+    return kkt_solve(xp, st.kkt, st.Q, st.dc)[0]
+
+
 def actuator_map(xp: Any, p: PlantParams, st: Stage, n_tree: int) -> Any:
     """``Z`` with ``q̈ = q̈₀ + Z τ`` (n_tree, n_act): the homogeneous KKT solution per actuator."""
     B = xp.zeros2(n_tree, len(p.actuated_index))
@@ -189,10 +194,25 @@ def actuator_map(xp: Any, p: PlantParams, st: Stage, n_tree: int) -> Any:
     return kkt_solve(xp, st.kkt, B, None)[0]
 
 
-def contact_wrench(xp: Any, p: PlantParams, st: Stage, qdd: Any) -> Any:
+def mapped_acceleration(xp: Any, qdd0: Any, Z: Any, tau: Any) -> Any:
+    """``q̈ = q̈₀ + Z τ`` (the stage's affine map in the applied torque)."""
+    return qdd0 + xp.mv(Z, tau)
+
+
+def contact_wrench_of(xp: Any, p: PlantParams, Jt: Any, dt: Any, Fr: Any, qdd: Any) -> Any:
     """``F = F_r + M_e ẍ`` with ``ẍ = J_t q̈ + J̇_t v`` [N, N m]."""
-    xdd = xp.mv(st.Jt, qdd) + st.dt
-    return st.Fr + xp.mv(p.environment.Me, xdd)
+    xdd = xp.mv(Jt, qdd) + dt
+    return Fr + xp.mv(p.environment.Me, xdd)
+
+
+def contact_wrench(xp: Any, p: PlantParams, st: Stage, qdd: Any) -> Any:
+    """:func:`contact_wrench_of` at the stage ``st``."""
+    return contact_wrench_of(xp, p, st.Jt, st.dt, st.Fr, qdd)
+
+
+def _residual(xp: Any, c: Any) -> Any:
+    """``max |c|``, NaN if any entry is not finite (both namespaces)."""
+    return xp.where(xp.isfinite(c), xp.max_abs(c), xp.nan)
 
 
 def project(
@@ -213,14 +233,14 @@ def project(
     if Jc is None or xp.rows(Jc) == 0:
         return q, v, 0.0, 1.0
     c = terms.constraint(q)
-    res = xp.max_abs(c)
+    res = _residual(xp, c)
     JJf, _ = xp.factor_spd(xp.mm(Jc, xp.tr(Jc)))
     JcT = xp.tr(Jc)
     for _ in range(iterations):
         if xp.branch_taken(res > NEWTON_TOLERANCE):
             q = xp.where(res > NEWTON_TOLERANCE, q - xp.mv(JcT, xp.solve_factored(JJf, c)), q)
             c = terms.constraint(q)
-            res = xp.max_abs(c)
+            res = _residual(xp, c)
     M = p.mass_scale * terms.mass_matrix(q)
     X = xp.solve_spd(M, JcT)
     Cf, ok = xp.factor_spd(xp.mm(Jc, X))
@@ -233,7 +253,8 @@ def failure_code(
 ) -> Any:
     """Failure code of one sub-step, in the plant's order of checks; ``fail`` (earlier code) sticks."""
     finite = xp.isfinite(xp.concat([q_rk, v_rk]))
-    speed = xp.max_abs(v_new)
+    # a NaN speed fails the bound in both namespaces (CasADi's max skips NaN)
+    speed = xp.where(xp.isfinite(v_new), xp.max_abs(v_new), xp.nan)
     code = xp.where(
         ok < 0.5,
         FAIL_KKT,
@@ -268,7 +289,10 @@ __all__ = [
     "acceleration",
     "actuator_map",
     "contact_wrench",
+    "contact_wrench_of",
+    "mapped_acceleration",
     "failure_code",
+    "free_acceleration",
     "kkt_factor",
     "kkt_solve",
     "project",

@@ -39,6 +39,11 @@ def _task_selector(xp: Any, n_tree: int, n_c: int, n_task: int) -> Any:
     return xp.set_entries(E, [(n_c + j, j, 1.0) for j in range(n_task)])
 
 
+def velocity_map(xp: Any, A: Any, n_tree: int, n_c: int, n_task: int) -> Any:
+    """``S = A⁻¹ [0; I]`` with ``q̇ = S ẋ`` (n_tree, n_task)."""
+    return xp.solve(A, _task_selector(xp, n_tree, n_c, n_task))
+
+
 def track(
     xp: Any,
     terms: RobotTerms,
@@ -61,7 +66,7 @@ def track(
             q = xp.where(res > IK_TOLERANCE, q + dq, q)
     c, xt, A = terms.kinematics(q)
     res = xp.max_abs(xp.concat([c, xt - x]))
-    S = xp.solve(A, _task_selector(xp, terms.n_tree, terms.n_c, terms.n_task))
+    S = velocity_map(xp, A, terms.n_tree, terms.n_c, terms.n_task)
     return q, S, A, res <= IK_TOLERANCE
 
 
@@ -77,4 +82,11 @@ def task_dynamics(xp: Any, terms: RobotTerms, q: Any, A: Any, S: Any, xdot: Any)
     return Mbar, hbar
 
 
-__all__ = ["IK_TOLERANCE", "NEWTON_STEP_LIMIT", "TRACKER_ITERATIONS", "task_dynamics", "track"]
+__all__ = [
+    "IK_TOLERANCE",
+    "NEWTON_STEP_LIMIT",
+    "TRACKER_ITERATIONS",
+    "task_dynamics",
+    "track",
+    "velocity_map",
+]

@@ -43,6 +43,7 @@ class NumpyNamespace:
     symbolic = False
     pi = math.pi
     inf = math.inf
+    nan = math.nan
 
     # ---------------------------------------------------------------- construction
     @staticmethod
@@ -303,6 +304,7 @@ class CasadiNamespace:
     symbolic = True
     pi = math.pi
     inf = math.inf
+    nan = math.nan
 
     def __init__(self) -> None:
         import casadi as ca
@@ -453,6 +455,7 @@ class CasadiNamespace:
 
     # ---------------------------------------------------------------- reductions
     def max_abs(self, v: Array) -> Any:
+        """``max |v|``; unlike numpy's, CasADi's ``mmax`` skips NaN (use :meth:`isfinite` where it matters)."""
         return self.ca.mmax(self.ca.fabs(v)) if v.numel() else self.ca.SX(0)
 
     def vmax(self, v: Array) -> Any:

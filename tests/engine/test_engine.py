@@ -77,14 +77,37 @@ def assert_same_run(a, b, *, pos_tol: float = POSITION_TOL) -> dict[str, float]:
 @needs_cc
 @pytest.mark.parametrize("name", scenario_names())
 def test_every_shipped_scenario_agrees(name):
-    cfg = load_scenario(name, {"duration": 0.4})
+    """Over 3 s: positions within 1e-9 m (the acceptance bound)."""
+    cfg = load_scenario(name, {"duration": 3.0})
     assert unsupported_features(cfg) == []
     a = run_scenario(cfg)
     b = run_scenario_compiled(cfg)
     assert b.provenance["engine"]["name"] == "compiled"
     dev = assert_same_run(a, b)
-    print(name, dev["q"])
-    assert dev["q"] < 1e-10  # measured 1e-16 .. 4e-12 (nn_force: the force loop amplifies rounding)
+    assert dev["q"] < 1e-10, dev["q"]  # measured over 0.4 s: 1e-16 .. 4e-12 (nn_force)
+
+
+@needs_cc
+def test_actuator_failure_5s_agrees_as_well_as_numpy_with_itself(monkeypatch):
+    """A loop that amplifies rounding after the fault: the engines may differ only as much as
+    the numpy engine differs from itself when q(0) moves by 1e-15 (the initial pose by 1e-15 m)."""
+    import ccrobot.experiments.runner as runner
+
+    cfg = load_scenario("actuator_failure", {"duration": 5.0})
+    a = run_scenario(cfg)
+    b = run_scenario_compiled(cfg)
+    orig = runner._initial_state
+
+    def nudged(c, traj, n):
+        x0, xd0 = orig(c, traj, n)
+        return x0 + 1e-15, xd0
+
+    monkeypatch.setattr(runner, "_initial_state", nudged)
+    c = run_scenario(cfg)
+    d_engine = float(np.max(np.abs(a.log["x"] - b.log["x"])))
+    d_self = float(np.max(np.abs(a.log["x"] - c.log["x"])))
+    assert a.error is None and b.error is None and c.error is None
+    assert d_engine <= 10.0 * max(d_self, 1e-15), (d_engine, d_self)
 
 
 @needs_cc

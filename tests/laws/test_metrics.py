@@ -172,11 +172,6 @@ def test_actuation_condition_against_svd(n_act, n_task, yaw_index):
     assert worst_sx <= COND_RTOL
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="closed-form eigenvalues lose accuracy like eps*cond^4 (4e-5 relative at condition 1e3, "
-    "10 % at 1e5; RobotModel.singularity_measure, SVD, is exact to rounding)",
-)
 def test_actuation_condition_ill_conditioned():
     rng = np.random.default_rng(1)
     p = MetricParams([0.0, 1.0], 0.0, (0, 1))
@@ -231,11 +226,6 @@ def test_actuation_condition_singular(n_task):
                 assert val == math.inf, what
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the 3x3 closed form's smallest eigenvalue of a singular JᵀJ is ~1e-16 λmax, not <= 1e-300 λmax: "
-    "finite ~1e8 instead of the documented inf",
-)
 def test_actuation_condition_singular_three_coordinates_is_inf():
     p = MetricParams([0.0, 1.0], 0.0, (0, 1))
     law = condition_law(-1, 1.0)

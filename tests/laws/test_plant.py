@@ -324,10 +324,6 @@ def test_failure_code(case):
     assert_agree(num, sx_evaluate(failure_law, NoParams(), args))
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="CasADi's mmax ignores NaN (fmax): max_abs([nan, 1]) is 1 in SX, nan in numpy",
-)
 def test_failure_code_nan_speed_among_finite():
     """A NaN in v_new next to finite entries (q_rk, v_rk finite, ok = 1): numpy says FAIL_SPEED."""
     args = with_(2, np.array([np.nan, 1.0, 0.0]))
