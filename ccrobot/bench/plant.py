@@ -78,9 +78,7 @@ def bench_plant(n_ms: int = 1000, robot: str = "planar_4rrr") -> dict[str, float
     q, v, tau0 = plant.q, plant.v, taus[0]
     t0 = time.process_time()
     for _ in range(n_eval):
-        plant._solve(
-            plant._stage(0.0, q, v), tau0, v
-        )  # the benchmark measures the private hot path
+        plant.dynamics(0.0, q, v, tau0)  # one dynamics evaluation (stage + solve), as in RK4
     cpu_eval = time.process_time() - t0
 
     sub_per_ms = max(1, math.ceil(tick / plant.substep - 1e-9))

@@ -245,12 +245,12 @@ class ConfigurationTracker:
         self.q = robot.q_home.copy()
         self.S = robot.velocity_map_tree_from_task(self.q)
         self.x = robot.task_pose(self.q)
-        self.A = robot._kin(self.q).A
+        self.A = self.terms.kinematics(self.q)[2]
         self.unconverged = 0
 
     def reset(self, x: FloatArray) -> FloatArray:
         self.q, self.S = self.robot.inverse_kinematics_with_map(x)
-        self.A = self.robot._kin(self.q).A
+        self.A = self.terms.kinematics(self.q)[2]
         self.x = np.array(x, dtype=float)
         self.unconverged = 0
         return self.q

@@ -606,6 +606,12 @@ class Plant:
         tau, clipped = applied_torque(NUMPY, self.params.actuation, self.t, tau)
         return tau, bool(clipped)
 
+    def dynamics(self, t: float, q: ArrayLike, v: ArrayLike, tau_applied: ArrayLike) -> FloatArray:
+        """Tree acceleration ``q̈`` at ``(t, q, v)`` for the applied torque (one RK4 stage; no caching)."""
+        q = np.asarray(q, dtype=float)
+        v = np.asarray(v, dtype=float)
+        return self._solve(self._stage(t, q, v), np.asarray(tau_applied, dtype=float), v)[0]
+
     def applied_torque(self, tau_a: ArrayLike) -> FloatArray:
         """What the actuators would produce now for the command ``tau_a`` (faults, saturation), no side effects."""
         return self._effective_torque(self._check_tau(tau_a))[0]
