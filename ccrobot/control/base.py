@@ -25,12 +25,12 @@ from numpy.typing import NDArray
 from ccrobot.control.estimator import StiffnessEstimator, StiffnessEstimatorConfig
 from ccrobot.control.impedance import ImpedanceConfig, ImpedanceFilter
 from ccrobot.control.redundancy import (
+    bounded_params,
     distribution_params,
     min_norm_split,
-    resolve_redundancy_bounded,
 )
 from ccrobot.errors import ConfigError
-from ccrobot.laws.distribution import FAULT_TIME_EPS
+from ccrobot.laws.distribution import FAULT_TIME_EPS, distribute_bounded
 from ccrobot.laws.tracker import task_dynamics, track
 from ccrobot.laws.xp import NUMPY
 from ccrobot.model.robot import RobotModel
@@ -185,10 +185,12 @@ class RedundancyConfig:
 class TorqueDistributor:
     """Applies a :class:`RedundancyConfig` (``J``-based).
 
-    ``min_norm`` evaluates the law :func:`ccrobot.laws.distribution.distribute`
-    with :attr:`params` (weights, the known failures from ``failed_from`` on);
-    ``bounded_qp`` solves the torque-limit QP
-    (:func:`~ccrobot.control.redundancy.resolve_redundancy_bounded`).
+    Both methods evaluate the law :func:`ccrobot.laws.distribution.distribute`
+    with :attr:`params` (weights, the known failures from ``failed_from`` on,
+    the torque limits): ``min_norm`` the minimum-norm split, ``bounded_qp``
+    the minimum-norm split within the limits
+    (:func:`~ccrobot.laws.distribution.distribute_bounded`; :attr:`qp_exact`
+    is False after a tick whose wrench was out of reach).
     """
 
     def __init__(self, robot: RobotModel, config: RedundancyConfig | None = None):
@@ -201,10 +203,22 @@ class TorqueDistributor:
         mask[list(self.config.failed)] = False
         self._failed_mask = mask
         failed_from = self.config.failed_from if self.config.failed else math.inf
-        self.params = distribution_params(robot, self.weights, mask, failed_from)
         self._reduced = robot.effort_limit.astype(float).copy()
         if self.config.reduced_limit is not None:
             self._reduced[list(self.config.failed)] = self.config.reduced_limit
+        if self.config.method == "bounded_qp":
+            # a reduced-limit failure keeps the actuators in use within the reduced limit
+            keep = self.config.reduced_limit is not None
+            self.params = bounded_params(
+                robot,
+                robot.effort_limit.astype(float),
+                self._reduced,
+                self.weights,
+                np.ones(robot.n_act, dtype=bool) if keep else mask,
+                failed_from,
+            )
+        else:
+            self.params = distribution_params(robot, self.weights, mask, failed_from)
         self.qp_exact = True
 
     def _failed_now(self, t: float) -> bool:
@@ -220,10 +234,8 @@ class TorqueDistributor:
 
     def __call__(self, t: float, J: FloatArray, F: FloatArray) -> FloatArray:
         if self.config.method == "bounded_qp":
-            limits = self._reduced if self._failed_now(t) else None
-            tau, self.qp_exact = resolve_redundancy_bounded(
-                self.robot, None, F, limits=limits, weights=self.weights, active=self.active(t), J=J
-            )
+            tau, exact = distribute_bounded(NUMPY, self.params, t, J, F)
+            self.qp_exact = bool(exact)
             return tau
         return min_norm_split(self.robot, self.params, t, J, F, self.config.preload)
 

@@ -13,8 +13,9 @@ solutions. Two resolutions:
   .. math:: \min_\tau \tau^T W \tau \;\text{s.t.}\; J^T \tau = F,
             \quad \tau = W^{-1} J (J^T W^{-1} J)^{-1} F + p\, n;
 
-* minimum weighted norm within the torque limits (load sharing), a bounded
-  QP solved with quadprog (numpy only).
+* minimum weighted norm within the torque limits (load sharing), the bounded
+  law :func:`ccrobot.laws.distribution.bounded_torque` (also traced by the
+  compiled engine).
 
 Failed actuators (``active`` False) get no torque and the wrench is
 redistributed over the others. These are free functions of the nominal
@@ -36,7 +37,12 @@ from numpy.typing import ArrayLike, NDArray
 
 from ccrobot.errors import ConfigError, SingularConfiguration
 from ccrobot.laws import NUMPY
-from ccrobot.laws.distribution import DistributionParams, active_mask, distribute
+from ccrobot.laws.distribution import (
+    DistributionParams,
+    active_mask,
+    distribute,
+    distribute_bounded,
+)
 from ccrobot.model.robot import RANK_RTOL, RobotModel
 from ccrobot.types import FloatArray
 
@@ -185,11 +191,10 @@ def resolve_redundancy_bounded(
     .. math:: \\min_\\tau \\tfrac12 \\tau^T W \\tau \\;\\text{s.t.}\\;
               J^T \\tau = F,\\; |\\tau_i| \\le \\bar\\tau_i,\\; \\tau_i = 0 \\text{ for failed } i
 
-    solved with ``quadprog`` (Goldfarb–Idnani dual active set). When no
-    torque within the limits produces ``F`` exactly, the closest wrench is
-    produced instead (bounded least squares ``min ‖Jᵀτ − F‖`` with
-    :func:`scipy.optimize.lsq_linear`) and ``exact`` is False. Numpy only
-    (the compiled engine falls back to numpy for it).
+    The law :func:`ccrobot.laws.distribution.bounded_torque` (exact active-set
+    enumeration, also traced by the compiled engine). When no torque within
+    the limits produces ``F`` exactly, the closest wrench is produced instead
+    (bounded least squares ``min ‖Jᵀτ − F‖``) and ``exact`` is False.
 
     Args:
         robot: Nominal model.
@@ -203,34 +208,42 @@ def resolve_redundancy_bounded(
     Returns:
         ``(tau_actuated, exact)``.
     """
-    import quadprog
-    from scipy.optimize import lsq_linear
-
     F = _task_vector(robot, F_task)
-    J = robot.jacobian_actuated_from_task(q) if J is None else J
-    mask = _mask(robot, active)
+    J = robot.jacobian_actuated_from_task(q) if J is None else np.asarray(J, dtype=float)
     lim = robot.effort_limit if limits is None else np.asarray(limits, dtype=float)
     if lim.shape != (robot.n_act,) or not np.all(lim > 0):
         raise ConfigError(
             f"limits must be {robot.n_act} numbers > 0, got {np.asarray(lim).tolist()}"
         )
-    w = _weights(robot, weights)
-    Ja, la, wa = J[mask], lim[mask], w[mask]
-    na = Ja.shape[0]
-    C = np.hstack([Ja, np.eye(na), -np.eye(na)])
-    b = np.concatenate([F, -la, -la])
-    tau = np.zeros(robot.n_act)
-    try:
-        sol = quadprog.solve_qp(np.diag(wa), np.zeros(na), C, b, meq=robot.n_task)[0]
-        tau[mask] = sol
-        return tau, True
-    except ValueError:
-        res = lsq_linear(Ja.T, F, bounds=(-la, la), method="bvls")
-        tau[mask] = res.x
-        return tau, False
+    params = bounded_params(robot, lim, lim, weights, active)
+    tau, exact = distribute_bounded(NUMPY, params, 0.0, J, F)
+    return tau, bool(exact)
+
+
+def bounded_params(
+    robot: RobotModel,
+    limits: ArrayLike,
+    limits_after: ArrayLike,
+    weights: ArrayLike | None = None,
+    active: ArrayLike | None = None,
+    failed_from: float = -math.inf,
+) -> DistributionParams:
+    """The bounded law's parameters: :func:`distribution_params` plus the limits before and after ``failed_from``."""
+    mask = _mask(robot, active)
+    return DistributionParams.build(
+        robot.n_act,
+        RANK_RTOL,
+        _weights(robot, weights),
+        mask,
+        failed_from,
+        "bounded_qp",
+        np.asarray(limits, dtype=float),
+        np.asarray(limits_after, dtype=float),
+    )
 
 
 __all__ = [
+    "bounded_params",
     "distribution_params",
     "min_norm_split",
     "resolve_redundancy",

@@ -25,7 +25,8 @@ rounding:
   slots ``nn<j>_V``, ``nn<j>_W`` per sub-network);
 * redundancy resolution: :func:`ccrobot.laws.distribution.distribute` (the
   active-actuator mask of a controller that knows about failed actuators and
-  its singularity test).
+  its singularity test; with ``distribution = "bounded_qp"`` the split within
+  the torque limits).
 """
 
 from __future__ import annotations
@@ -40,7 +41,7 @@ from ccrobot.control.registry import TaskContext
 from ccrobot.engine.layout import Layout
 from ccrobot.errors import ConfigError
 from ccrobot.laws import casadi_namespace
-from ccrobot.laws.distribution import DistributionParams, distribute
+from ccrobot.laws.distribution import METHODS, DistributionParams, distribute
 from ccrobot.laws.estimator import (
     EstimatorParams,
     EstimatorState,
@@ -77,6 +78,8 @@ class ControllerSpec:
         nn_hidden: Hidden neurons (per sub-network when partitioned).
         nn_mode: One of :data:`ccrobot.laws.nn.INPUT_MODES`.
         nn_angular: Task indices fed as sin/cos.
+        distribution: The torque split's structural ``method``
+            (:data:`ccrobot.laws.distribution.METHODS`).
     """
 
     kind: str
@@ -91,12 +94,15 @@ class ControllerSpec:
     law_params: Any = field(default=None, compare=False, repr=False)
     law_state: tuple[tuple[str, int, int], ...] = ()
     law_key: str = ""
+    distribution: str = "min_norm"
 
     def __post_init__(self) -> None:
         if self.kind not in ("pd", "nn", "none", "law"):
             raise ConfigError(f"controller kind {self.kind!r}: valid are 'pd', 'nn', 'none', 'law'")
         if self.kind == "law" and (self.law is None or self.law_params is None):
             raise ConfigError("a 'law' controller needs its task law and parameter template")
+        if self.distribution not in METHODS:
+            raise ConfigError(f"distribution {self.distribution!r}: valid are {', '.join(METHODS)}")
 
     def key(self) -> tuple:
         """Everything structural (the cache-key part)."""
@@ -109,6 +115,7 @@ class ControllerSpec:
             self.nn_angular,
             self.law_state,
             self.law_key,
+            self.distribution,
         )
         if self.nn_mode not in INPUT_MODES:
             raise ConfigError(f"nn_mode {self.nn_mode!r}: valid are {', '.join(INPUT_MODES)}")
@@ -125,7 +132,7 @@ def controller_parameters(layout: Layout, robot: RobotModel, spec: ControllerSpe
     """Add the controller's runtime parameters to ``layout``."""
     n, na = robot.n_task, robot.n_act
     _add_law_slots(layout, "traj_", TrajectoryParams.template(n))
-    _add_law_slots(layout, "", DistributionParams.template(na, RANK_RTOL))
+    _add_law_slots(layout, "", DistributionParams.template(na, RANK_RTOL, spec.distribution))
     if spec.impedance:
         _add_law_slots(layout, "imp_", ImpedanceParams.template(n))
         layout.add("imp_Fd", n)
@@ -347,7 +354,9 @@ class SymbolicController:
                 res["k_hat"] = ca.vertcat(
                     *[k_hat[i] if i in k_hat else SX(np.nan) for i in range(n)]
                 )
-        dist = _law_params(DistributionParams.template(robot.n_act, RANK_RTOL), P, "")
+        dist = _law_params(
+            DistributionParams.template(robot.n_act, RANK_RTOL, spec.distribution), P, ""
+        )
         tau, ok = distribute(xp, dist, t, J, Ft)
         res.update(tau=tau, ok=ok, converged=converged, xc=xc)
         for key, val in out.items():

@@ -11,9 +11,9 @@ the plant and controller objects and packs them into the engine's vectors
 give the initial state, the sub-step, the filter matrices, ...), the
 runtime parameter vector is packed from them, and the compiled tick runs
 the loop. Scenarios using a feature the engine does not implement (sensor
-noise, sensor dropout, the bounded-QP torque distribution, a redundancy
-preload, non-square closed chains) fall back to the numpy engine with a
-one-line notice on stderr (:func:`unsupported_features`).
+noise, sensor dropout, a redundancy preload, non-square closed chains) fall
+back to the numpy engine with a one-line notice on stderr
+(:func:`unsupported_features`).
 
 Modes: ``log=True`` calls the compiled ``map`` batch (:data:`LOG_BATCH`
 ticks per call, :meth:`ccrobot.engine.loop.Engine.batch_function`) and
@@ -88,8 +88,6 @@ def unsupported_features(cfg: ScenarioConfig, robot: RobotModel | None = None) -
             out.append(f"sensor noise ({key})")
     if _has(cfg, "sensors.dropout_duration") and cfg["sensors.dropout_duration"] > 0:
         out.append("sensor dropout")
-    if _has(cfg, "redundancy.method") and cfg["redundancy.method"] != "min_norm":
-        out.append(f"redundancy.method = {cfg['redundancy.method']!r}")
     if cfg["redundancy.preload"] != 0:
         out.append("redundancy.preload")
     if (
@@ -198,6 +196,8 @@ def engine_spec(cfg: ScenarioConfig, robot: RobotModel, plant: Any, controller: 
         )
     else:
         cspec = ControllerSpec(kind, imp, force_axes)
+    if kind != "none":
+        cspec = dataclasses.replace(cspec, distribution=controller.distribute.params.method)
     T = cfg.control_period
     nsub = max(1, math.ceil(T / plant.substep - 1e-9))
     return EngineSpec(cspec, nsub, SINGULARITY_CHECK_EVERY)

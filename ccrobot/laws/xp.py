@@ -172,10 +172,11 @@ class NumpyNamespace:
         n = A.shape[0]
         L = np.eye(n)
         D = np.zeros(n)
-        for j in range(n):
-            D[j] = A[j, j] - (L[j, :j] ** 2) @ D[:j]
-            for i in range(j + 1, n):
-                L[i, j] = (A[i, j] - (L[i, :j] * L[j, :j]) @ D[:j]) / D[j]
+        with np.errstate(divide="ignore", invalid="ignore"):  # a zero pivot: inf/NaN below it
+            for j in range(n):
+                D[j] = A[j, j] - (L[j, :j] ** 2) @ D[:j]
+                for i in range(j + 1, n):
+                    L[i, j] = (A[i, j] - (L[i, :j] * L[j, :j]) @ D[:j]) / D[j]
         return D
 
     @staticmethod

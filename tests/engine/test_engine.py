@@ -111,6 +111,18 @@ def test_actuator_failure_5s_agrees_as_well_as_numpy_with_itself(monkeypatch):
 
 
 @needs_cc
+def test_actuator_failure_bounded_qp_agrees():
+    """The torque-limit-aware split (``bounded_qp``, one law in both engines) through the fault."""
+    cfg = load_scenario("actuator_failure", {"redundancy.method": "bounded_qp", "duration": 3.0})
+    assert unsupported_features(cfg) == []
+    a = run_scenario(cfg)
+    b = run_scenario_compiled(cfg)
+    assert b.provenance["engine"]["name"] == "compiled"
+    dev = assert_same_run(a, b)
+    assert dev["q"] <= 1e-9 and dev["x"] <= 1e-9  # measured 2.2e-15 (q), 2.9e-15 m (x)
+
+
+@needs_cc
 def test_nn_position_one_second_agrees():
     cfg = load_scenario("nn_position", {"duration": 1.0})
     dev = assert_same_run(run_scenario(cfg), run_scenario_compiled(cfg))
