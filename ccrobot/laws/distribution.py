@@ -46,7 +46,8 @@ The result is clipped to the limits (it moves by at most
 ``BOUND_RTOL · l``). ``C(4, 1)·2 + 1 = 9`` QP candidates and 72 least-squares
 candidates for the 4RRR; the numpy evaluation stops after the first when
 the plain minimum-norm split is within the limits (the other candidates
-cannot win then). Degenerate problems whose only feasible torques have more
+cannot win then) and skips least-squares candidates that leave an unused
+actuator free or clamp it at ``−0`` (they cannot win either). Degenerate problems whose only feasible torques have more
 than ``n_act − n_task`` actuators at their limits (measure zero) are
 reported as infeasible, with a zero-residual least-squares solution.
 """
@@ -246,8 +247,12 @@ def bounded_torque(
     if xp.branch_taken(xp.logical_not(exact)):
         ls, ls_res = xp.zeros(n_act), xp.inf
         for pattern in _clamp_patterns(n_act, range(n_act, max(n_act - n_task, 0), -1)):
-            c = xp.stack(list(pattern))
             free_idx = [i for i, s in enumerate(pattern) if s == 0.0]
+            # an unused actuator free (singular) or clamped at -0 (a duplicate) cannot win
+            moot = [i for i, s in enumerate(pattern) if s <= 0.0]
+            if not xp.branch_taken(xp.vsum(xp.take(1.0 - use, moot)) <= 0.0 if moot else True):
+                continue
+            c = xp.stack(list(pattern))
             tau_c = c * lim
             r = xp.mv(Jt, tau_c) - F
             if free_idx:
