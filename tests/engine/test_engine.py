@@ -15,6 +15,7 @@ directories.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import io
 import json
 import os
@@ -67,42 +68,55 @@ def assert_same_run(a, b, *, pos_tol: float = POSITION_TOL) -> dict[str, float]:
             continue
         y = b.metrics[k]
         if isinstance(x, float) and isinstance(y, float):
-            assert y == pytest.approx(x, rel=METRIC_RTOL, abs=1e-15), k
+            # the energy drift of the passive run is itself rounding (~1e-12): compare absolutely
+            abs_tol = 1e-11 if k == "energy_drift_rel" else 1e-15
+            assert y == pytest.approx(x, rel=METRIC_RTOL, abs=abs_tol), k
         else:
             assert x == y, k
     assert a.error is None and b.error is None
     return dev
 
 
-@needs_cc
-@pytest.mark.parametrize("name", scenario_names())
-def test_every_shipped_scenario_agrees(name):
-    """Over 3 s: positions within 1e-9 m (the acceptance bound)."""
-    cfg = load_scenario(name, {"duration": 3.0})
+def _agree(name: str, duration: float) -> None:
+    cfg = load_scenario(name, {"duration": duration})
     assert unsupported_features(cfg) == []
     a = run_scenario(cfg)
     b = run_scenario_compiled(cfg)
     assert b.provenance["engine"]["name"] == "compiled"
     dev = assert_same_run(a, b)
-    assert dev["q"] < 1e-10, dev["q"]  # measured over 0.4 s: 1e-16 .. 4e-12 (nn_force)
+    assert dev["q"] < 1e-10, dev["q"]  # measured over 3 s: 1e-16 .. 4e-12 (nn_force)
+
+
+@needs_cc
+@pytest.mark.parametrize("name", scenario_names())
+def test_every_shipped_scenario_agrees(name):
+    """Over 1 s (the 3 s acceptance run is the slow variant below): positions within 1e-9 m."""
+    _agree(name, 1.0)
+
+
+@needs_cc
+@pytest.mark.slow
+@pytest.mark.parametrize("name", scenario_names())
+def test_every_shipped_scenario_agrees_over_3s(name):
+    _agree(name, 3.0)
 
 
 @needs_cc
 def test_actuator_failure_5s_agrees_as_well_as_numpy_with_itself(monkeypatch):
     """A loop that amplifies rounding after the fault: the engines may differ only as much as
     the numpy engine differs from itself when q(0) moves by 1e-15 (the initial pose by 1e-15 m)."""
-    import ccrobot.experiments.runner as runner
+    from ccrobot.sim.plant import Plant
 
     cfg = load_scenario("actuator_failure", {"duration": 5.0})
     a = run_scenario(cfg)
     b = run_scenario_compiled(cfg)
-    orig = runner._initial_state
+    orig = Plant.reset
 
-    def nudged(c, traj, n):
-        x0, xd0 = orig(c, traj, n)
-        return x0 + 1e-15, xd0
+    def nudged(self, x=None, xdot=None):
+        orig(self, x, xdot)
+        self.set_state(dataclasses.replace(self.get_state(), q=self.q + 1e-15))
 
-    monkeypatch.setattr(runner, "_initial_state", nudged)
+    monkeypatch.setattr(Plant, "reset", nudged)
     c = run_scenario(cfg)
     d_engine = float(np.max(np.abs(a.log["x"] - b.log["x"])))
     d_self = float(np.max(np.abs(a.log["x"] - c.log["x"])))
