@@ -320,7 +320,15 @@ def run_scenario(
             "diverged": err is not None,
         }
     )
-    return RunResult(cfg, logd, metrics, provenance(cfg), err)
+    prov = provenance(cfg)
+    tracker = getattr(controller, "tracker", None)
+    prov["engine"] = {
+        "name": "numpy",
+        # the fixed Newton steps (projection, q(x) tracker) that ended above their tolerance
+        "projection_unconverged_steps": int(plant.projection_unconverged),
+        "tracker_unconverged_ticks": int(getattr(tracker, "unconverged", 0)),
+    }
+    return RunResult(cfg, logd, metrics, prov, err)
 
 
 def _finish_log(

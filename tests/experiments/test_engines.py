@@ -22,7 +22,8 @@ def test_numpy_engine_is_the_reference_runner():
     res = run(cfg, "numpy", progress=False, batch=10)  # batch is the compiled engine's, ignored
     ref = run_scenario(cfg, progress=False)
     np.testing.assert_array_equal(res.log["x"], ref.log["x"])
-    assert "engine" not in res.provenance  # only the compiled engine (or its fallback) records one
+    assert res.provenance["engine"]["name"] == "numpy"  # with its Newton-convergence counts
+    assert res.provenance["engine"]["tracker_unconverged_ticks"] == 0
 
 
 def test_default_engine_follows_the_compiler(tmp_path, monkeypatch, capsys):
