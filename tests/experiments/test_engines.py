@@ -35,5 +35,5 @@ def test_default_engine_follows_the_compiler(tmp_path, monkeypatch, capsys):
     assert "no C compiler" in capsys.readouterr().err
     cfg = load_scenario("pd", {"duration": 0.01})
     res = run(cfg, progress=False)  # engine=None: the default, here numpy
-    assert "engine" not in res.provenance
+    assert res.provenance["engine"]["name"] == "numpy"
     np.testing.assert_array_equal(res.log["x"], run_scenario(cfg, progress=False).log["x"])
