@@ -34,6 +34,7 @@ from scipy.linalg import get_lapack_funcs
 Array = Any
 
 _potrf, _potrs = get_lapack_funcs(("potrf", "potrs"), dtype=np.float64)
+_SCALAR_BOOLS = (bool, np.bool_)
 
 
 class NumpyNamespace:
@@ -168,16 +169,18 @@ class NumpyNamespace:
 
     @staticmethod
     def ldl_pivots(A: Array) -> Array:
-        """The pivots ``D`` of ``A = L D Lᵀ`` without pivoting (positive iff ``A`` is SPD)."""
-        n = A.shape[0]
-        L = np.eye(n)
-        D = np.zeros(n)
-        with np.errstate(divide="ignore", invalid="ignore"):  # a zero pivot: inf/NaN below it
-            for j in range(n):
-                D[j] = A[j, j] - (L[j, :j] ** 2) @ D[:j]
-                for i in range(j + 1, n):
-                    L[i, j] = (A[i, j] - (L[i, :j] * L[j, :j]) @ D[:j]) / D[j]
-        return D
+        """The pivots ``D`` of ``A = L D Lᵀ`` without pivoting (positive iff ``A`` is SPD).
+
+        From LAPACK's Cholesky factor (``D_j = L_jj²``); where it stops (a pivot
+        ≤ 0) that pivot and the ones after it are reported as 0.
+        """
+        c, info = _potrf(A, lower=True, clean=False, overwrite_a=False)
+        d = np.diagonal(c) ** 2
+        if info == 0:
+            return d
+        out = np.zeros(A.shape[0])
+        out[: info - 1] = d[: info - 1]
+        return out
 
     @staticmethod
     def factor_spd(A: Array) -> tuple[Any, Any]:
@@ -247,8 +250,8 @@ class NumpyNamespace:
 
     @staticmethod
     def where(cond: Any, a: Any, b: Any) -> Any:
-        if np.ndim(cond) == 0:
-            return a if bool(cond) else b
+        if type(cond) in _SCALAR_BOOLS or np.ndim(cond) == 0:
+            return a if cond else b
         return np.where(cond, a, b)
 
     @staticmethod
