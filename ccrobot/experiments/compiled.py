@@ -54,6 +54,7 @@ from ccrobot.experiments.build import (
 )
 from ccrobot.experiments.config import ScenarioConfig, vector
 from ccrobot.experiments.runner import (
+    LOG_CHANNELS,
     LOG_FORMAT_VERSION,
     SINGULARITY_CHECK_EVERY,
     SINGULARITY_WARNING_CONDITION,
@@ -442,19 +443,7 @@ def _log_from_rows(
     R = eng.R
     nrow = rows.shape[0]
     out: dict[str, np.ndarray] = {"t": np.arange(nrow) * T}
-    for key in (
-        "q",
-        "x",
-        "xdot",
-        "xd",
-        "xc",
-        "x_env",
-        "F",
-        "F_meas",
-        "tau_cmd",
-        "tau_applied",
-        "residual",
-    ):
+    for key in LOG_CHANNELS:
         out[key] = R.get(rows, key) if key != "residual" else R.get(rows, key)[:, 0]
     out["Fd"] = np.tile(fd, (nrow, 1))
     for sig in eng.signals:

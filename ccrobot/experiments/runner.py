@@ -65,6 +65,20 @@ from ccrobot.laws.xp import NUMPY
 
 #: Version of the log.npz layout (2: ``tau`` replaced by ``tau_applied``, what the plant integrates).
 LOG_FORMAT_VERSION = 2
+#: Per-tick log channels besides ``t`` (both engines write them; ``signal.*`` follow).
+LOG_CHANNELS = (
+    "q",
+    "x",
+    "xdot",
+    "xd",
+    "xc",
+    "x_env",
+    "F",
+    "F_meas",
+    "tau_cmd",
+    "tau_applied",
+    "residual",
+)
 #: Actuation condition number above which a running simulation logs a singularity warning.
 SINGULARITY_WARNING_CONDITION = 100.0
 #: Ticks between singularity checks of the plant configuration.
@@ -195,23 +209,7 @@ def run_scenario(
     na = robot.n_act
     T, n_ticks, fd, force_axes = setup.period, setup.n_ticks, setup.Fd, setup.force_axes
 
-    rows: dict[str, list] = {
-        k: []
-        for k in (
-            "t",
-            "q",
-            "x",
-            "xdot",
-            "xd",
-            "xc",
-            "x_env",
-            "F",
-            "F_meas",
-            "tau_cmd",
-            "tau_applied",
-            "residual",
-        )
-    }
+    rows: dict[str, list] = {k: [] for k in ("t", *LOG_CHANNELS)}
     sig_rows: dict[str, list] = {}
     log_lambda = bool(cfg["log.constraint_forces"])
     e0 = plant.energy()
