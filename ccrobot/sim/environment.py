@@ -19,7 +19,7 @@ Environments
           \\qquad \\delta = x - x_{env},
 
 with ``x_env`` the environment's rest pose (default: the robot's home pose)
-and the yaw component of ``δ`` wrapped to ``(-π, π]``. *Attached* (the paper's
+and the yaw component of ``δ`` wrapped to ``[-π, π)``. *Attached* (the paper's
 contact condition, eq. 7) means the contact point moves with the task frame,
 so ``δ̇ = ẋ``, ``δ̈ = ẍ`` and the environment mass adds to the robot's
 inertia exactly: the plant puts ``J_tᵀ M_e J_t`` into its mass matrix.
@@ -227,7 +227,7 @@ class BoundMassSpringDamper:
         self._zeros = np.zeros(n)
 
     def delta(self, x: FloatArray) -> FloatArray:
-        """``δ = x − x_env`` with the yaw entry wrapped to ``(-π, π]``, shape (n_task,)."""
+        """``δ = x − x_env`` with the yaw entry wrapped to ``[-π, π)``, shape (n_task,)."""
         d = x - self.rest_pose
         if self._yaw >= 0:
             d[self._yaw] = _wrap(float(d[self._yaw]))
