@@ -175,9 +175,9 @@ def min_norm_torque(xp: Any, J: Any, F: Any, winv: Any, rank_rtol: float) -> tup
     """
     WJ = xp.scale_rows(J, winv)
     G = xp.mm(xp.tr(J), WJ)
-    D = xp.ldl_pivots(G)
-    ok = xp.vmin(D) > rank_rtol * xp.vmax(xp.diagonal(G))
     factor, _ = xp.factor_spd(G)
+    D = xp.pivots(factor, xp.rows(G))
+    ok = xp.vmin(D) > rank_rtol * xp.vmax(xp.diagonal(G))
     tau = winv * xp.mv(J, xp.solve_factored(factor, F))
     return tau, ok
 
@@ -258,9 +258,9 @@ def bounded_torque(
             if free_idx:
                 Jf = xp.scale_rows(xp.take(J, free_idx), xp.take(use, free_idx))
                 N = xp.mm(Jf, xp.tr(Jf))
-                D = xp.ldl_pivots(N)
-                ok = xp.vmin(D) > rank_rtol * xp.vmax(xp.diagonal(N))
                 factor, _ = xp.factor_spd(N)
+                D = xp.pivots(factor, xp.rows(N))
+                ok = xp.vmin(D) > rank_rtol * xp.vmax(xp.diagonal(N))
                 zf = -xp.solve_factored(factor, xp.mv(Jf, r))
                 tau = tau_c + xp.scatter(n_act, free_idx, zf)
                 valid = xp.logical_and(ok, _within(xp, tau, lim, free_idx))

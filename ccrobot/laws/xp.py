@@ -162,25 +162,15 @@ class NumpyNamespace:
 
     @staticmethod
     def solve_spd(A: Array, B: Array) -> Array:
-        """``A⁻¹ B`` for symmetric positive definite ``A`` (Cholesky)."""
-        import scipy.linalg as sla
-
-        return sla.cho_solve(sla.cho_factor(A, lower=True, check_finite=False), B)
+        """``A⁻¹ B`` for symmetric positive definite ``A`` (:meth:`factor_spd`, NaN if it is not)."""
+        return NumpyNamespace.solve_factored(NumpyNamespace.factor_spd(A)[0], B)
 
     @staticmethod
-    def ldl_pivots(A: Array) -> Array:
-        """The pivots ``D`` of ``A = L D Lᵀ`` without pivoting (positive iff ``A`` is SPD).
-
-        From LAPACK's Cholesky factor (``D_j = L_jj²``); where it stops (a pivot
-        ≤ 0) that pivot and the ones after it are reported as 0.
-        """
-        c, info = _potrf(A, lower=True, clean=False, overwrite_a=False)
-        d = np.diagonal(c) ** 2
-        if info == 0:
-            return d
-        out = np.zeros(A.shape[0])
-        out[: info - 1] = d[: info - 1]
-        return out
+    def pivots(F: Any, n: int) -> Array:
+        """The ``LDLᵀ`` pivots ``D`` of a :meth:`factor_spd` factor (``D_j = L_jj²``; zeros if it failed)."""
+        if F is None:
+            return np.zeros(n)
+        return np.diagonal(F) ** 2
 
     @staticmethod
     def factor_spd(A: Array) -> tuple[Any, Any]:
@@ -414,11 +404,12 @@ class CasadiNamespace:
 
         return ldl_solve(self.ca.sparsify(A), B)
 
-    def ldl_pivots(self, A: Array) -> Array:
-        from ccrobot.laws._sxlinalg import ldl_factor
+    @staticmethod
+    def pivots(F: Any, n: int) -> Array:
+        """The pivots ``D`` of a :meth:`factor_spd` factor."""
+        import casadi as ca
 
-        _, D = ldl_factor(self.ca.sparsify(A))
-        return self.ca.vertcat(*D)
+        return ca.vertcat(*F[1])
 
     def factor_spd(self, A: Array) -> tuple[Any, Any]:
         """``LDLᵀ`` of ``A`` (structural zeros kept) and ``min D > 0``."""
