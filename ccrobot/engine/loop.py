@@ -159,15 +159,9 @@ class Engine:
         P = Layout("params")
         plant_parameters(P, robot)
         controller_parameters(P, robot, spec.controller)
-        coords = robot.task_coordinates
-        fa = spec.controller.force_axes
         #: The metrics law's parameter structure (shapes and structure; values packed per run).
-        self.metric_template = MetricParams(
-            window=(0.0, 0.0),
-            fd=0.0,
-            position_axes=tuple(i for i, c in enumerate(coords) if c in ("x", "y")),
-            yaw_axis=coords.index("yaw") if "yaw" in coords else -1,
-            force_axis=fa[0] if fa else -1,
+        self.metric_template = MetricParams.for_task(
+            robot.task_coordinates, spec.controller.force_axes, (0.0, 0.0), 0.0
         )
         for name, a in runtime_values(self.metric_template).items():
             P.add(METRICS_PREFIX + name, *a.shape)
@@ -214,6 +208,7 @@ class Engine:
         self.pre_fn, self.carry = self._pre_function()
         self.post_fn = self._post_function()
         self.check_fn = self._check_function()
+        self._loop_fn: ca.Function | None = None  # the sub-step loop, built on first use
         self.tick = self._tick_function()
         self.key_extra = f"{ENGINE_FORMAT} {cpu_key()} {robot_key(robot)} {spec.key()} {P.describe()} {S.describe()} {R.describe()}"
         self._compiled: dict[str, CompileResult] = {}
@@ -458,7 +453,7 @@ class Engine:
 
     def _substep_loop(self) -> ca.Function:
         """``mapaccum`` of one later sub-step over ``substeps − 1`` iterations (see :meth:`_substeps`)."""
-        if getattr(self, "_loop_fn", None) is not None:
+        if self._loop_fn is not None:
             return self._loop_fn
         n, na, npar = self.robot.n_tree, self.robot.n_act, self.P.size
         acc = MX.sym("acc", 2 * n + 5 + na + npar)

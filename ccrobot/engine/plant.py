@@ -42,7 +42,7 @@ from ccrobot.laws.xp import casadi_namespace
 from ccrobot.model.robot import RobotModel
 from ccrobot.sim.params import plant_params
 from ccrobot.symbolic.dynamics import SymbolicRobot
-from ccrobot.symbolic.terms import SymbolicTerms, constant_loop_rate_jacobian
+from ccrobot.symbolic.terms import SymbolicTerms
 
 SX = ca.SX
 
@@ -110,7 +110,6 @@ class SymbolicPlant:
         self.sym = sym
         self.params = params
         self.terms = SymbolicTerms(sym)
-        self.G = constant_loop_rate_jacobian(robot)
         self.n, self.na, self.nt, self.nc = (
             robot.n_tree,
             robot.n_act,
@@ -188,7 +187,6 @@ __all__ = [
     "PLANT_PREFIX",
     "PROJECTION_ITERATIONS",
     "SymbolicPlant",
-    "constant_loop_rate_jacobian",
     "max_abs",
     "plant_parameters",
     "plant_values",

@@ -348,18 +348,11 @@ def metric_params(
     cfg: ScenarioConfig, robot, force_axes: list[int], fd: np.ndarray, t_last
 ) -> MetricParams:
     """The metrics law's parameters of a run (window, desired force, axes)."""
-    coords = robot.task_coordinates
-    return MetricParams(
-        window=np.array(
-            evaluation_window(
-                cfg["metrics.eval_start"], cfg["metrics.eval_end"], cfg["duration"], t_last
-            )
-        ),
-        fd=float(fd[force_axes[0]]) if force_axes else 0.0,
-        position_axes=tuple(i for i, c in enumerate(coords) if c in ("x", "y")),
-        yaw_axis=coords.index("yaw") if "yaw" in coords else -1,
-        force_axis=force_axes[0] if force_axes else -1,
+    window = evaluation_window(
+        cfg["metrics.eval_start"], cfg["metrics.eval_end"], cfg["duration"], t_last
     )
+    fd_axis = float(fd[force_axes[0]]) if force_axes else 0.0
+    return MetricParams.for_task(robot.task_coordinates, force_axes, np.array(window), fd_axis)
 
 
 def compute_metrics(

@@ -23,6 +23,7 @@ eigenvalues of ``JᵀJ`` (1 to 3 task coordinates).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -59,6 +60,20 @@ class MetricParams:
     position_axes: tuple[int, ...] = structural()
     yaw_axis: int = structural(default=-1)
     force_axis: int = structural(default=-1)
+
+    @staticmethod
+    def for_task(
+        coordinates: Sequence[str], force_axes: Sequence[int], window: Any, fd: float
+    ) -> MetricParams:
+        """The axes from the task coordinates (``x``, ``y``, ``yaw``) and the first force axis."""
+        coords = list(coordinates)
+        return MetricParams(
+            window=window,
+            fd=fd,
+            position_axes=tuple(i for i, c in enumerate(coords) if c in ("x", "y")),
+            yaw_axis=coords.index("yaw") if "yaw" in coords else -1,
+            force_axis=force_axes[0] if force_axes else -1,
+        )
 
 
 def evaluation_window(

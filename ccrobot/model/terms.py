@@ -47,8 +47,6 @@ class PinocchioTerms:
 
     Args:
         robot: The model (its mass scale is the one of the terms).
-        extra_rows: Optional callable ``q -> (rows, values)`` appending holonomic
-            rows ``e_iᵀ q − q_lock`` to the constraint (the plant's locked joints).
     """
 
     def __init__(self, robot: RobotModel):

@@ -297,14 +297,11 @@ class Plant:
         self.n_tree, self.n_act, self.n_task, self.n_loops = r.n_tree, r.n_act, r.n_task, r.n_loops
         self._nc = r.n_constraint_rows
         self._act = np.asarray(r.actuated_index, dtype=int)
-        self._limit = np.asarray(r.effort_limit, dtype=float)
-        self._neg_limit = -self._limit
 
         self._env: BoundEnvironment | None = (
             environment.bind(r) if environment is not None else None
         )
         self._Me = None if self._env is None else self._env.mass
-        self._x_env_default = np.array(r.home_pose, dtype=float)
 
         self._fc_tree = np.asarray(r.joint_friction, dtype=float)
         self._b_tree = np.asarray(r.joint_damping, dtype=float)
@@ -399,7 +396,7 @@ class Plant:
             return self._terms
         return _LockedTerms(self._terms, locks, np.array([self._lock_q[int(i)] for i in locks]))
 
-    def _stage(self, t: float, q: FloatArray, v: FloatArray, want_pose: bool = False) -> Stage:
+    def _stage(self, t: float, q: FloatArray, v: FloatArray) -> Stage:
         """Everything of one dynamics evaluation that does not depend on ``τ_a`` (the plant law).
 
         The KKT system is factored here; the torque enters only the
@@ -413,7 +410,6 @@ class Plant:
                 t=t,
                 state=self.get_state(),
             )
-        del want_pose
         return st
 
     def _solve(self, st: Stage, tau: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -428,7 +424,7 @@ class Plant:
         c = self._stage_cache
         if c is not None and c[0] == self._version:
             return c[1]
-        st = self._stage(self.t, self._q, self._v, want_pose=True)
+        st = self._stage(self.t, self._q, self._v)
         self._stage_cache = (self._version, st)
         return st
 
