@@ -22,6 +22,7 @@ from ccrobot.control.registry import (
 )
 from ccrobot.control.zero import ZeroController
 from ccrobot.keys import Key, vector
+from ccrobot.laws.nn import ABLATIONS
 
 #: ``controller.kv`` is shared by FL-PD and the NN (one definition).
 _KV = {
@@ -76,6 +77,12 @@ NN_KEYS: dict[str, Key] = {
     "controller.partitioned": Key(
         False, "bool", "NN: three 2-layer NNs (inertia, Coriolis, friction terms)"
     ),
+    "controller.ablation": Key(
+        "none",
+        "str",
+        "NN learning ablation: none (paper eq. 35), no_fhat (weights tuned, f_hat left out of F), fixed_robust_gain (robust gain rho*Z_M instead of rho*(||Z|| + Z_M))",
+        choices=ABLATIONS,
+    ),
 }
 
 
@@ -116,6 +123,7 @@ def build_nn(ctx: BuildContext) -> NNImpedanceController:
         k=float(cfg["controller.k"]),
         input_mode=mode,
         angular_coordinates=angular,
+        ablation=str(cfg["controller.ablation"]),
     )
     scale = vector(cfg["controller.task_scale"], n, "controller.task_scale")
     return NNImpedanceController(
@@ -155,7 +163,10 @@ def nn_gains(ctrl: NNImpedanceController, robot, T: float, learning: bool) -> Li
             L[:, i] = ctrl.net.forward(y) / eps
         ctrl.net.reset()
         # eta2 = 0 freezes W exactly: no learning state (it would be a spurious eigenvalue 1)
-        learn = (S, L, np.hstack([S @ Lam, S])) if np.any(L) else None
+        # "no_fhat" leaves f_hat out of the force: the update does not reach the loop
+        learn = (
+            (S, L, np.hstack([S @ Lam, S])) if np.any(L) and nncfg.ablation != "no_fhat" else None
+        )
     return LinearGains(K_pos, K_vel, Z, Z, learn)
 
 

@@ -111,7 +111,7 @@ from numpy.typing import ArrayLike, NDArray
 from ccrobot.errors import ConfigError
 from ccrobot.laws import NUMPY
 from ccrobot.laws import nn as law
-from ccrobot.laws.nn import INPUT_MODES
+from ccrobot.laws.nn import ABLATIONS, INPUT_MODES
 
 FloatArray = NDArray[np.float64]
 
@@ -162,6 +162,7 @@ class NNConfig:
         k: e-modification gain ``k >= 0`` (paper: 0.1).
         input_mode: One of :data:`INPUT_MODES`.
         angular_coordinates: Task indices that are angles (fed as sin/cos).
+        ablation: One of :data:`ccrobot.laws.nn.ABLATIONS` (``"none"``: the paper's law).
     """
 
     n_hidden: int = 10
@@ -174,6 +175,7 @@ class NNConfig:
     k: float = 0.1
     input_mode: str = "paper"
     angular_coordinates: tuple[int, ...] = ()
+    ablation: str = "none"
 
     def __post_init__(self) -> None:
         nh = self.n_hidden
@@ -197,6 +199,8 @@ class NNConfig:
         object.__setattr__(
             self, "angular_coordinates", _angular_indices(self.angular_coordinates, None)
         )
+        if self.ablation not in ABLATIONS:
+            raise ConfigError(f"ablation: got {self.ablation!r}; valid: {', '.join(ABLATIONS)}")
 
     def lambda_vector(self, n: int) -> FloatArray:
         """``Λ`` as a per-axis vector, (n,)."""

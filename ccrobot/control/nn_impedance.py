@@ -114,6 +114,7 @@ class NNImpedanceController:
             n_hidden=cfg.n_hidden,
             input_mode=cfg.input_mode,
             angular=cfg.angular_coordinates,
+            ablation=cfg.ablation,
         )
         self.distribute = TorqueDistributor(robot, redundancy)
         self.tracker = ConfigurationTracker(robot)

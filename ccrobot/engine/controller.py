@@ -78,6 +78,7 @@ class ControllerSpec:
         nn_hidden: Hidden neurons (per sub-network when partitioned).
         nn_mode: One of :data:`ccrobot.laws.nn.INPUT_MODES`.
         nn_angular: Task indices fed as sin/cos.
+        nn_ablation: One of :data:`ccrobot.laws.nn.ABLATIONS`.
         distribution: The torque split's structural ``method``
             (:data:`ccrobot.laws.distribution.METHODS`).
     """
@@ -95,6 +96,7 @@ class ControllerSpec:
     law_state: tuple[tuple[str, int, int], ...] = ()
     law_key: str = ""
     distribution: str = "min_norm"
+    nn_ablation: str = "none"
 
     def __post_init__(self) -> None:
         if self.kind not in ("pd", "nn", "none", "law"):
@@ -116,6 +118,7 @@ class ControllerSpec:
             self.law_state,
             self.law_key,
             self.distribution,
+            self.nn_ablation,
         )
         if self.nn_mode not in INPUT_MODES:
             raise ConfigError(f"nn_mode {self.nn_mode!r}: valid are {', '.join(INPUT_MODES)}")
@@ -125,7 +128,7 @@ class ControllerSpec:
 
 def _nn_template(spec: ControllerSpec, n: int) -> NNParams:
     """The NN law's parameter structure of ``spec`` (zero gains)."""
-    return NNParams.template(n, spec.nn_hidden, spec.nn_mode, spec.nn_angular)
+    return NNParams.template(n, spec.nn_hidden, spec.nn_mode, spec.nn_angular, spec.nn_ablation)
 
 
 def controller_parameters(layout: Layout, robot: RobotModel, spec: ControllerSpec) -> None:

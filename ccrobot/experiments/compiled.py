@@ -178,7 +178,13 @@ def engine_spec(cfg: ScenarioConfig, robot: RobotModel, plant: Any, controller: 
     if kind == "nn":
         nn = controller.config.nn
         cspec = ControllerSpec(
-            "nn", imp, force_axes, nn.n_hidden, nn.input_mode, tuple(nn.angular_coordinates)
+            "nn",
+            imp,
+            force_axes,
+            nn.n_hidden,
+            nn.input_mode,
+            tuple(nn.angular_coordinates),
+            nn_ablation=nn.ablation,
         )
     elif ct.engine == "law":
         state = controller.law_state()

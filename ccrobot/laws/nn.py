@@ -28,6 +28,11 @@ returns the dual wrench:
     F = s ⊙ \big(\hat f(y) + K_v r + ρ ⊙ (\lVert \hat Z\rVert_F + Z_M)\, r\big)
     \ \text{(35, 38)}.
 
+Ablations (``NNParams.ablation``, :data:`ABLATIONS`) separate what ``f̂``
+learns from the feedback gain that grows with ``‖Ẑ‖``: ``"no_fhat"`` drops
+``f̂`` from ``F`` (weights still tuned, robust gain still ``ρ(‖Ẑ‖+Z_M)``),
+``"fixed_robust_gain"`` keeps ``f̂`` and freezes the robust gain at ``ρ Z_M``.
+
 Input vector ``y`` (:func:`nn_input`, paper eq. 34 and the Sec. 4
 preprocessing; ``p(x)`` is ``x`` with each angular coordinate replaced by
 its sine and cosine):
@@ -55,6 +60,12 @@ from ccrobot.laws.params import runtime, structural
 #: Input vector layouts of :func:`nn_input`.
 INPUT_MODES = ("paper", "preprocessed", "partitioned")
 
+#: Learning ablations of :func:`nn_task_force` (``NNParams.ablation``): ``"none"`` is the
+#: paper's law; ``"no_fhat"`` keeps the weight updates and the robust term but drops
+#: ``f̂`` from the force; ``"fixed_robust_gain"`` keeps ``f̂`` with the robust gain
+#: frozen at ``ρ Z_M`` (instead of ``ρ (‖Ẑ‖_F + Z_M)``).
+ABLATIONS = ("none", "no_fhat", "fixed_robust_gain")
+
 #: Names of the sub-networks of the ``"partitioned"`` mode (paper eq. 33 terms).
 PARTITION_NAMES = ("mass", "coriolis", "friction")
 
@@ -71,6 +82,11 @@ Weights = Sequence[tuple[Any, Any]]
 def _check_mode(mode: str) -> None:
     if mode not in INPUT_MODES:
         raise ConfigError(f"mode: got {mode!r}; valid: {', '.join(INPUT_MODES)}")
+
+
+def _check_ablation(ablation: str) -> None:
+    if ablation not in ABLATIONS:
+        raise ConfigError(f"ablation: got {ablation!r}; valid: {', '.join(ABLATIONS)}")
 
 
 def input_size(n_task: int, mode: str = "paper", angular: Sequence[int] = ()) -> int:
@@ -130,6 +146,7 @@ class NNParams:
         n_hidden: Hidden neurons (per sub-network when partitioned: an int or a triple).
         input_mode: One of :data:`INPUT_MODES`.
         angular: Task indices fed as sine and cosine.
+        ablation: One of :data:`ABLATIONS` (what of the learning reaches the force).
     """
 
     Lambda: Any = runtime()
@@ -144,6 +161,10 @@ class NNParams:
     n_hidden: int | tuple[int, ...] = structural(default=10)
     input_mode: str = structural(default="paper")
     angular: tuple[int, ...] = structural(default=())
+    ablation: str = structural(default="none")
+
+    def __post_init__(self) -> None:
+        _check_ablation(self.ablation)
 
     @staticmethod
     def template(
@@ -151,13 +172,16 @@ class NNParams:
         n_hidden: int | Sequence[int] = 10,
         input_mode: str = "paper",
         angular: Sequence[int] = (),
+        ablation: str = "none",
     ) -> NNParams:
         """Zero gains of the right shapes for this structure (slot layout)."""
         z = np.zeros(n_task)
         nh = (
             n_hidden if isinstance(n_hidden, (int, np.integer)) else tuple(int(h) for h in n_hidden)
         )
-        return NNParams(z, z, z, z, 0.0, 0.0, 0.0, 0.0, int(n_task), nh, input_mode, tuple(angular))
+        return NNParams(
+            z, z, z, z, 0.0, 0.0, 0.0, 0.0, int(n_task), nh, input_mode, tuple(angular), ablation
+        )
 
     def subnetworks(self) -> tuple[tuple[int, ...], ...]:
         """:func:`subnetwork_inputs` of this structure."""
@@ -350,7 +374,9 @@ def nn_task_force(
     Returns:
         ``(F, next_weights, signals)``: ``F`` the task wrench (n,) [N, N m];
         ``signals`` holds ``r``, ``e`` (scaled), ``f_hat``, ``robust`` and
-        ``z_norm`` (all in scaled coordinates).
+        ``z_norm`` (all in scaled coordinates). ``f_hat`` is the network's
+        output also when ``p.ablation = "no_fhat"`` leaves it out of ``F``;
+        ``robust`` is the term ``F`` contains.
     """
     s = p.scale
     e = s * (xc - x)
@@ -359,7 +385,12 @@ def nn_task_force(
     y = nn_input(xp, p.input_mode, p.angular, e, e_dot, s * xc, s * xc_dot, s * xc_ddot, p.Lambda)
     f_hat, inputs = networks_forward(xp, weights, p.subnetworks(), y)
     z = xp.sqrt(squared_norm(xp, weights))
-    F_scaled, _, robust = lewis_force(xp, f_hat, z, r, p.Kv, p.rho, p.ZM)
+    # ablations (structural): what of the learning reaches the force; the weights are
+    # updated the same way in every case
+    z_gain = 0.0 if p.ablation == "fixed_robust_gain" else z
+    F_scaled, feedback, robust = lewis_force(xp, f_hat, z_gain, r, p.Kv, p.rho, p.ZM)
+    if p.ablation == "no_fhat":
+        F_scaled = feedback + robust
     # weights for the next tick: (39)-(40) integrated over one control period
     nxt = [
         net_update(xp, V, W, yj, r, dt, p.eta1, p.eta2, p.k)
@@ -370,6 +401,7 @@ def nn_task_force(
 
 
 __all__ = [
+    "ABLATIONS",
     "INPUT_MODES",
     "PARTITION_NAMES",
     "SIGMOID_EXP_LIMIT",

@@ -384,3 +384,15 @@ def test_runtime_parameters_need_no_recompilation():
     assert (
         point.engine is prepare(base.with_overrides({"environment.Ke": 20.0}), check=False).engine
     )
+
+
+@needs_cc
+@pytest.mark.parametrize("ablation", ["no_fhat", "fixed_robust_gain"])
+def test_nn_ablations_agree(ablation):
+    """``controller.ablation`` is structural: each ablation compiles its own code and matches numpy."""
+    cfg = load_scenario("nn_position", {"duration": 0.3, "controller.ablation": ablation})
+    a, b = run_scenario(cfg), run_scenario_compiled(cfg)
+    assert_same_run(a, b)
+    ref = run_scenario_compiled(load_scenario("nn_position", {"duration": 0.3}))
+    # the ablation changes the run (the weights are not zero after the first tick)
+    assert np.max(np.abs(b.log["tau_cmd"] - ref.log["tau_cmd"])) > 1e-6

@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
+from ccrobot.errors import ConfigError
 from ccrobot.laws import NUMPY
 from ccrobot.laws.nn import (
     NNParams,
@@ -139,3 +142,41 @@ def test_pieces_agree():
         ref = inp(NUMPY, p, *vals)
         assert ref[0].shape == (input_size(n, mode, ang),)
         assert_agree(ref, sx_evaluate(inp, p, vals))
+
+
+@pytest.mark.parametrize("ablation", ["no_fhat", "fixed_robust_gain"])
+def test_ablations_agree_and_change_only_the_force(ablation):
+    """Numpy and SX agree for each ablation; the weights update exactly as without it.
+
+    ``no_fhat``: ``F = s (K_v r + ρ(‖Ẑ‖+Z_M) r)``; ``fixed_robust_gain``:
+    ``F = s (f̂ + K_v r + ρ Z_M r)`` (both to 1e-14 relative against the formula).
+    """
+    rng = np.random.default_rng(7)
+    n, mode, ang = 3, "preprocessed", (2,)
+    base = random_params(rng, n, mode, ang)
+    p = dataclasses.replace(base, ablation=ablation)
+    weights = random_weights(rng, p)
+    x, xdot, xc, xc_dot, xc_ddot = (rng.normal(scale=0.3, size=n) for _ in range(5))
+    law = task_force_flat(1)
+    inputs = [u for pair in weights for u in pair] + [x, xdot, xc, xc_dot, xc_ddot, 1e-3]
+    ref = law(NUMPY, p, *inputs)
+    assert_agree(ref, sx_evaluate(law, p, inputs))
+    F0, nxt0, sig0 = nn_task_force(NUMPY, base, weights, x, xdot, xc, xc_dot, xc_ddot, 1e-3)
+    F, nxt, sig = nn_task_force(NUMPY, p, weights, x, xdot, xc, xc_dot, xc_ddot, 1e-3)
+    for (V0, W0), (V1, W1) in zip(nxt0, nxt, strict=True):
+        np.testing.assert_array_equal(V0, V1)
+        np.testing.assert_array_equal(W0, W1)
+    np.testing.assert_array_equal(sig["f_hat"], sig0["f_hat"])
+    r, z, s = sig["r"], sig["z_norm"], p.scale
+    assert z > 0
+    if ablation == "no_fhat":
+        expect = s * (p.Kv * r + p.rho * (z + p.ZM) * r)
+    else:
+        expect = s * (sig["f_hat"] + p.Kv * r + p.rho * p.ZM * r)
+    np.testing.assert_allclose(F, expect, rtol=1e-14, atol=1e-14)
+    assert not np.allclose(F, F0)
+
+
+def test_unknown_ablation_is_rejected():
+    with pytest.raises(ConfigError, match="ablation"):
+        NNParams.template(3, ablation="nothing")
