@@ -20,6 +20,8 @@ Groups (paper section in brackets):
 * ``faults`` – actuator 2 free-wheels halfway through (``actuator_failure``):
   4RRR with fault-aware redistribution (min-norm and torque-limit-aware QP),
   without it, and the non-redundant 3RRR under the same failure.
+* ``ablation`` – the Fig. 3 NN with ``f̂`` left out of the force, and with the
+  robust gain frozen at ``ρ Z_M`` (claim C8: learning separated from gain).
 
 Budget rule: a sweep run whose plant needs more than
 :data:`STIFF_SUBSTEPS` RK4 sub-steps per control period (a stiff
@@ -139,7 +141,15 @@ GROUPS: tuple[str, ...] = (
     "environment",
     "free_to_contact",
     "faults",
+    "ablation",
 )
+
+#: Learning ablations of the Fig. 3 NN (claim C8): run name → ``controller.ablation``
+#: (same scenario, duration and window as ``fig3_nn_position``).
+ABLATION: dict[str, str] = {
+    "ablation_no_fhat": "no_fhat",
+    "ablation_fixed_robust_gain": "fixed_robust_gain",
+}
 
 #: Fault runs: name → overrides of the shipped ``actuator_failure`` scenario (issue 8, claim C9).
 FAULTS: dict[str, dict[str, Any]] = {
@@ -287,6 +297,13 @@ def paper_run_set(quick: bool = False, budget: bool = True) -> list[RunSpec]:
                 tuple(over.items()),
                 "faults",
                 params={"fault_time": d.sweep_s / 2},
+            )
+        )
+    for name, ablation in ABLATION.items():
+        over = {"duration": d.headline_s, "controller.ablation": ablation, **ev}
+        specs.append(
+            RunSpec(
+                name, "nn_position", tuple(over.items()), "ablation", params={"ablation": ablation}
             )
         )
     if budget:

@@ -293,7 +293,37 @@ def measure_c8(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
                     "frozen_start_rms_mm": _mm(start_f),
                 }
             )
+    measured.update(_ablation_measures(R, ev))
     return measured, ev
+
+
+#: Learning ablations of claim C8: measured part → run (``ablation`` group).
+ABLATION_RUNS = {
+    "ablation_no_fhat_over_nn": "ablation_no_fhat",
+    "ablation_fixed_robust_gain_over_nn": "ablation_fixed_robust_gain",
+}
+
+
+def _ablation_measures(R: Results, ev: dict[str, Any]) -> dict[str, Number]:
+    """RMS position error (vs x_c, the runs' evaluation window) of each ablation over the Fig. 3 NN's."""
+    nn = "fig3_nn_position"
+    base = R.metric(nn, "rms_position_error_m")
+    measured: dict[str, Number] = {}
+    detail: dict[str, Any] = {"rms_position_error_mm": {nn: _mm(base)}}
+    o = R[nn]
+    detail["eval_window_s"] = (o.metrics or {}).get("eval_window_s") if o is not None else None
+    for part, name in ABLATION_RUNS.items():
+        err = R.metric(name, "rms_position_error_m")
+        measured[part] = _ratio(err, base)
+        detail["rms_position_error_mm"][name] = _mm(err)
+    detail["runs"] = _runs(R, [nn, *ABLATION_RUNS.values()])
+    ev["ablation"] = detail
+    return measured
+
+
+def ablation_no_fhat_ratio(R: Results) -> Number:
+    """The measured ``ablation_no_fhat_over_nn`` (threshold of the fixed-gain part of C8)."""
+    return _ablation_measures(R, {})["ablation_no_fhat_over_nn"]
 
 
 def measure_c9(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:

@@ -8,6 +8,7 @@ from typing import Any
 
 from ccrobot.report.claims.measures import (
     Measure,
+    ablation_no_fhat_ratio,
     kp_band,
     kp_range,
     measure_c1,
@@ -23,6 +24,7 @@ from ccrobot.report.claims.measures import (
 from ccrobot.report.claims.thresholds import (
     BOUNDED_MM,
     FORCE_TOLERANCE_N,
+    LEARNING_MATTERS_RATIO,
     ROBUST_RATIO,
     START_BAND,
     START_WINDOW_S,
@@ -146,16 +148,22 @@ CLAIMS: tuple[ClaimSpec, ...] = (
         f"The NN controller starts as a robust PD (all weights zero: ||Z|| = 0 at t = 0 and, over the first "
         f"{START_WINDOW_S:g} s, the error within {START_BAND[0]:g}-{START_BAND[1]:g}x that of the frozen twin) and "
         f"improves (last-window RMS error below the first window's, and below the frozen twin's last window; window = "
-        f"one trajectory period, at most a quarter of the run). " + _RULE_TEXT,
+        f"one trajectory period, at most a quarter of the run). Learning is separated from the feedback gain that "
+        f"grows with ||Z|| by two ablations of the same run (same window): leaving f_hat out of the force (weights "
+        f"still tuned, robust term unchanged) makes the RMS error at least {LEARNING_MATTERS_RATIO:g}x the full NN's "
+        f"(learning matters), and keeping f_hat with the robust gain frozen at rho*Z_M costs less than dropping "
+        f"f_hat (f_hat, not the growing gain, carries most of the improvement). " + _RULE_TEXT,
         "Sec. 3: 'At the beginning of the control process where all the weights of the NN controller are zero, the "
         "controller acts like a robust PD controller. The performance improves over time as the NN controller is trained.'",
-        "||Z(0)||_F; RMS position error ratios over windows",
+        "||Z(0)||_F; RMS position error ratios over windows; ablation / full NN RMS error ratios (evaluation window)",
         measure_c8,
         (
             Rule("initial_weight_norm", "<=", 0.0),
             Rule("start_error_nn_over_frozen", "in", list(START_BAND)),
             Rule("last_over_first_window", "<", 1.0),
             Rule("last_window_nn_over_frozen", "<", 1.0),
+            Rule("ablation_no_fhat_over_nn", ">=", LEARNING_MATTERS_RATIO),
+            Rule("ablation_fixed_robust_gain_over_nn", "<", ablation_no_fhat_ratio),
         ),
     ),
     ClaimSpec(

@@ -67,3 +67,6 @@ START_WINDOW_S = 0.1
 TRACK_MM = 1e3 * TRACK_FRACTION * PAPER_AMPLITUDE_M
 TRACK_MRAD = 1e3 * TRACK_FRACTION * PAPER_AMPLITUDE_RAD
 BOUNDED_MM = 1e3 * BOUNDED_FRACTION * PAPER_AMPLITUDE_M
+#: "learning matters" (claim C8): leaving the NN output f̂ out of the force makes the RMS
+#: position error at least this many times the full NN's.
+LEARNING_MATTERS_RATIO = 1.2
