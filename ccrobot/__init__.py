@@ -28,6 +28,10 @@ def __getattr__(name: str):
         from ccrobot.control.registry import register_controller
 
         return register_controller
+    if name == "register_environment":
+        from ccrobot.sim.registry import register_environment
+
+        return register_environment
     raise AttributeError(f"module 'ccrobot' has no attribute {name!r}")
 
 
@@ -40,5 +44,6 @@ __all__ = [
     "load_run",
     "load_scenario",
     "register_controller",
+    "register_environment",
     "run_scenario",
 ]

@@ -42,7 +42,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import casadi as ca
@@ -99,14 +99,23 @@ class EngineSpec:
         controller: Controller structure.
         substeps: RK4 sub-steps per control tick.
         singularity_every: Ticks between actuation condition checks.
+        environment: The environment law's parameter structure the plant is
+            traced with (values unused; ``None``: the built-in spring-damper
+            and wall law, whose kinds share one compiled engine).
+        environment_key: Cache-key text of ``environment`` (its law's code
+            and structure).
     """
 
     controller: ControllerSpec
     substeps: int = 1
     singularity_every: int = 20
+    environment: Any = field(default=None, compare=False)
+    environment_key: str = ""
 
     def key(self) -> str:
-        return repr((self.controller.key(), self.substeps, self.singularity_every))
+        return repr(
+            (self.controller.key(), self.substeps, self.singularity_every, self.environment_key)
+        )
 
 
 def cpu_key() -> str:
@@ -157,7 +166,7 @@ class Engine:
         n, na, nt = robot.n_tree, robot.n_act, robot.n_task
         self.sym = SymbolicRobot(robot)
         P = Layout("params")
-        plant_parameters(P, robot)
+        plant_parameters(P, robot, spec.environment)
         controller_parameters(P, robot, spec.controller)
         #: The metrics law's parameter structure (shapes and structure; values packed per run).
         self.metric_template = MetricParams.for_task(
@@ -202,7 +211,7 @@ class Engine:
         for s in self.signals:
             R.add(f"signal.{s}", sizes[s])
         self.R = R
-        self.plant = SymbolicPlant(robot, self.sym, P)
+        self.plant = SymbolicPlant(robot, self.sym, P, spec.environment)
         self.controller = SymbolicController(robot, self.sym, spec.controller, P, S)
         self.cond_fn = self._cond_function()
         self.pre_fn, self.carry = self._pre_function()
@@ -502,7 +511,9 @@ class Engine:
         p = MX.sym("p", self.P.size)
         Pd = self.P.sx(p)
         q, v, t0 = y[:n], y[n : 2 * n], y[2 * n]
-        pp = symbolic_params(template_plant_params(self.robot), Pd, PLANT_PREFIX)
+        pp = symbolic_params(
+            template_plant_params(self.robot, self.spec.environment), Pd, PLANT_PREFIX
+        )
         tau = clip_to_limit(casadi_namespace(), pp.actuation, tau_in)
         st = plant.stage_full(q=q, v=v, t=t0, p=p)
         a1 = plant_law.mapped_acceleration(casadi_namespace(), st["qdd0"], st["Z"], tau)

@@ -20,6 +20,7 @@ Functions built (inputs and outputs named):
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any
 
 import casadi as ca
@@ -50,9 +51,12 @@ SX = ca.SX
 PLANT_PREFIX = "plant."
 
 
-def template_plant_params(robot: RobotModel) -> PlantParams:
-    """A :class:`PlantParams` of ``robot`` with the right shapes and structure (values unused)."""
-    return plant_params(
+def template_plant_params(robot: RobotModel, environment: Any = None) -> PlantParams:
+    """A :class:`PlantParams` of ``robot`` with the right shapes and structure (values unused).
+
+    ``environment``: the environment law's structure (``None``: the built-in law).
+    """
+    pp = plant_params(
         robot,
         None,
         friction=True,
@@ -62,11 +66,12 @@ def template_plant_params(robot: RobotModel) -> PlantParams:
         faults=None,
         saturate=True,
     )
+    return pp if environment is None else dataclasses.replace(pp, environment=environment)
 
 
-def plant_parameters(layout: Layout, robot: RobotModel) -> None:
+def plant_parameters(layout: Layout, robot: RobotModel, environment: Any = None) -> None:
     """Add the plant law's runtime fields (``plant.<field>``) and the sampling slots to ``layout``."""
-    for name, a in runtime_values(template_plant_params(robot)).items():
+    for name, a in runtime_values(template_plant_params(robot, environment)).items():
         layout.add(PLANT_PREFIX + name, *a.shape)
     nt = robot.n_task
     layout.add("h", 1)  # RK4 sub-step [s]
@@ -105,7 +110,9 @@ class SymbolicPlant:
         stage_full, accel, project: The functions of the module docstring.
     """
 
-    def __init__(self, robot: RobotModel, sym: SymbolicRobot, params: Layout):
+    def __init__(
+        self, robot: RobotModel, sym: SymbolicRobot, params: Layout, environment: Any = None
+    ):
         self.robot = robot
         self.sym = sym
         self.params = params
@@ -120,7 +127,7 @@ class SymbolicPlant:
         self.p = SX.sym("p", params.size)
         self.P = params.sx(self.p)
         self.params_sx: PlantParams = symbolic_params(
-            template_plant_params(robot), self.P, PLANT_PREFIX
+            template_plant_params(robot, environment), self.P, PLANT_PREFIX
         )
         self.t = SX.sym("t")
         self.tau = SX.sym("tau", self.na)
@@ -130,9 +137,7 @@ class SymbolicPlant:
 
     def env_pose(self, x: SX) -> SX:
         """The environment pose reported to the controller (the law's)."""
-        from ccrobot.laws.environment import environment_pose
-
-        return environment_pose(casadi_namespace(), self.params_sx.environment, x)
+        return self.params_sx.environment.pose(casadi_namespace(), x)
 
     def _stage_function(self, full: bool) -> ca.Function:
         xp = casadi_namespace()

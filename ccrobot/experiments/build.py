@@ -23,32 +23,10 @@ def _tuple(v) -> tuple[float, ...] | float:
 
 
 def environment_from_config(cfg: ScenarioConfig, robot: RobotModel):
-    """``None``, a ``MassSpringDamper`` or a ``Wall`` (ccrobot.sim)."""
-    from ccrobot.sim import MassSpringDamper, Wall
+    """The environment of ``environment.kind`` (registered in :mod:`ccrobot.sim.registry`), or ``None``."""
+    from ccrobot.sim.registry import get_environment_type
 
-    kind = cfg["environment.kind"]
-    n = robot.n_task
-    if kind == "none":
-        return None
-    if kind == "mass_spring_damper":
-        rest = cfg["environment.rest_pose"]
-        rest_pose = None if rest == [] else tuple(vector(rest, n, "environment.rest_pose"))
-        return MassSpringDamper(
-            Me=matrix(cfg["environment.Me"], n, "environment.Me", "psd"),
-            Be=matrix(cfg["environment.Be"], n, "environment.Be", "psd"),
-            Ke=matrix(cfg["environment.Ke"], n, "environment.Ke", "psd"),
-            rest_pose=rest_pose,
-            attached=bool(cfg["environment.attached"]),
-        )
-    normal = vector(cfg["environment.wall_normal"], 2, "environment.wall_normal")
-    if np.linalg.norm(normal) < 1e-12:
-        raise ConfigError("environment.wall_normal must be a non-zero (x, y) vector")
-    return Wall(
-        normal=(float(normal[0]), float(normal[1])),
-        offset=float(cfg["environment.wall_offset"]),
-        stiffness=float(cfg["environment.wall_stiffness"]),
-        damping=float(cfg["environment.wall_damping"]),
-    )
+    return get_environment_type(cfg["environment.kind"]).build(cfg, robot)
 
 
 def plant_from_config(cfg: ScenarioConfig, robot: RobotModel):

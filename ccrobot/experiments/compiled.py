@@ -65,6 +65,7 @@ from ccrobot.experiments.runner import (
     run_scenario,
 )
 from ccrobot.laws.distribution import DistributionParams
+from ccrobot.laws.environment import EnvironmentParams
 from ccrobot.laws.metrics import ACCUMULATORS, finish
 from ccrobot.laws.params import runtime_values, structural_key
 from ccrobot.model.robot import RANK_RTOL, RobotModel
@@ -207,7 +208,11 @@ def engine_spec(cfg: ScenarioConfig, robot: RobotModel, plant: Any, controller: 
         cspec = dataclasses.replace(cspec, distribution=controller.distribute.params.method)
     T = cfg.control_period
     nsub = max(1, math.ceil(T / plant.substep - 1e-9))
-    return EngineSpec(cspec, nsub, SINGULARITY_CHECK_EVERY)
+    env = plant.params.environment
+    if isinstance(env, EnvironmentParams):  # the built-in law: every kind shares one engine
+        return EngineSpec(cspec, nsub, SINGULARITY_CHECK_EVERY)
+    env_key = f"{type(env).__qualname__}:{_code_key(env)}:{structural_key(env)}"
+    return EngineSpec(cspec, nsub, SINGULARITY_CHECK_EVERY, env, env_key)
 
 
 def _plant_values(
@@ -262,7 +267,7 @@ def _controller_values(
 
 
 def _code_key(law: Any) -> str:
-    """Digest of a task law's source (the compiled code depends on it)."""
+    """Digest of the source of a law's class (the compiled code depends on it)."""
     import hashlib
     import inspect
 

@@ -68,31 +68,11 @@ _BASE_SCHEMA: dict[str, Key] = {
     ),
     "plant.friction": Key(True, "bool", "joint friction from the URDF in the plant"),
     "environment.kind": Key(
-        "none", "str", "environment model", choices=("none", "mass_spring_damper", "wall")
+        "none",
+        "str",
+        "environment model (registered kinds: ccrobot.sim.registry)",
+        choices=("none", "mass_spring_damper", "wall"),
     ),
-    "environment.Me": Key(
-        0.5, "matrix", "environment mass matrix (paper eq. 44) [kg, kg m^2]", spd="psd"
-    ),
-    "environment.Be": Key(
-        1.0, "matrix", "environment damping matrix [N s/m, N m s/rad]", spd="psd"
-    ),
-    "environment.Ke": Key(10.0, "matrix", "environment stiffness matrix [N/m, N m/rad]", spd="psd"),
-    "environment.attached": Key(
-        True, "bool", "contact point moves with the platform (paper eq. 7)"
-    ),
-    "environment.rest_pose": Key(
-        [], "vector", "environment rest pose x_env; empty = robot home pose [m, rad]"
-    ),
-    "environment.wall_normal": Key(
-        [0.0, -1.0],
-        "vector",
-        "wall normal in the (x, y) plane pointing into free space (normalised)",
-    ),
-    "environment.wall_offset": Key(
-        -0.45, "float", "free space is normal·p >= offset [m] (default: wall at y = 0.45)"
-    ),
-    "environment.wall_stiffness": Key(2000.0, "float", "wall stiffness [N/m]", lo=0.0),
-    "environment.wall_damping": Key(50.0, "float", "wall damping [N s/m]", lo=0.0),
     "disturbance.kind": Key(
         "none",
         "str",
@@ -194,20 +174,24 @@ _BASE_SCHEMA: dict[str, Key] = {
 
 
 class _Schema(Mapping[str, Key]):
-    """The scenario schema: the base keys plus every registered controller's ``controller.*`` keys.
+    """The scenario schema: the base keys plus every registered controller's ``controller.*``
+    and environment's ``environment.*`` keys.
 
-    Re-assembled when a controller type is registered (the single list of keys:
-    each controller module supplies its own).
+    Re-assembled when a controller type or an environment kind is registered
+    (the single list of keys: each controller or environment module supplies
+    its own).
     """
 
     def __init__(self) -> None:
-        self._version = -1
+        self._version: Any = -1
         self._keys: dict[str, Key] = {}
 
     def _current(self) -> dict[str, Key]:
         from ccrobot.control.registry import controller_keys, controller_types, registry_version
+        from ccrobot.sim.registry import environment_keys, environment_types
+        from ccrobot.sim.registry import registry_version as environment_version
 
-        v = registry_version()
+        v = (registry_version(), environment_version())
         if v != self._version:
             out: dict[str, Key] = {}
             for k, key in _BASE_SCHEMA.items():
@@ -215,6 +199,9 @@ class _Schema(Mapping[str, Key]):
                     names = tuple(controller_types())
                     out[k] = dataclasses.replace(key, choices=names)
                     out.update(controller_keys())
+                elif k == "environment.kind":
+                    out[k] = dataclasses.replace(key, choices=tuple(environment_types()))
+                    out.update(environment_keys())
                 else:
                     out[k] = key
             self._keys, self._version = out, v

@@ -126,7 +126,7 @@ class ZeroWeightLoop:
     Attributes:
         scenario: Scenario name.
         controller: ``"nn"``, ``"pd"`` or ``"none"``.
-        contact: ``"free"``, ``"attached"`` (mass-spring-damper) or ``"wall"``.
+        contact: ``"free"``, ``"attached"`` (mass-spring-damper), ``"wall"`` or a registered kind.
         period: Control period ``T`` [s].
         A: Discrete transition ``X_{k+1} = A X_k``, (N, N).
         blocks: State blocks in order, name → slice of ``X``
@@ -304,6 +304,15 @@ def _environment(
                 float(cfg["environment.wall_damping"]) * P,
                 float(cfg["environment.wall_stiffness"]) * P,
             )
+    if kind not in ("none", "mass_spring_damper", "wall"):  # a registered kind: its linearization
+        from ccrobot.experiments.build import environment_from_config
+
+        env = environment_from_config(cfg, robot)
+        if env is not None:
+            bound = env.bind(robot)
+            K, D = bound.linearization()
+            Me = bound.mass if bound.mass is not None else Z
+            return kind, np.asarray(Me, float), np.asarray(D, float), np.asarray(K, float)
     return "free", Z, Z.copy(), Z.copy()
 
 

@@ -17,15 +17,46 @@ with ``s = 1`` for an attached spring-damper (0 otherwise) and the wall's
 outward normal ``n`` embedded in task coordinates (zero without a wall, so
 ``d = o = 0`` and ``f = 0``). Validated configurations live in
 :mod:`ccrobot.sim.environment`.
+
+Other environment models plug in through :class:`EnvironmentLaw`: a frozen
+parameter structure (fields :func:`~ccrobot.laws.params.runtime` or
+:func:`~ccrobot.laws.params.structural`) with a runtime field ``Me`` and the
+methods ``force``, ``potential`` and ``pose``, written against the array
+namespace so that both engines evaluate the same definition.
+:class:`EnvironmentParams` is the built-in one.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Protocol, runtime_checkable
 
 from ccrobot.laws.params import runtime, structural
 from ccrobot.laws.xp import wrap_angle
+
+
+@runtime_checkable
+class EnvironmentLaw(Protocol):
+    """An environment model as a traceable law (its parameters are the structure itself).
+
+    Attributes:
+        Me: Attached task-space inertia (n_task, n_task) (zeros: none); a
+            runtime field. The plant law adds ``J_tᵀ M_e J_t`` to the inertia.
+    """
+
+    Me: Any
+
+    def force(self, xp: Any, x: Any, xdot: Any) -> tuple[Any, Any]:
+        """``(F_r, P_e)``: wrench on the environment without ``M_e ẍ`` [N, N m], dissipated power ``≥ 0`` [W]."""
+        ...
+
+    def potential(self, xp: Any, x: Any) -> Any:
+        """Stored energy [J] (its gradient is the conservative part of ``F_r``)."""
+        ...
+
+    def pose(self, xp: Any, x: Any) -> Any:
+        """The environment pose a force-controlled controller is given (``Measurement.x_env``)."""
+        ...
 
 
 @dataclass(frozen=True)
@@ -57,6 +88,18 @@ class EnvironmentParams:
     wall: Any = runtime()
     pose_default: Any = runtime()
     yaw_index: int = structural(default=-1)
+
+    def force(self, xp: Any, x: Any, xdot: Any) -> tuple[Any, Any]:
+        """:func:`environment_force` (the :class:`EnvironmentLaw` method)."""
+        return environment_force(xp, self, x, xdot)
+
+    def potential(self, xp: Any, x: Any) -> Any:
+        """:func:`environment_potential`."""
+        return environment_potential(xp, self, x)
+
+    def pose(self, xp: Any, x: Any) -> Any:
+        """:func:`environment_pose`."""
+        return environment_pose(xp, self, x)
 
 
 def deflection(xp: Any, p: EnvironmentParams, x: Any) -> Any:
@@ -99,6 +142,7 @@ def environment_pose(xp: Any, p: EnvironmentParams, x: Any) -> Any:
 
 
 __all__ = [
+    "EnvironmentLaw",
     "EnvironmentParams",
     "deflection",
     "environment_force",

@@ -39,7 +39,7 @@ from typing import Any
 
 from ccrobot.laws.actuation import ActuationParams
 from ccrobot.laws.disturbance import DisturbanceParams, disturbance_torque
-from ccrobot.laws.environment import EnvironmentParams, environment_force
+from ccrobot.laws.environment import EnvironmentLaw
 from ccrobot.laws.friction import FrictionParams, friction_generalized_force
 from ccrobot.laws.params import nested, runtime, structural
 from ccrobot.laws.terms import RobotTerms
@@ -83,7 +83,7 @@ class PlantParams:
     """
 
     friction: FrictionParams = nested()
-    environment: EnvironmentParams = nested()
+    environment: EnvironmentLaw = nested()
     disturbance: DisturbanceParams = nested()
     actuation: ActuationParams = nested()
     mass_scale: Any = runtime()
@@ -167,7 +167,7 @@ def stage(xp: Any, terms: RobotTerms, p: PlantParams, t: Any, q: Any, v: Any) ->
     Qf, Pf = friction_generalized_force(xp, p.friction, v, T.G)
     Q = Q + Qf
     env = p.environment
-    Fr, Pe = environment_force(xp, env, T.x, xdot)
+    Fr, Pe = env.force(xp, T.x, xdot)
     JtT = xp.tr(T.Jt)
     JtMe = xp.mm(JtT, env.Me)
     Q = Q - xp.mv(JtT, Fr) - xp.mv(JtMe, T.dt)

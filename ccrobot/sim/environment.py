@@ -43,7 +43,9 @@ balances.
 
 Both classes are frozen, validated configurations. :meth:`bind` resolves
 them against a robot (task dimension, home pose) into a
-:class:`BoundEnvironment` that the plant evaluates in its hot loop.
+:class:`BoundEnvironment`, whose law parameters the plant evaluates with the
+law of :mod:`ccrobot.laws.environment` (the formulas above, written once).
+Other environment models register in :mod:`ccrobot.sim.registry`.
 """
 
 from __future__ import annotations
@@ -56,6 +58,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ccrobot.errors import ConfigError
+from ccrobot.laws.environment import EnvironmentLaw, EnvironmentParams
 from ccrobot.model.robot import RobotModel
 
 FloatArray = NDArray[np.float64]
@@ -64,10 +67,6 @@ FloatArray = NDArray[np.float64]
 PSD_RTOL = 1e-12
 
 _Nested = float | tuple[float, ...] | tuple[tuple[float, ...], ...]
-
-
-def _wrap(a: float) -> float:
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
 def _matrix_field(value: ArrayLike, name: str) -> _Nested:
@@ -117,40 +116,52 @@ def _as_matrix(value: _Nested, n: int, name: str) -> FloatArray:
 
 
 class BoundEnvironment(Protocol):
-    """An environment resolved against a robot; what :class:`~ccrobot.sim.Plant` evaluates.
+    """An environment resolved against a robot: what :class:`~ccrobot.sim.Plant` takes.
+
+    The environment's wrench, stored energy and reported pose are a law
+    (:class:`~ccrobot.laws.environment.EnvironmentLaw`) that both engines
+    evaluate; the bound environment supplies that law's parameters and the
+    numbers the plant needs before it runs.
 
     Attributes:
         mass: Attached task-space mass ``M_e``, shape (n_task, n_task), or
             ``None`` when the environment adds no inertia.
-        rest_pose: Pose reported as ``Measurement.x_env`` for a robot at
-            ``x`` (see :meth:`env_pose`), shape (n_task,).
     """
 
     mass: FloatArray | None
 
-    def force(self, x: FloatArray, xdot: FloatArray) -> FloatArray:
-        """Part of ``F`` that does not depend on ``ẍ`` (``F = M_e ẍ + force``), shape (n_task,)."""
-        ...
-
-    def evaluate(self, x: FloatArray, xdot: FloatArray) -> tuple[FloatArray, float]:
-        """``(force(x, ẋ), dissipation(x, ẋ))`` in one call (the plant's hot path)."""
-        ...
-
-    def potential(self, x: FloatArray) -> float:
-        """Stored energy [J]."""
-        ...
-
-    def dissipation(self, x: FloatArray, xdot: FloatArray) -> float:
-        """Dissipated power ``≥ 0`` [W]."""
-        ...
-
-    def env_pose(self, x: FloatArray) -> FloatArray:
-        """Environment pose for the measurement ``x_env``, shape (n_task,)."""
+    def law_params(self) -> EnvironmentLaw:
+        """The law's parameter structure (its ``Me`` is ``mass`` or zeros)."""
         ...
 
     def linearization(self) -> tuple[FloatArray, FloatArray]:
-        """Worst-case task stiffness and damping ``(K, D)`` (step-size selection)."""
+        """Worst-case task stiffness and damping ``(K, D)`` (step-size selection, stability analysis)."""
         ...
+
+
+def environment_law_params(robot: RobotModel, **values: object) -> EnvironmentParams:
+    """:class:`~ccrobot.laws.environment.EnvironmentParams` for ``robot`` (zeros: no environment).
+
+    Keyword arguments override fields (``Be=..., wall=1.0``).
+    """
+    nt = robot.n_task
+    z = np.zeros((nt, nt))
+    home = np.array(robot.home_pose, dtype=float)
+    vals: dict[str, object] = dict(
+        Me=z,
+        Be=z,
+        Ke=z,
+        rest=home,
+        wall_normal=np.zeros(nt),
+        wall_stiffness=0.0,
+        wall_damping=0.0,
+        wall_offset=0.0,
+        wall=0.0,
+        pose_default=home,
+    )
+    vals.update(values)
+    yaw = robot.task_coordinates.index("yaw") if "yaw" in robot.task_coordinates else -1
+    return EnvironmentParams(**vals, yaw_index=yaw)  # type: ignore[arg-type]
 
 
 @dataclass(frozen=True)
@@ -209,6 +220,7 @@ class BoundMassSpringDamper:
         n = robot.n_task
         self.config = cfg
         self.n_task = n
+        self._robot = robot
         Me = _as_matrix(cfg.Me, n, "Me")
         self.Be = _as_matrix(cfg.Be, n, "Be")
         self.Ke = _as_matrix(cfg.Ke, n, "Ke")
@@ -222,41 +234,21 @@ class BoundMassSpringDamper:
                 )
         self.attached = cfg.attached
         self.mass: FloatArray | None = Me if (cfg.attached and np.any(Me != 0.0)) else None
-        self._Me = Me
-        self._yaw = robot.task_coordinates.index("yaw") if "yaw" in robot.task_coordinates else -1
-        self._zeros = np.zeros(n)
 
-    def delta(self, x: FloatArray) -> FloatArray:
-        """``δ = x − x_env`` with the yaw entry wrapped to ``[-π, π)``, shape (n_task,)."""
-        d = x - self.rest_pose
-        if self._yaw >= 0:
-            d[self._yaw] = _wrap(float(d[self._yaw]))
-        return d
-
-    def force(self, x: FloatArray, xdot: FloatArray) -> FloatArray:
+    def law_params(self) -> EnvironmentParams:
+        """Spring-damper parameters; a detached environment keeps only its rest pose."""
+        rest = self.rest_pose.copy()
         if not self.attached:
-            return self._zeros
-        return self.Be @ xdot + self.Ke @ self.delta(x)
-
-    def evaluate(self, x: FloatArray, xdot: FloatArray) -> tuple[FloatArray, float]:
-        if not self.attached:
-            return self._zeros, 0.0
-        bx = self.Be @ xdot
-        return bx + self.Ke @ self.delta(x), float(xdot @ bx)
-
-    def potential(self, x: FloatArray) -> float:
-        if not self.attached:
-            return 0.0
-        d = self.delta(x)
-        return 0.5 * float(d @ self.Ke @ d)
-
-    def dissipation(self, x: FloatArray, xdot: FloatArray) -> float:
-        if not self.attached:
-            return 0.0
-        return float(xdot @ self.Be @ xdot)
-
-    def env_pose(self, x: FloatArray) -> FloatArray:
-        return self.rest_pose.copy()
+            return environment_law_params(self._robot, rest=rest, pose_default=rest)
+        Me = self.mass if self.mass is not None else np.zeros((self.n_task, self.n_task))
+        return environment_law_params(
+            self._robot,
+            Me=np.array(Me),
+            Be=self.Be.copy(),
+            Ke=self.Ke.copy(),
+            rest=rest,
+            pose_default=rest.copy(),
+        )
 
     def linearization(self) -> tuple[FloatArray, FloatArray]:
         if not self.attached:
@@ -319,46 +311,23 @@ class BoundWall:
             raise ConfigError(f"a Wall needs task coordinates x and y; the robot has {coords}")
         self.config = cfg
         self.n_task = robot.n_task
-        self._ix, self._iy = coords.index("x"), coords.index("y")
+        self._robot = robot
         # Normal embedded in task coordinates: d = offset - nt·x, F = -f nt.
         self.nt = np.zeros(self.n_task)
-        self.nt[self._ix], self.nt[self._iy] = cfg.normal
+        self.nt[coords.index("x")], self.nt[coords.index("y")] = cfg.normal
         self.k, self.b, self.offset = cfg.stiffness, cfg.damping, cfg.offset
         self.rest_pose = np.array(robot.home_pose, dtype=float)
-        self._zeros = np.zeros(self.n_task)
 
-    def penetration(self, x: FloatArray) -> float:
-        """``d = offset − n·p`` [m] (> 0 inside the wall)."""
-        return self.offset - float(self.nt @ x)
-
-    def _normal_force(self, x: FloatArray, xdot: FloatArray) -> tuple[float, float, float]:
-        d = self.penetration(x)
-        if d <= 0.0:
-            return 0.0, d, 0.0
-        dd = -float(self.nt @ xdot)
-        return max(0.0, self.k * d + self.b * dd), d, dd
-
-    def force(self, x: FloatArray, xdot: FloatArray) -> FloatArray:
-        f, _, _ = self._normal_force(x, xdot)
-        return -f * self.nt
-
-    def evaluate(self, x: FloatArray, xdot: FloatArray) -> tuple[FloatArray, float]:
-        f, d, dd = self._normal_force(x, xdot)
-        if d <= 0.0:
-            return self._zeros, 0.0
-        return -f * self.nt, (f - self.k * d) * dd
-
-    def potential(self, x: FloatArray) -> float:
-        d = self.penetration(x)
-        return 0.5 * self.k * d * d if d > 0.0 else 0.0
-
-    def dissipation(self, x: FloatArray, xdot: FloatArray) -> float:
-        f, d, dd = self._normal_force(x, xdot)
-        return (f - self.k * d) * dd if d > 0.0 else 0.0
-
-    def env_pose(self, x: FloatArray) -> FloatArray:
-        """The task pose with (x, y) projected onto the wall surface."""
-        return x + self.penetration(x) * self.nt
+    def law_params(self) -> EnvironmentParams:
+        """Wall parameters (the reported pose is the contact pose)."""
+        return environment_law_params(
+            self._robot,
+            wall_normal=self.nt.copy(),
+            wall_stiffness=float(self.k),
+            wall_damping=float(self.b),
+            wall_offset=float(self.offset),
+            wall=1.0,
+        )
 
     def linearization(self) -> tuple[FloatArray, FloatArray]:
         nn = np.outer(self.nt, self.nt)
@@ -369,6 +338,7 @@ Environment = MassSpringDamper | Wall
 
 __all__ = [
     "BoundEnvironment",
+    "environment_law_params",
     "BoundMassSpringDamper",
     "BoundWall",
     "Environment",

@@ -12,49 +12,26 @@ import numpy as np
 from ccrobot.errors import ConfigError
 from ccrobot.laws.actuation import FAULT_CODES, ActuationParams
 from ccrobot.laws.disturbance import DisturbanceParams
-from ccrobot.laws.environment import EnvironmentParams
+from ccrobot.laws.environment import EnvironmentLaw
 from ccrobot.laws.friction import FrictionParams
 from ccrobot.laws.plant import PlantParams
 from ccrobot.model.robot import RobotModel
 from ccrobot.sim.disturbance import DisturbanceConfig
-from ccrobot.sim.environment import BoundEnvironment, BoundMassSpringDamper, BoundWall
+from ccrobot.sim.environment import BoundEnvironment, environment_law_params
 from ccrobot.sim.faults import FaultConfig
 
 
-def environment_params(robot: RobotModel, env: BoundEnvironment | None) -> EnvironmentParams:
-    """Spring-damper / wall parameters (zeros for the parts not present)."""
-    nt = robot.n_task
-    z = np.zeros((nt, nt))
-    yaw = robot.task_coordinates.index("yaw") if "yaw" in robot.task_coordinates else -1
-    vals = dict(
-        Me=z,
-        Be=z,
-        Ke=z,
-        rest=np.array(robot.home_pose, dtype=float),
-        wall_normal=np.zeros(nt),
-        wall_stiffness=0.0,
-        wall_damping=0.0,
-        wall_offset=0.0,
-        wall=0.0,
-        pose_default=np.array(robot.home_pose, dtype=float),
-    )
-    if isinstance(env, BoundMassSpringDamper):
-        vals["rest"] = vals["pose_default"] = np.array(env.rest_pose, dtype=float)
-        if env.attached:
-            vals["Be"], vals["Ke"] = np.array(env.Be), np.array(env.Ke)
-            if env.mass is not None:
-                vals["Me"] = np.array(env.mass)
-    elif isinstance(env, BoundWall):
-        vals.update(
-            wall_normal=np.array(env.nt),
-            wall_stiffness=float(env.k),
-            wall_damping=float(env.b),
-            wall_offset=float(env.offset),
-            wall=1.0,
+def environment_params(robot: RobotModel, env: BoundEnvironment | None) -> EnvironmentLaw:
+    """The environment law's parameters: the bound environment's, or zeros without one."""
+    if env is None:
+        return environment_law_params(robot)
+    law = env.law_params()
+    if not isinstance(law, EnvironmentLaw):
+        raise ConfigError(
+            f"{type(env).__name__}.law_params() returned {type(law).__name__}, which lacks "
+            "Me / force / potential / pose (ccrobot.laws.environment.EnvironmentLaw)"
         )
-    elif env is not None:
-        raise ConfigError(f"unknown environment {type(env).__name__}")
-    return EnvironmentParams(**vals, yaw_index=yaw)
+    return law
 
 
 def actuation_params(

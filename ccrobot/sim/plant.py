@@ -111,7 +111,6 @@ from numpy.typing import ArrayLike, NDArray
 from ccrobot.errors import ConfigError, ModelProblem, SimulationDiverged
 from ccrobot.laws import plant as plant_law
 from ccrobot.laws.actuation import applied_torque, clip_to_limit
-from ccrobot.laws.environment import environment_pose, environment_potential
 from ccrobot.laws.friction import FRICTION_VELOCITY_SCALE, check_velocity_scale
 from ccrobot.laws.integrator import rk4_step
 from ccrobot.laws.plant import DIVERGENCE_RESIDUAL, MAX_JOINT_SPEED, NEWTON_TOLERANCE, Stage
@@ -119,7 +118,7 @@ from ccrobot.laws.xp import NUMPY
 from ccrobot.model.robot import RobotModel
 from ccrobot.model.terms import PinocchioTerms
 from ccrobot.sim.disturbance import DisturbanceConfig
-from ccrobot.sim.environment import BoundEnvironment, MassSpringDamper, Wall
+from ccrobot.sim.environment import BoundEnvironment
 from ccrobot.sim.faults import FaultConfig
 from ccrobot.sim.params import plant_params
 from ccrobot.sim.sensors import SensorConfig, Sensors
@@ -221,7 +220,8 @@ class Plant:
         robot: The robot (the plant keeps its own Pinocchio data; with
             ``mass_scale != 1`` it uses a scaled copy).
         environment: :class:`~ccrobot.sim.MassSpringDamper`,
-            :class:`~ccrobot.sim.Wall` or ``None`` (free space).
+            :class:`~ccrobot.sim.Wall`, another environment with
+            ``bind(robot)`` (:mod:`ccrobot.sim.registry`) or ``None`` (free space).
         friction: Joint friction from the URDF at tree and loop joints.
         mass_scale: Factor on every link mass and inertia (friction not scaled).
         disturbance: Actuator-torque disturbance ``τ_d(t)`` (paper eq. 5), or ``None``.
@@ -240,7 +240,7 @@ class Plant:
     def __init__(
         self,
         robot: RobotModel,
-        environment: MassSpringDamper | Wall | None = None,
+        environment: Any = None,
         friction: bool = True,
         mass_scale: float = 1.0,
         disturbance: DisturbanceConfig | None = None,
@@ -261,9 +261,10 @@ class Plant:
         dt = _float(dt, "dt")
         if not (math.isfinite(dt) and dt > 0):
             raise ConfigError(f"dt={dt} must be a finite number > 0 [s]")
-        if environment is not None and not isinstance(environment, (MassSpringDamper, Wall)):
+        if environment is not None and not callable(getattr(environment, "bind", None)):
             raise ConfigError(
-                f"environment must be MassSpringDamper, Wall or None, got {type(environment).__name__}"
+                "environment must be MassSpringDamper, Wall, another environment with "
+                f"bind(robot) (ccrobot.sim.registry) or None, got {type(environment).__name__}"
             )
         if disturbance is not None and not isinstance(disturbance, DisturbanceConfig):
             raise ConfigError(
@@ -677,7 +678,7 @@ class Plant:
         st = self._current_stage()
         x = st.x
         F = self.contact_force()
-        x_env = np.array(environment_pose(NUMPY, self.params.environment, x), dtype=float)
+        x_env = np.array(self.params.environment.pose(NUMPY, x), dtype=float)
         s = self._sensors
         m = Measurement(
             t=self.t,
@@ -699,7 +700,7 @@ class Plant:
             st = self._current_stage()
             if self._Me is not None:
                 E += 0.5 * float(st.xdot @ self._Me @ st.xdot)
-            E += float(environment_potential(NUMPY, self.params.environment, st.x))
+            E += float(self.params.environment.potential(NUMPY, st.x))
         return E
 
     def work(self) -> EnergyLedger:

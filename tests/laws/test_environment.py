@@ -1,8 +1,8 @@
 """Tests of ccrobot/laws/environment.py: spring-damper and wall wrench, yaw wrap, potential, pose.
 
-Known answers from the formulas of the module docstring, the bound numpy
-environments of :mod:`ccrobot.sim.environment` (written independently), and
-numpy vs SX agreement of every function.
+Known answers from the formulas of the module docstring and of
+:mod:`ccrobot.sim.environment` (re-typed here), and numpy vs SX agreement of
+every function.
 """
 
 from __future__ import annotations
@@ -23,6 +23,7 @@ from ccrobot.laws.environment import (
 from ccrobot.sim.environment import MassSpringDamper, Wall
 from ccrobot.sim.params import environment_params
 
+from .envref import reference_environment
 from .sx import assert_agree, sx_evaluate
 
 
@@ -140,12 +141,13 @@ def test_wall_outside_inside_and_clamped():
 
 
 def test_bound_sim_environments_agree(robot4):
-    """The law with the plant's parameters reproduces the bound numpy environments of sim."""
+    """The law with each bound sim environment's parameters gives the sim module's formulas."""
     rng = np.random.default_rng(2)
     home = robot4.home_pose
     envs = [
         MassSpringDamper.paper().bind(robot4),
         MassSpringDamper.paper(rest_pose=tuple(home + [0.01, 0.0, 0.1])).bind(robot4),
+        MassSpringDamper.paper(attached=False).bind(robot4),
         Wall(normal=(0.0, -1.0), offset=-home[1], stiffness=2000.0, damping=15.0).bind(robot4),
     ]
     for env in envs:
@@ -153,11 +155,13 @@ def test_bound_sim_environments_agree(robot4):
         for _ in range(6):
             x = home + np.array([0.02, 0.02, 0.3]) * rng.normal(size=3)
             xdot = rng.normal(scale=0.1, size=3)
-            F, P = environment_force(NUMPY, p, x, xdot)
-            F_ref, P_ref = env.evaluate(x, xdot)
+            F, P = p.force(NUMPY, x, xdot)
+            F_ref, P_ref, V_ref, pose_ref = reference_environment(env, x.copy(), xdot)
             np.testing.assert_allclose(F, F_ref, rtol=0, atol=1e-12)
             assert P == pytest.approx(P_ref, abs=1e-12)
-            assert environment_potential(NUMPY, p, x) == pytest.approx(env.potential(x), abs=1e-14)
-            np.testing.assert_allclose(environment_pose(NUMPY, p, x), env.env_pose(x), atol=1e-15)
+            assert p.potential(NUMPY, x) == pytest.approx(V_ref, abs=1e-14)
+            np.testing.assert_allclose(p.pose(NUMPY, x), pose_ref, atol=1e-15)
         if env.mass is not None:
             np.testing.assert_array_equal(p.Me, env.mass)
+        else:
+            np.testing.assert_array_equal(p.Me, np.zeros((3, 3)))

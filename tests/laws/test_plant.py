@@ -44,6 +44,7 @@ from ccrobot.sim.environment import MassSpringDamper, Wall
 from ccrobot.sim.params import plant_params
 
 from .conftest import ROBOTS
+from .envref import reference_environment
 from .robot_sx import deviation, law_function, random_closed_states
 from .sx import assert_agree, sx_evaluate
 
@@ -138,7 +139,7 @@ def kkt_oracle(robot, env, t, q, v, tau):
     fc = np.concatenate([robot.joint_friction, robot.loop_friction])
     b = np.concatenate([robot.joint_damping, robot.loop_damping])
     f = np.array([c * math.tanh(wi / VELOCITY_SCALE) for c, wi in zip(fc, w, strict=True)]) + b * w
-    Fr, _ = env.evaluate(x, xdot)
+    Fr = reference_environment(env, x.copy(), xdot)[0]
     Me = env.mass if env.mass is not None else np.zeros((robot.n_task, robot.n_task))
     tau_d = 0.3 * math.sin(2 * math.pi * 10.0 * t + 0.4) * np.ones(na)
     B = np.zeros((na, n))
