@@ -152,11 +152,17 @@ ABLATION: dict[str, str] = {
 }
 
 #: Fault runs: name → overrides of the shipped ``actuator_failure`` scenario (issue 8, claim C9).
+#: The shipped scenario uses the bounded QP; the min-norm variants are the comparison
+#: (every split is named, so the set does not depend on the scenario's default).
 FAULTS: dict[str, dict[str, Any]] = {
-    "fault_4rrr_aware": {},
+    "fault_4rrr_aware": {"redundancy.method": "min_norm"},
     "fault_4rrr_aware_qp": {"redundancy.method": "bounded_qp"},
-    "fault_4rrr_unaware": {"faults.controller_aware": False},
-    "fault_3rrr_unaware": {"robot": "planar_3rrr", "faults.controller_aware": False},
+    "fault_4rrr_unaware": {"redundancy.method": "min_norm", "faults.controller_aware": False},
+    "fault_3rrr_unaware": {
+        "robot": "planar_3rrr",
+        "redundancy.method": "min_norm",
+        "faults.controller_aware": False,
+    },
 }
 
 

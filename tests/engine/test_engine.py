@@ -107,7 +107,8 @@ def test_actuator_failure_5s_agrees_as_well_as_numpy_with_itself(monkeypatch):
     the numpy engine differs from itself when q(0) moves by 1e-15 (the initial pose by 1e-15 m)."""
     from ccrobot.sim.plant import Plant
 
-    cfg = load_scenario("actuator_failure", {"duration": 5.0})
+    # the min-norm split: its torques chatter tick to tick after the fault
+    cfg = load_scenario("actuator_failure", {"duration": 5.0, "redundancy.method": "min_norm"})
     a = run_scenario(cfg)
     b = run_scenario_compiled(cfg)
     orig = Plant.reset
@@ -188,7 +189,10 @@ def test_nn_position_five_seconds_agrees():
     ],
 )
 def test_features_agree(overrides):
-    cfg = load_scenario("actuator_failure", {"duration": 0.3, **overrides})
+    # min-norm: the feature structures compile once (the bounded QP has its own tests)
+    cfg = load_scenario(
+        "actuator_failure", {"duration": 0.3, "redundancy.method": "min_norm", **overrides}
+    )
     assert_same_run(run_scenario(cfg), run_scenario_compiled(cfg))
 
 
