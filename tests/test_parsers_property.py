@@ -10,7 +10,8 @@ from hypothesis import HealthCheck, given, settings
 
 from ccrobot.errors import CcrobotError
 from ccrobot.experiments.config import SCHEMA, load_scenario_text, parse_set_options
-from ccrobot.model.robot import RobotModel, robot_directory
+from ccrobot.model.loader import robot_directory
+from ccrobot.model.robot import RobotModel
 from ccrobot.model.urdf import parse_robot_description
 
 SRC = (robot_directory() / "planar_4rrr.urdf").read_text()

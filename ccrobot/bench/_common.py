@@ -27,7 +27,7 @@ def cpu_best(fn: Callable[[], Any], number: int, repeat: int) -> float:
 
 def paper_plant_config(duration: float = 1.0, friction: bool = True, env: bool = True) -> Any:
     from ccrobot.experiments.config import load_scenario
-    from ccrobot.model.robot import load_robot
+    from ccrobot.model.loader import load_robot
 
     home = [float(v) for v in load_robot("planar_4rrr").home_pose]
     over: dict[str, Any] = {

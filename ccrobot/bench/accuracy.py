@@ -22,7 +22,7 @@ def plant_accuracy(
 
     Reference: the numpy plant with a 0.1 ms RK4 step (ten sub-steps per tick).
     """
-    from ccrobot.model.robot import load_robot
+    from ccrobot.model.loader import load_robot
     from ccrobot.sim import Plant
 
     n_ms = int(round(duration / 1e-3))

@@ -18,7 +18,8 @@ from typing import Any
 
 import numpy as np
 
-from ccrobot.model.robot import RobotModel, load_robot
+from ccrobot.model.loader import load_robot
+from ccrobot.model.robot import RobotModel
 from ccrobot.symbolic.codegen import FastCall
 from ccrobot.symbolic.flpd import flpd_compiled_info, flpd_function, flpd_numeric
 

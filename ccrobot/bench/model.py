@@ -11,7 +11,7 @@ from ccrobot.bench._common import cpu_best
 
 def bench_model(number: int = 2000, repeat: int = 5) -> dict[str, Any]:
     """``RobotModel.inverse_kinematics`` (warm start) and ``task_dynamics`` on the 4RRR [µs]."""
-    from ccrobot.model.robot import load_robot
+    from ccrobot.model.loader import load_robot
 
     r = load_robot("planar_4rrr")
     x = r.home_pose + np.array([0.01, -0.02, 0.03])

@@ -24,7 +24,7 @@ import numpy as np
 
 from ccrobot.bench._common import cpu_best, open_loop_torques, paper_plant_config
 from ccrobot.errors import ConfigError
-from ccrobot.model.robot import load_robot
+from ccrobot.model.loader import load_robot
 from ccrobot.sim.environment import MassSpringDamper
 from ccrobot.sim.plant import DEFAULT_DT, Plant
 

@@ -33,8 +33,8 @@ def run(args: argparse.Namespace) -> int:
     import math
 
     from ccrobot.errors import ConfigError
+    from ccrobot.model.loader import load_robot
     from ccrobot.model.mjcf import export_mjcf
-    from ccrobot.model.robot import load_robot
 
     if not (math.isfinite(args.timestep) and args.timestep > 0):
         raise ConfigError(f"--timestep {args.timestep}: must be a finite number > 0 [s]")

@@ -15,7 +15,8 @@ from ccrobot.control.zero import ZeroController
 from ccrobot.errors import ConfigError, SingularConfiguration
 from ccrobot.experiments.config import ScenarioConfig, matrix, vector
 from ccrobot.experiments.trajectory import SineTrajectory, trajectory_from_config
-from ccrobot.model.robot import RobotModel, load_robot
+from ccrobot.model.loader import load_robot
+from ccrobot.model.robot import RobotModel
 
 
 def _tuple(v) -> tuple[float, ...] | float:

@@ -227,7 +227,7 @@ _FINGERPRINT: list[str] = []
 def code_fingerprint() -> str:
     """SHA-256 over the package's source, scenario and URDF files (computed once per process)."""
     if not _FINGERPRINT:
-        from ccrobot.model.robot import robot_directory
+        from ccrobot.model.loader import robot_directory
 
         root = Path(__file__).resolve().parents[1]
         h = hashlib.sha256()

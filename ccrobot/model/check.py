@@ -14,7 +14,8 @@ from pathlib import Path
 import numpy as np
 
 from ccrobot.errors import UnreachablePose, UrdfError
-from ccrobot.model.robot import RANK_RTOL, RobotModel, load_robot
+from ccrobot.model.loader import load_robot
+from ccrobot.model.robot import RANK_RTOL, RobotModel
 
 #: Loop mismatch at q = 0 above which the loops "do not close at home" [m].
 HOME_RESIDUAL_TOL = 1e-9

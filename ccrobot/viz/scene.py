@@ -428,7 +428,7 @@ class RunScene:
     def __init__(
         self, run: RunResult, robot: RobotModel | None = None, options: SceneOptions | None = None
     ):
-        from ccrobot.model.robot import load_robot
+        from ccrobot.model.loader import load_robot
 
         self.run = run
         self.robot = robot if robot is not None else load_robot(run.config["robot"])

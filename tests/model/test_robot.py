@@ -252,7 +252,7 @@ def test_singularity_measure_grows_towards_the_workspace_boundary(robot4):
 
 
 def test_load_robot_by_path_and_unknown_name(tmp_path):
-    from ccrobot.model.robot import robot_directory
+    from ccrobot.model.loader import robot_directory
 
     robot = ccrobot.load_robot(robot_directory() / "five_bar.urdf")
     assert robot.n_act == 2

@@ -15,7 +15,8 @@ import numpy as np
 import pytest
 
 import ccrobot
-from ccrobot.model.robot import RobotModel, robot_directory
+from ccrobot.model.loader import robot_directory
+from ccrobot.model.robot import RobotModel
 from ccrobot.model.urdf import parse_robot_description
 from ccrobot.symbolic.dynamics import SymbolicRobot
 
