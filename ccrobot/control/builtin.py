@@ -60,7 +60,7 @@ NN_KEYS: dict[str, Key] = {
     "controller.task_scale": Key(
         1.0,
         "vector",
-        "NN: per-axis coordinate scale s (works in s*x, wrench F/s); e.g. [1, 1, 0.06] makes the yaw inertia comparable to x, y [m/rad on yaw]",
+        "NN: per-axis coordinate scale s: the law works in s*x with the wrench F = s*F', so it multiplies every gain of that axis by s^2 (a gain change, not only a change of coordinates); e.g. [1, 1, 0.06] multiplies the yaw gains by 0.0036 [m/rad on yaw]",
         lo=0.0,
         lo_open=True,
     ),

@@ -73,6 +73,8 @@ implemented scheme.
 
 from __future__ import annotations
 
+import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -88,7 +90,10 @@ from ccrobot.types import FloatArray
 __all__ = [
     "ZeroWeightLoop",
     "closed_loop_matrix",
+    "lowest_stable_rate",
     "plant_discretization",
+    "rate_overrides",
+    "spectral_radii",
     "zero_weight_loop",
     "zero_weight_spectral_radius",
 ]
@@ -394,3 +399,50 @@ def zero_weight_spectral_radius(cfg: ScenarioConfig, *, contact: bool | None = N
     exactly 1 for ``controller.type = "none"`` (free rigid body).
     """
     return zero_weight_loop(cfg, contact=contact).spectral_radius
+
+
+# ---------------------------------------------------------------------------- sampling rate
+def rate_overrides(rate_hz: float) -> dict[str, float]:
+    """``control.rate_hz`` and a matching ``plant.dt`` (one plant step per control period)."""
+    if not (math.isfinite(rate_hz) and rate_hz > 0):
+        raise ConfigError(f"rate_hz: got {rate_hz!r}; must be a finite number > 0 [Hz]")
+    return {"control.rate_hz": float(rate_hz), "plant.dt": 1.0 / float(rate_hz)}
+
+
+def spectral_radii(cfg: ScenarioConfig) -> dict[str, float]:
+    """Zero-weight spectral radius per contact state that the scenario can be in.
+
+    A wall scenario can be in free space and in contact: both linearizations
+    (``"free"``, ``"wall"``); any other scenario has one (its contact label).
+    """
+    if cfg["environment.kind"] == "wall":
+        return {
+            loop.contact: loop.spectral_radius
+            for loop in (zero_weight_loop(cfg, contact=c) for c in (False, True))
+        }
+    loop = zero_weight_loop(cfg)
+    return {loop.contact: loop.spectral_radius}
+
+
+def lowest_stable_rate(
+    scenario: str, overrides: Mapping[str, Any], rates_hz: Sequence[float]
+) -> tuple[float | None, dict[float, float]]:
+    """The lowest of ``rates_hz`` at which every zero-weight loop of the scenario is stable.
+
+    Args:
+        scenario: Shipped scenario name or TOML path.
+        overrides: Dotted-key overrides (without the rate keys).
+        rates_hz: Candidate control rates [Hz] (``plant.dt`` follows, :func:`rate_overrides`).
+
+    Returns:
+        ``(rate or None if none is stable, {rate: worst spectral radius})``.
+    """
+    from ccrobot.experiments.config import load_scenario
+
+    radii: dict[float, float] = {}
+    for hz in sorted(float(r) for r in rates_hz):
+        cfg = load_scenario(scenario, {**dict(overrides), **rate_overrides(hz)})
+        radii[hz] = max(spectral_radii(cfg).values())
+        if radii[hz] < 1.0:
+            return hz, radii
+    return None, radii

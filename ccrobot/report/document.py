@@ -256,6 +256,105 @@ def _workspace(specs: list[RunSpec], R: Results, n_grid: int) -> list:
     return [Fig("workspace", cap + note, F.png_bytes(fig))]
 
 
+def _yaw_gain(cfg: Any) -> tuple[float, float]:
+    """``(K_ψ, s_ψ)``: the zero-weight NN's yaw damping ``(K_v + ρ Z_M) s²`` and its task scale."""
+    from ccrobot.experiments.config import vector
+
+    n = len(cfg["trajectory.center"])
+    kv, rho, s = (
+        vector(cfg[k], n, k) for k in ("controller.kv", "controller.rho", "controller.task_scale")
+    )
+    zm = float(cfg["controller.zm"])
+    return float((kv[-1] + rho[-1] * zm) * s[-1] ** 2), float(s[-1])
+
+
+def _sampling_rate(R: Results) -> list:
+    """The sampling-rate study: spectral radius and measured error per rate, and what follows."""
+    from ccrobot.experiments.stability import zero_weight_loop
+
+    runs = sorted(R.group("sampling_rate"), key=lambda o: float(o.spec.params["rate_hz"]))
+    if not runs:
+        return [Para("No sampling-rate run in this set.")]
+    rows = []
+    J = K = None
+    for o in runs:
+        loop = zero_weight_loop(o.config)
+        J = float(loop.mass[-1, -1])
+        K, _ = _yaw_gain(o.config)
+        m = o.metrics or {}
+        rows.append(
+            [
+                f"{float(o.spec.params['rate_hz']):g}",
+                fmt(1e3 * loop.period),
+                fmt(loop.spectral_radius, 4),
+                fmt(K * loop.period / J),
+                fmt(float(np.min(loop.eigenvalues.real)), 3),
+                o.status,
+                _mm(R, o.spec.name, "rms_position_error_m"),
+                _mm(R, o.spec.name, "max_position_error_m"),
+                _mm(R, o.spec.name, "rms_orientation_error_rad"),
+                fmt(m.get("saturation_events")),
+            ]
+        )
+    spec0 = runs[0].spec
+    skip = ("duration", "control.rate_hz", "plant.dt", "metrics.eval_start", "metrics.eval_end")
+    sets = " ".join(f"--set {k}={v}" for k, v in spec0.overrides if k not in skip)
+    rates = " ".join(f"--rate {float(o.spec.params['rate_hz']):g}" for o in runs)
+    moved = [
+        f"{o.spec.name} ({o.spec.note})"
+        for o in R.outcomes.values()
+        if o.spec.note.startswith("run at ") and o.spec.group != "sampling_rate"
+    ]
+    ftc = R["free_to_contact"]
+    k_s, s_psi = _yaw_gain(ftc.config) if ftc is not None else (None, None)
+    return _fig(
+        "sampling_rate",
+        F.sampling_rate(R),
+        "The paper states no control rate (1 kHz is ccrobot's choice). With the paper's isotropic gains and no "
+        f"environment the zero-weight yaw loop is u_ψ = K_ψ r_ψ with K_ψ = K_v + ρ Z_M = {fmt(K)} N m s/rad on the "
+        f"platform's yaw inertia J_ψ = {fmt(J, 3)} kg m²: sampled with a zero-order hold the yaw-rate mode sits near "
+        "z = 1 − K_ψ T / J_ψ, unstable once K_ψ T / J_ψ > 2. Spectral radius (top) and measured error (bottom) per "
+        "rate; each run's window as the other runs.",
+        "no sampling-rate run has a result",
+    ) + [
+        Table(
+            [
+                "rate [Hz]",
+                "T [ms]",
+                "spectral radius",
+                "K_ψ T / J_ψ",
+                "most negative real eigenvalue",
+                "status",
+                "RMS position [mm]",
+                "max position [mm]",
+                "RMS orientation [mrad]",
+                "saturation events",
+            ],
+            rows,
+        ),
+        Para(
+            "The spectral radius is the one the command below prints (zero weights, linearized about rest at home, "
+            "exact ZOH of the plant; --learning adds the first-order weight update):"
+        ),
+        Code(f"ccrobot stability {spec0.scenario} {sets} {rates}"),
+        Para(
+            "A stable linear loop can still ring: an eigenvalue near −1 is a mode that alternates sign tick to tick, "
+            "which friction and the torque limits keep exciting (the saturation events). Consequence for the runs: "
+            "free_to_contact and the environment grid points run at the lowest studied rate whose spectral radius is "
+            "< 1, computed per run, without task_scale: "
+            + ("; ".join(moved) if moved else "none needed a higher rate")
+            + ". controller.task_scale stays an option, and it is a gain change, not only a change of coordinates: the "
+            "law works in s ⊙ x with the wrench s ⊙ F', so every yaw gain is multiplied by s² (s = 0.06: K_ψ = "
+            f"{fmt(K)} → {fmt(K * 0.06**2 if K is not None else None)} N m s/rad)."
+            + (
+                f" (free_to_contact here: s_ψ = {fmt(s_psi)}, K_ψ = {fmt(k_s)}.)"
+                if s_psi is not None
+                else ""
+            )
+        ),
+    ]
+
+
 def _history(info: SessionInfo) -> list[Para]:
     """Earlier sessions that computed runs (their wall times are the ones that measure the set)."""
     rows = [
@@ -471,6 +570,9 @@ def build_document(
                 )
             ],
         )
+    )
+    doc.sections.append(
+        Section("Sampling rate: the paper's gains in free space", _sampling_rate(R))
     )
     c7 = _claim(claims, "C7")
     doc.sections.append(

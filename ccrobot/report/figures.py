@@ -392,3 +392,41 @@ def trajectory_condition(robot, pts: np.ndarray) -> float:
         q = robot.inverse_kinematics(p, q_guess=q)
         worst = max(worst, robot.singularity_measure(q))
     return worst
+
+
+def sampling_rate(R: Results) -> Figure | None:
+    """The paper's gains in free space at each studied rate: spectral radius and measured error."""
+    from ccrobot.experiments.stability import zero_weight_loop
+
+    runs = sorted(R.group("sampling_rate"), key=lambda o: float(o.spec.params["rate_hz"]))
+    if not runs:
+        return None
+    hz = np.array([float(o.spec.params["rate_hz"]) for o in runs])
+    loops = [zero_weight_loop(o.config) for o in runs]
+    rho = np.array([loop.spectral_radius for loop in loops])
+    ring = np.array([float(np.min(loop.eigenvalues.real)) for loop in loops])
+    rms = np.array([1e3 * (o.metric("rms_position_error_m") or np.nan) for o in runs])
+    mx = np.array([1e3 * (o.metric("max_position_error_m") or np.nan) for o in runs])
+    fig = Figure(figsize=(7.5, 5.5))
+    ax1, ax2 = fig.subplots(2, 1, sharex=True)
+    ax1.semilogx(hz, rho, "o-", color="tab:purple", label="spectral radius max |z|")
+    ax1.semilogx(hz, ring, "v--", color="tab:red", label="most negative real eigenvalue")
+    for level in (1.0, -1.0):
+        ax1.axhline(level, color="k", ls=":", lw=1)
+    ax1.set_ylabel("zero-weight loop")
+    ax1.legend(fontsize=7)
+    ax1.set_title("Paper's gains in free space (no environment, no task scaling)")
+    ax2.loglog(hz, rms, "o-", label="RMS ‖(x, y) − (x_c, y_c)‖")
+    ax2.loglog(hz, mx, "s--", label="max")
+    for o, h, e in zip(runs, hz, rms, strict=True):
+        sat = (o.metrics or {}).get("saturation_events")
+        tag = "diverged" if o.status == "diverged" else f"{sat} sat." if sat else ""
+        if tag and np.isfinite(e):
+            ax2.annotate(tag, (h, e), textcoords="offset points", xytext=(4, 6), fontsize=7)
+    ax2.set_xlabel("control rate [Hz] (plant.dt = 1/rate)")
+    ax2.set_ylabel("position error [mm]")
+    ax2.legend(fontsize=7)
+    for ax in (ax1, ax2):
+        ax.grid(alpha=0.3, which="both")
+    fig.tight_layout()
+    return fig

@@ -22,6 +22,12 @@ Groups (paper section in brackets):
   without it, and the non-redundant 3RRR under the same failure.
 * ``ablation`` – the Fig. 3 NN with ``f̂`` left out of the force, and with the
   robust gain frozen at ``ρ Z_M`` (claim C8: learning separated from gain).
+* ``sampling_rate`` – the paper's gains in free space (no environment, no task
+  scaling) at :data:`SAMPLING_RATES_HZ`. ``free_to_contact`` (without
+  ``task_scale``) and every environment grid point run at the lowest studied
+  rate whose zero-weight spectral radius is < 1 (computed,
+  :func:`stable_rate_overrides`): 2 kHz where the attached environment adds
+  no mass on yaw (``Me = 0``), 1 kHz elsewhere.
 
 Budget rule: a sweep run whose plant needs more than
 :data:`STIFF_SUBSTEPS` RK4 sub-steps per control period (a stiff
@@ -32,6 +38,7 @@ platform rotation) costs that many times more CPU; it is shortened to
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from collections.abc import Mapping
@@ -40,6 +47,7 @@ from typing import Any
 
 from ccrobot.errors import ConfigError
 from ccrobot.experiments.config import ScenarioConfig, load_scenario
+from ccrobot.experiments.stability import rate_overrides
 
 #: Sub-steps per control period above which a sweep run counts as stiff (budget rule).
 STIFF_SUBSTEPS = 4.0
@@ -142,6 +150,7 @@ GROUPS: tuple[str, ...] = (
     "free_to_contact",
     "faults",
     "ablation",
+    "sampling_rate",
 )
 
 #: Learning ablations of the Fig. 3 NN (claim C8): run name → ``controller.ablation``
@@ -150,6 +159,46 @@ ABLATION: dict[str, str] = {
     "ablation_no_fhat": "no_fhat",
     "ablation_fixed_robust_gain": "fixed_robust_gain",
 }
+
+#: Control rates of the sampling-rate study [Hz] (``plant.dt`` follows: one plant step per tick).
+SAMPLING_RATES_HZ: tuple[float, ...] = (1000.0, 2000.0, 5000.0)
+#: The paper's gains in free space: no environment, no task scaling (sampling-rate study).
+FREE_SPACE: dict[str, Any] = {"environment.kind": "none", "controller.task_scale": 1.0}
+#: ``free_to_contact`` without the yaw task scaling of the shipped scenario.
+FREE_TO_CONTACT: dict[str, Any] = {"controller.task_scale": 1.0}
+
+
+@functools.lru_cache(maxsize=256)
+def _stable_rate(
+    scenario: str, overrides: tuple[tuple[str, Any], ...]
+) -> tuple[float | None, tuple[tuple[float, float], ...], float]:
+    from ccrobot.experiments.stability import lowest_stable_rate
+
+    rate, radii = lowest_stable_rate(scenario, dict(overrides), SAMPLING_RATES_HZ)
+    own = float(load_scenario(scenario, dict(overrides))["control.rate_hz"])
+    return rate, tuple(radii.items()), own
+
+
+def stable_rate_overrides(
+    scenario: str, overrides: Mapping[str, Any]
+) -> tuple[dict[str, float], str]:
+    """Rate keys of the lowest :data:`SAMPLING_RATES_HZ` rate whose zero-weight loop is stable.
+
+    The spectral radius is computed (:func:`~ccrobot.experiments.stability.lowest_stable_rate`),
+    not assumed. Returns ``({}, "")`` when that is the scenario's own rate (or no
+    studied rate is stable: then the note says so), else the rate keys and a note.
+    """
+    rate, radii, own = _stable_rate(scenario, tuple(sorted(overrides.items())))
+    text = ", ".join(f"{hz / 1e3:g} kHz: {r:.4g}" for hz, r in radii)
+    if rate is None:
+        return {}, f"no studied rate gives a stable zero-weight loop (spectral radius {text})"
+    if rate == own:
+        return {}, ""
+    return rate_overrides(rate), (
+        f"run at {rate / 1e3:g} kHz, the lowest studied rate whose zero-weight spectral radius is < 1 "
+        f"(spectral radius {text})"
+    )
+
 
 #: Fault runs: name → overrides of the shipped ``actuator_failure`` scenario (issue 8, claim C9).
 #: The shipped scenario uses the bounded QP; the min-norm variants are the comparison
@@ -253,9 +302,15 @@ def paper_run_set(quick: bool = False, budget: bool = True) -> list[RunSpec]:
     specs: list[RunSpec] = []
     for name, (scenario, group) in HEADLINE.items():
         dur = d.free_to_contact_s if name == "free_to_contact" else d.headline_s
-        specs.append(
-            RunSpec(name, scenario, tuple({"duration": dur, **ev}.items()), group, headline=True)
+        extra, note = (
+            stable_rate_overrides(scenario, FREE_TO_CONTACT)
+            if name == "free_to_contact"
+            else ({}, "")
         )
+        if name == "free_to_contact":
+            extra = {**FREE_TO_CONTACT, **extra}
+        over = {"duration": dur, **extra, **ev}
+        specs.append(RunSpec(name, scenario, tuple(over.items()), group, headline=True, note=note))
     for kp in d.kp_values:
         specs.append(
             RunSpec(
@@ -278,13 +333,9 @@ def paper_run_set(quick: bool = False, budget: bool = True) -> list[RunSpec]:
                 )
             )
     for me, be, ke in itertools.product(d.env_Me, d.env_Be, d.env_Ke):
-        ov = {
-            "duration": d.sweep_s,
-            "environment.Me": me,
-            "environment.Be": be,
-            "environment.Ke": ke,
-            **ev,
-        }
+        point = {"environment.Me": me, "environment.Be": be, "environment.Ke": ke}
+        rate, note = stable_rate_overrides("nn_position", point)
+        ov = {"duration": d.sweep_s, **point, **rate, **ev}
         specs.append(
             RunSpec(
                 f"env_Me{me:g}_Be{be:g}_Ke{ke:g}",
@@ -292,6 +343,7 @@ def paper_run_set(quick: bool = False, budget: bool = True) -> list[RunSpec]:
                 tuple(ov.items()),
                 "environment",
                 params={"Me": me, "Be": be, "Ke": ke},
+                note=note,
             )
         )
     for name, ov in FAULTS.items():
@@ -303,6 +355,17 @@ def paper_run_set(quick: bool = False, budget: bool = True) -> list[RunSpec]:
                 tuple(over.items()),
                 "faults",
                 params={"fault_time": d.sweep_s / 2},
+            )
+        )
+    for hz in SAMPLING_RATES_HZ:
+        over = {"duration": d.sweep_s, **FREE_SPACE, **rate_overrides(hz), **ev}
+        specs.append(
+            RunSpec(
+                f"sampling_rate_{hz / 1e3:g}khz",
+                "nn_position",
+                tuple(over.items()),
+                "sampling_rate",
+                params={"rate_hz": hz},
             )
         )
     for name, ablation in ABLATION.items():
@@ -334,4 +397,5 @@ def durations_for(quick: bool) -> Durations:
 def estimated_cost(spec: RunSpec, cfg: ScenarioConfig) -> float:
     """Rough CPU seconds of a run with the numpy engine (to schedule the longest first)."""
     factor = 1.2 if cfg["controller.type"] == "nn" else 1.0
-    return float(cfg["duration"]) * factor * max(1.0, spec.substeps)
+    ticks = float(cfg["control.rate_hz"]) / 1000.0  # control ticks per simulated ms
+    return float(cfg["duration"]) * factor * ticks * max(1.0, spec.substeps)

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+from ccrobot.errors import ConfigError
 from ccrobot.experiments.build import (
     controller_from_config,
     plant_from_config,
@@ -22,7 +23,10 @@ from ccrobot.experiments.build import (
 from ccrobot.experiments.config import load_scenario, scenario_names
 from ccrobot.experiments.runner import run_scenario
 from ccrobot.experiments.stability import (
+    lowest_stable_rate,
     plant_discretization,
+    rate_overrides,
+    spectral_radii,
     zero_weight_loop,
     zero_weight_spectral_radius,
 )
@@ -245,3 +249,55 @@ def test_wall_contact_verdict_decides_bouncing_or_settling(damping):
         assert contact_fraction == 1.0 and np.max(fy) < 2.0  # measured: 1.0, max 1.4 N
     if damping == 5.0:
         assert rho > 1.0  # documents the shipped scenario (see the report of issue 5)
+
+
+def test_sampling_rate_known_answers():
+    """The paper's free-space gains: the yaw-rate mode ``z ≈ 1 − K T / J`` (K = 20, J = 0.00544)
+    leaves the unit circle at 1 kHz (z ≈ −2.76) and is inside from 2 kHz (z ≈ −0.83);
+    the lowest stable studied rate is 2 kHz, and with environment (44) attached 1 kHz."""
+    rates = (1000.0, 2000.0, 5000.0)
+    rate, radii = lowest_stable_rate("nn_position", PAPER_FREE_SPACE, rates)
+    assert rate == 2000.0
+    assert radii[1000.0] == pytest.approx(2.7633, abs=1e-3)
+    assert radii[2000.0] < 1.0
+    loop = zero_weight_loop(
+        load_scenario("nn_position", {**PAPER_FREE_SPACE, **rate_overrides(2e3)})
+    )
+    K, J = 20.0, float(loop.mass[2, 2])
+    # forward-Euler estimate of the yaw-rate mode: 1 − K T / J = −0.84 (measured −0.834)
+    assert float(np.min(loop.eigenvalues.real)) == pytest.approx(1.0 - K * 5e-4 / J, abs=0.02)
+    assert lowest_stable_rate("nn_position", {}, rates)[0] == 1000.0
+    # wall scenarios: both contact states are checked
+    cfg = load_scenario("free_to_contact", {"controller.task_scale": 1.0, **rate_overrides(2e3)})
+    assert set(spectral_radii(cfg)) == {"free", "wall"}
+    assert lowest_stable_rate("nn_position", PAPER_FREE_SPACE, (1000.0,)) == (
+        None,
+        {1000.0: radii[1000.0]},
+    )
+    with pytest.raises(ConfigError, match="rate_hz"):
+        rate_overrides(0.0)
+
+
+def test_stability_command(capsys):
+    from ccrobot.cli import main
+
+    rc = main(
+        [
+            "stability",
+            "nn_position",
+            "--set",
+            "environment.kind=none",
+            "--rate",
+            "1000",
+            "--rate",
+            "2000",
+        ]
+    )
+    out = capsys.readouterr().out.splitlines()
+    assert rc == 0 and len(out) == 2
+    assert "T = 0.001 s: spectral radius 2.76" in out[0] and "UNSTABLE" in out[0]
+    assert "T = 0.0005 s" in out[1] and "(stable)" in out[1]
+    rc = main(["stability", "free_to_contact", "--json"])
+    rows = __import__("json").loads(capsys.readouterr().out)
+    assert rc == 0 and [r["contact"] for r in rows] == ["free", "wall"]
+    assert all(r["stable"] for r in rows)  # the shipped scenario (task_scale on yaw) at 1 kHz

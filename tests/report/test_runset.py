@@ -1,0 +1,53 @@
+"""Tests of ccrobot/report/runset.py: the run set's groups and the rates it computes."""
+
+from __future__ import annotations
+
+from ccrobot.report.runset import (
+    ABLATION,
+    FAULTS,
+    SAMPLING_RATES_HZ,
+    paper_run_set,
+    stable_rate_overrides,
+)
+
+
+def test_sampling_rate_group_and_computed_rates():
+    specs = {s.name: s for s in paper_run_set(quick=True)}
+    rates = sorted(
+        dict(s.overrides)["control.rate_hz"] for s in specs.values() if s.group == "sampling_rate"
+    )
+    assert rates == sorted(SAMPLING_RATES_HZ)
+    for s in specs.values():
+        ov = dict(s.overrides)
+        if s.group == "sampling_rate":
+            assert ov["plant.dt"] == 1.0 / ov["control.rate_hz"]
+            assert ov["environment.kind"] == "none" and ov["controller.task_scale"] == 1.0
+    # free_to_contact without task scaling, and the Me = Be = 0 grid points: 2 kHz (computed)
+    ftc = dict(specs["free_to_contact"].overrides)
+    assert ftc["controller.task_scale"] == 1.0 and ftc["control.rate_hz"] == 2000.0
+    assert "spectral radius" in specs["free_to_contact"].note
+    for name, s in specs.items():
+        if s.group == "environment" and not name.endswith("_scaled"):
+            rate = dict(s.overrides).get("control.rate_hz", 1000.0)
+            me, be = s.params["Me"], s.params["Be"]
+            assert rate == (2000.0 if me == 0 and be == 0 else 1000.0), name
+    # at the scenario's own rate nothing is added
+    assert stable_rate_overrides("nn_position", {}) == ({}, "")
+
+
+def test_ablation_and_fault_runs():
+    specs = {s.name: s for s in paper_run_set(quick=True)}
+    fig3 = dict(specs["fig3_nn_position"].overrides)
+    for name, ablation in ABLATION.items():
+        ov = dict(specs[name].overrides)
+        assert specs[name].scenario == "nn_position" and ov["controller.ablation"] == ablation
+        assert ov["duration"] == fig3["duration"]
+        assert ov.get("metrics.eval_start") == fig3.get("metrics.eval_start")
+    # the shipped actuator_failure uses the bounded QP; every fault run names its split
+    assert {n: ov["redundancy.method"] for n, ov in FAULTS.items()} == {
+        "fault_4rrr_aware": "min_norm",
+        "fault_4rrr_aware_qp": "bounded_qp",
+        "fault_4rrr_unaware": "min_norm",
+        "fault_3rrr_unaware": "min_norm",
+    }
+    assert specs["fault_4rrr_aware_qp"].config()["redundancy.method"] == "bounded_qp"
