@@ -78,8 +78,11 @@ def _fig(name: str, fig: Figure | None, caption: str, missing: str) -> list:
 def _claim_cells(c: dict[str, Any]) -> tuple[str, str]:
     m, t, o, pv = c["measured"], c["threshold"], c["op"], c.get("part_verdicts", {})
     if len(m) <= 6:
-        meas = "; ".join(f"{k} = {fmt(v)}" for k, v in m.items()) or "nothing measured"
-        thr = "; ".join(f"{k} {o[k]} {fmt(t[k])}" for k in m)
+        meas = (
+            "; ".join(f"{k} = {fmt(v)}" + ("" if k in t else " (reported)") for k, v in m.items())
+            or "nothing measured"
+        )
+        thr = "; ".join(f"{k} {o[k]} {fmt(t[k])}" for k in m if k in t)
         return meas, thr
     n_pass = sum(1 for v in pv.values() if v == "PASS")
     failing = [k for k, v in pv.items() if v != "PASS"]
@@ -88,7 +91,14 @@ def _claim_cells(c: dict[str, Any]) -> tuple[str, str]:
         if failing
         else ""
     )
-    rules = sorted({f"{k.split('.')[-1]} {o[k]} {fmt(t[k])}" for k in m})
+    rules = sorted(
+        {
+            f"{k.split('.')[-1]} {o[k]} "
+            + ("scaled" if "_scaled." in k and o[k] != "==" else fmt(t[k]))
+            for k in m
+            if k in t
+        }
+    )
     return meas, "; ".join(rules)
 
 
@@ -96,11 +106,86 @@ def claims_table(claims: list[dict[str, Any]]) -> Table:
     rows = []
     for c in claims:
         meas, thr = _claim_cells(c)
-        rows.append([c["id"], c["claim"], c["paper_says"], meas, thr, c["verdict"]])
+        w = c.get("eval_window_s")
+        win = f"[{fmt(w[0])}, {fmt(w[1])}]" if w else "—"
+        rows.append([c["id"], c["claim"], c["paper_says"], meas, thr, win, c["verdict"]])
     return Table(
-        ["id", "claim (rule)", "paper says", "measured", "threshold", "verdict"],
+        ["id", "claim (rule)", "paper says", "measured", "threshold", "window [s]", "verdict"],
         rows,
-        verdict_column=5,
+        verdict_column=6,
+    )
+
+
+#: Runs whose first 2 s are reported (headline runs and the shipped actuator-failure scenario).
+TRANSIENT_RUNS: tuple[tuple[str, str], ...] = (
+    ("C2", "fig2_pd"),
+    ("C2", "fig3_nn_position"),
+    ("C2", "fig3_nn_position_frozen"),
+    ("C6", "fig4_nn_force"),
+    ("C7", "free_to_contact"),
+    ("C9", "fault_4rrr_aware"),
+    ("C9", "fault_4rrr_aware_qp"),
+)
+
+
+def transients_table(claims: list[dict[str, Any]]) -> Table:
+    """The first 2 s of the headline runs (from the claims' ``first_2s`` evidence)."""
+    rows = []
+    by_id = {c["id"]: c for c in claims}
+    for cid, name in TRANSIENT_RUNS:
+        tr = (by_id.get(cid, {}).get("evidence", {}).get("first_2s") or {}).get(name)
+        if tr is None:
+            continue
+        settle = tr.get("force_settling_s")
+        rows.append(
+            [
+                name,
+                fmt(tr["window_s"]),
+                fmt(tr.get("max_error_mm")),
+                fmt(tr.get("rms_error_mm")),
+                fmt(tr.get("force_overshoot_N")),
+                "not settled" if tr.get("force_settled") is False else fmt(settle),
+            ]
+        )
+    return Table(
+        [
+            "run",
+            "window [s]",
+            "max error [mm]",
+            "RMS error [mm]",
+            "force overshoot [N]",
+            "force settling [s] (5 % of F_d)",
+        ],
+        rows,
+    )
+
+
+def _c2_table(c2: dict[str, Any]) -> Table:
+    """C2 on equal terms: RMS position error per setting and controller (environment (44))."""
+    rows = []
+    for setting in ("tracking", "impedance"):
+        e = c2["evidence"].get(setting) or {}
+        errs = e.get("rms_position_error_mm", {})
+        rows.append(
+            [
+                setting,
+                f"x_{e.get('error_against', '?')[-1]}",
+                *(fmt(v) for v in errs.values()),
+                fmt(c2["measured"].get(f"nn_over_pd_{setting}")),
+                fmt(c2["measured"].get(f"nn_over_frozen_{setting}")),
+            ]
+        )
+    return Table(
+        [
+            "setting (env. 44)",
+            "error against",
+            "NN [mm]",
+            "FL-PD [mm]",
+            "frozen [mm]",
+            "NN / PD (judged)",
+            "NN / frozen (reported)",
+        ],
+        rows,
     )
 
 
@@ -428,8 +513,9 @@ def build_document(
             + _fig(
                 "fig2_kp_sweep",
                 F.kp_sweep(R),
-                f"Paper: Kp ≥ 400 for an error below 1 mm. Measured: smallest Kp from which the RMS error stays below 1 mm: "
-                f"{fmt(c1['measured'].get('smallest_kp_below_1mm'))} (RMS error per Kp [mm]: "
+                f"Paper: Kp ≥ 400 for an error below 1 mm. Measured: the RMS error crosses 1 mm at Kp = "
+                f"{fmt(c1['measured'].get('kp_at_1mm'))} (log-log interpolation; smallest sweep Kp from which it stays below: "
+                f"{fmt(c1['evidence'].get('smallest_kp_below_1mm'))}; RMS error per Kp [mm]: "
                 + ", ".join(
                     f"{k}: {fmt(v)}"
                     for k, v in c1["evidence"].get("rms_position_error_mm_by_kp", {}).items()
@@ -449,11 +535,16 @@ def build_document(
                 "Paper Fig. 3: the NN impedance position controller (10 hidden neurons, Λ = 100, Kv = 10, ρ = 1, ZM = 10, η1 = 50, "
                 "η2 = 10, k = 0.1, impedance (45), environment (44)) tracks better than PD and needs no offline training. "
                 f"Measured: RMS position error {_mm(R, 'fig3_nn_position', 'rms_position_error_m')} mm against x_c "
-                f"(frozen twin {_mm(R, 'fig3_nn_position_frozen', 'rms_position_error_m')} mm, PD {_mm(R, 'fig2_pd', 'rms_position_error_m')} mm; "
-                f"{_window_text(R, 'fig3_nn_position')}); C2 {c2['verdict']}. Learning: first/last window RMS "
+                f"(frozen twin {_mm(R, 'fig3_nn_position_frozen', 'rms_position_error_m')} mm, PD of Fig. 2 in free space "
+                f"{_mm(R, 'fig2_pd', 'rms_position_error_m')} mm; {_window_text(R, 'fig3_nn_position')}). On equal terms (C2, "
+                f"table below): NN/PD {fmt(c2['measured'].get('nn_over_pd_tracking'))} tracking x_d without the filter, "
+                f"{fmt(c2['measured'].get('nn_over_pd_impedance'))} behind filter (45); NN/frozen "
+                f"{fmt(c2['measured'].get('nn_over_frozen_tracking'))} / {fmt(c2['measured'].get('nn_over_frozen_impedance'))}; "
+                f"C2 {c2['verdict']}. Learning: first/last window RMS "
                 f"{fmt(c8['evidence'].get('nn_first_window_rms_mm'))} / {fmt(c8['evidence'].get('nn_last_window_rms_mm'))} mm; C8 {c8['verdict']}.",
                 "run fig3_nn_position has no result",
-            ),
+            )
+            + [_c2_table(c2)],
         )
     )
     c6 = _claim(claims, "C6")
@@ -465,7 +556,7 @@ def build_document(
                 F.fig4_force(R),
                 "Paper Fig. 4: force in Y (FY = 1 N) with X and Ψ tracking (41), (43), desired force divided by the online stiffness "
                 f"estimate. Measured: mean F_y = {fmt(c6['evidence'].get('mean_force_N'))} N (RMS force error "
-                f"{fmt(c6['evidence'].get('rms_force_error_N'))} N), RMS x error {fmt(c6['measured'].get('x_rms_error_mm'))} mm, "
+                f"{fmt(c6['measured'].get('force_rms_error_N'))} N), RMS x error {fmt(c6['measured'].get('x_rms_error_mm'))} mm, "
                 f"ψ error {fmt(c6['measured'].get('psi_rms_error_mrad'))} mrad ({_window_text(R, 'fig4_nn_force')}); C6 {c6['verdict']}.",
                 "run fig4_nn_force has no result",
             ),
@@ -475,7 +566,7 @@ def build_document(
 
     c3, c4 = _claim(claims, "C3"), _claim(claims, "C4")
     rob_rows = []
-    for ctrl in ("pd", "nn"):
+    for ctrl in ("nn", "frozen", "pd"):
         for v in ROBUSTNESS:
             n = f"robust_{ctrl}_{v}"
             o = R[n]
@@ -502,7 +593,8 @@ def build_document(
                 + ", ".join(f"{k} {fmt(v)}" for k, v in c3["measured"].items())
                 + f"); C4 {c4['verdict']} (NN ratios "
                 + ", ".join(f"{k} {fmt(v)}" for k, v in c4["measured"].items())
-                + "). PD ratios are in claims.json.",
+                + "). The NN, its frozen twin and the FL-PD all run in environment (44) behind filter (45); frozen and PD "
+                "ratios are in claims.json.",
                 "no robustness result",
             )
             + [
@@ -534,6 +626,7 @@ def build_document(
             _mm(R, o.spec.name, "rms_position_error_m"),
             _mm(R, o.spec.name, "rms_orientation_error_rad"),
             fmt((o.metrics or {}).get("saturation_events")),
+            fmt(o.spec.params.get("amplitude_scale", 1.0)),
             o.spec.note,
         ]
         for o in env
@@ -564,6 +657,7 @@ def build_document(
                         "RMS position [mm]",
                         "RMS orientation [mrad]",
                         "saturation events",
+                        "amplitude scale",
                         "note",
                     ],
                     env_rows,
@@ -604,6 +698,20 @@ def build_document(
                 f"{fmt(c9['evidence'].get('aware_qp.before_rms_mm'))} mm); C9 {c9['verdict']}.",
                 "no fault run has a result",
             ),
+        )
+    )
+    doc.sections.append(
+        Section(
+            "Transients: the first 2 s",
+            [
+                Para(
+                    "Every evaluation window starts at 2 s (the claims state theirs); these are the learning and estimator "
+                    "transients before it: position error against x_c, and on the force-controlled axis the overshoot "
+                    "max(0, max sign(F_d)(F − F_d)) and the time after which |F − F_d| stays within 5 % of F_d (— where "
+                    "there is no force reference)."
+                ),
+                transients_table(claims),
+            ],
         )
     )
     doc.sections.append(

@@ -12,10 +12,19 @@ Groups (paper section in brackets):
 * ``kp_sweep`` – FL-PD Kp sweep: where the RMS error drops below 1 mm (Sec. 4);
 * ``fig3`` – NN impedance position control and its frozen-weight twin (Fig. 3);
 * ``fig4`` – NN impedance position/force control, FY = 1 N (Fig. 4);
-* ``robustness`` – constant and sine disturbances, ``plant.mass_scale`` 0.2
-  and 0.8 (both readings of "reduced by 80 %"), for PD and NN, each with a
-  nominal twin of the same duration;
-* ``environment`` – grid over Me, Be, Ke on ``nn_position``;
+* ``comparison`` – claim C2 on equal terms: the Fig. 2 FL-PD, the NN and its
+  frozen twin all in environment (44), (a) *tracking*: no impedance filter,
+  against x_d; (b) *impedance*: filter (45) in front of every controller,
+  against x_c (the NN and frozen runs of (b) are ``fig3_*``);
+* ``robustness`` – constant and sine disturbances on every actuator (the
+  paper's) and the same amplitude on actuator 1 only (``one_*``),
+  ``plant.mass_scale`` 0.2 and 0.8 (both readings of "reduced by 80 %"), for
+  the NN, its frozen twin and the FL-PD, all in environment (44) behind filter
+  (45), each with a nominal twin of the same duration;
+* ``environment`` – grid over Me, Be, Ke on ``nn_position``; a grid point whose
+  impedance is not achievable at the paper's amplitude
+  (:func:`~ccrobot.report.claims.achievability.impedance_achievable`) is also
+  run at amplitude × limit / (1.1 × predicted peak torque) (``*_scaled``);
 * ``free_to_contact`` – free motion into a wall with the same controller;
 * ``faults`` – actuator 2 free-wheels halfway through (``actuator_failure``):
   4RRR with fault-aware redistribution (min-norm and torque-limit-aware QP),
@@ -66,6 +75,8 @@ class Durations:
         short_eval_start_s: ``metrics.eval_start`` of shortened runs [s].
         free_to_contact_s: Duration of ``free_to_contact`` [s].
         kp_values: Kp of the FL-PD sweep [1/s²].
+        kp_sweep_s: Duration of the Kp sweep runs [s] (both sets: the full evaluation window).
+        kp_eval_start_s: ``metrics.eval_start`` of the Kp sweep runs; ``None`` keeps the scenario's [s].
         env_Me / env_Be / env_Ke: Environment grid (isotropic, paper eq. 44 form).
         section2_instances: Random instances of the Section-2 verification.
         workspace_grid: Points per side of the workspace map.
@@ -78,6 +89,8 @@ class Durations:
     short_eval_start_s: float
     free_to_contact_s: float
     kp_values: tuple[float, ...]
+    kp_sweep_s: float
+    kp_eval_start_s: float | None
     env_Me: tuple[float, ...]  # noqa: N815 - paper symbol
     env_Be: tuple[float, ...]  # noqa: N815 - paper symbol
     env_Ke: tuple[float, ...]  # noqa: N815 - paper symbol
@@ -93,6 +106,8 @@ FULL = Durations(
     short_eval_start_s=0.25,
     free_to_contact_s=10.0,
     kp_values=(100.0, 200.0, 300.0, 400.0, 500.0, 600.0, 800.0),
+    kp_sweep_s=5.0,
+    kp_eval_start_s=None,
     env_Me=(0.0, 0.45, 0.9),
     env_Be=(0.0, 50.0, 100.0),
     env_Ke=(0.0, 9.0, 18.0),
@@ -108,6 +123,9 @@ QUICK = Durations(
     short_eval_start_s=0.25,
     free_to_contact_s=1.5,
     kp_values=(200.0, 400.0, 800.0),
+    # C1 is judged on the full run's window [2, 5] s (FL-PD runs are cheap)
+    kp_sweep_s=5.0,
+    kp_eval_start_s=None,
     env_Me=(0.0, 0.9),
     env_Be=(0.0,),
     env_Ke=(0.0, 18.0),
@@ -124,12 +142,51 @@ ROBUSTNESS: dict[str, dict[str, Any]] = {
         "disturbance.amplitude": 0.2,
         "disturbance.frequency_hz": 10.0,
     },
+    "one_dist_constant": {
+        "disturbance.kind": "constant",
+        "disturbance.amplitude": [0.2, 0.0, 0.0, 0.0],
+    },
+    "one_dist_sine": {
+        "disturbance.kind": "sine",
+        "disturbance.amplitude": [0.2, 0.0, 0.0, 0.0],
+        "disturbance.frequency_hz": 10.0,
+    },
     "mass_0.2": {"plant.mass_scale": 0.2},
     "mass_0.8": {"plant.mass_scale": 0.8},
 }
 
-#: Robustness controllers: short name → shipped scenario.
-ROBUST_CONTROLLERS: dict[str, str] = {"pd": "pd", "nn": "nn_position"}
+#: Environment (44) attached and impedance (45), the Fig. 3 setting (paper Sec. 4).
+ENV_44: dict[str, Any] = {
+    "environment.kind": "mass_spring_damper",
+    "environment.Me": 0.5,
+    "environment.Be": 1.0,
+    "environment.Ke": 10.0,
+    "environment.attached": True,
+}
+IMPEDANCE_45: dict[str, Any] = {
+    "impedance.enabled": True,
+    "impedance.Md": 1.0,
+    "impedance.Bd": 20.0,
+    "impedance.Kd": 500.0,
+}
+
+#: Robustness controllers: short name → (shipped scenario, overrides); all in
+#: environment (44) behind filter (45), so they differ only in the controller.
+ROBUST_CONTROLLERS: dict[str, tuple[str, dict[str, Any]]] = {
+    "nn": ("nn_position", {}),
+    "frozen": ("nn_position_frozen", {}),
+    "pd": ("pd", {**ENV_44, **IMPEDANCE_45}),
+}
+
+#: Claim C2 on equal terms: run name → (shipped scenario, overrides), all in environment (44).
+#: The impedance setting's NN and frozen runs are the headline ``fig3_*`` runs.
+COMPARISON: dict[str, tuple[str, dict[str, Any]]] = {
+    "c2_pd_tracking": ("pd", {**ENV_44, "impedance.enabled": False}),
+    "c2_nn_tracking": ("nn_position", {"impedance.enabled": False}),
+    "c2_frozen_tracking": ("nn_position_frozen", {"impedance.enabled": False}),
+    "c2_pd_impedance": ("pd", {**ENV_44, **IMPEDANCE_45}),
+}
+
 
 #: Headline runs: run name → shipped scenario.
 HEADLINE: dict[str, tuple[str, str]] = {
@@ -143,6 +200,7 @@ HEADLINE: dict[str, tuple[str, str]] = {
 GROUPS: tuple[str, ...] = (
     "fig2",
     "kp_sweep",
+    "comparison",
     "fig3",
     "fig4",
     "robustness",
@@ -311,23 +369,34 @@ def paper_run_set(quick: bool = False, budget: bool = True) -> list[RunSpec]:
             extra = {**FREE_TO_CONTACT, **extra}
         over = {"duration": dur, **extra, **ev}
         specs.append(RunSpec(name, scenario, tuple(over.items()), group, headline=True, note=note))
+    for name, (scenario, ov) in COMPARISON.items():
+        specs.append(
+            RunSpec(
+                name,
+                scenario,
+                tuple({"duration": d.headline_s, **ov, **ev}.items()),
+                "comparison",
+                params={"setting": name.rsplit("_", 1)[1]},
+            )
+        )
+    kp_ev = {} if d.kp_eval_start_s is None else {"metrics.eval_start": d.kp_eval_start_s}
     for kp in d.kp_values:
         specs.append(
             RunSpec(
                 f"kp_sweep_{kp:g}",
                 "pd",
-                tuple({"duration": d.sweep_s, "controller.kp": kp, **ev}.items()),
+                tuple({"duration": d.kp_sweep_s, "controller.kp": kp, **kp_ev}.items()),
                 "kp_sweep",
                 params={"kp": kp},
             )
         )
-    for ctrl, scenario in ROBUST_CONTROLLERS.items():
+    for ctrl, (scenario, ctrl_ov) in ROBUST_CONTROLLERS.items():
         for variant, ov in ROBUSTNESS.items():
             specs.append(
                 RunSpec(
                     f"robust_{ctrl}_{variant}",
                     scenario,
-                    tuple({"duration": d.sweep_s, **ov, **ev}.items()),
+                    tuple({"duration": d.sweep_s, **ctrl_ov, **ov, **ev}.items()),
                     "robustness",
                     params={"controller": ctrl, "variant": variant},
                 )
@@ -346,6 +415,7 @@ def paper_run_set(quick: bool = False, budget: bool = True) -> list[RunSpec]:
                 note=note,
             )
         )
+    specs += scaled_environment_runs([s for s in specs if s.group == "environment"])
     for name, ov in FAULTS.items():
         over = {"duration": d.sweep_s, "faults.time": d.sweep_s / 2, **ov, **ev}
         specs.append(
@@ -379,6 +449,39 @@ def paper_run_set(quick: bool = False, budget: bool = True) -> list[RunSpec]:
         specs = [apply_budget(s, d) for s in specs]
     check_unique(specs)
     return specs
+
+
+def scaled_environment_runs(grid: list[RunSpec]) -> list[RunSpec]:
+    """Claim C5: every grid point whose impedance is not achievable at the paper's amplitude, again
+    at amplitude × s with ``s = 1 / (ACHIEVABLE_MARGIN × peak torque / limit)`` (name ``<point>_scaled``).
+
+    The required torque is nearly linear in the amplitude (inertial, damping and
+    spring terms; the velocity-quadratic bias is small), so the scaled point is
+    predicted to need ≈ limit / 1.1. ``params`` carry ``amplitude_scale`` (s) and
+    ``peak_over_limit`` at the paper's amplitude.
+    """
+    from ccrobot.experiments.config import vector
+    from ccrobot.report.claims.achievability import impedance_achievable
+    from ccrobot.report.claims.thresholds import ACHIEVABLE_MARGIN
+
+    out: list[RunSpec] = []
+    for spec in grid:
+        cfg = spec.config()
+        ok, peak = impedance_achievable(cfg)
+        if ok or not peak > 0:
+            continue
+        scale = 1.0 / (ACHIEVABLE_MARGIN * peak)
+        amp = vector(
+            cfg["trajectory.amplitude"], len(cfg["trajectory.center"]), "trajectory.amplitude"
+        )
+        out.append(
+            replace(
+                spec.with_overrides({"trajectory.amplitude": [float(a) * scale for a in amp]}),
+                name=f"{spec.name}_scaled",
+                params={**spec.params, "amplitude_scale": scale, "peak_over_limit": peak},
+            )
+        )
+    return out
 
 
 def check_unique(specs: list[RunSpec]) -> None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import contextlib
 import io
 import json
+import math
 import re
 import shutil
 from pathlib import Path
@@ -95,7 +96,9 @@ def test_claims_validate_and_verdicts_follow_from_numbers(quick):
     validate_claims(claims)
     assert [c["id"] for c in claims] == [f"C{i}" for i in range(1, 10)]
     for c in claims:
-        assert c["verdict"] == verdict(c["measured"], c["threshold"], c["op"]), c["id"]
+        judged = {k: c["measured"][k] for k in c["threshold"]}
+        assert set(judged) | set(c["reported"]) == set(c["measured"]), c["id"]
+        assert c["verdict"] == verdict(judged, c["threshold"], c["op"]), c["id"]
         for part, pv in c["part_verdicts"].items():
             assert pv == (
                 "PASS"
@@ -112,17 +115,89 @@ def test_claims_validate_and_verdicts_follow_from_numbers(quick):
             ]
     kps = sorted(errs)
     expect = next((k for i, k in enumerate(kps) if all(errs[j] < 1e-3 for j in kps[i:])), None)
-    assert by_id["C1"]["measured"]["smallest_kp_below_1mm"] == expect
-    # C2 ratio from metrics.json
+    assert by_id["C1"]["evidence"]["smallest_kp_below_1mm"] == expect
+    # C1 crossing: log-log between the bracketing sweep points, recomputed here
+    k_cross = by_id["C1"]["measured"]["kp_at_1mm"]
+    if expect is not None and expect != kps[0]:
+        k0, k1 = kps[kps.index(expect) - 1], expect
+        e0, e1 = errs[k0], errs[k1]
+        lk = math.log(k0) + math.log(1e-3 / e0) * math.log(k1 / k0) / math.log(e1 / e0)
+        assert k_cross == pytest.approx(math.exp(lk), rel=1e-12)
+        assert k0 < k_cross <= k1
+    else:
+        assert k_cross is None
+    # C1 is judged on the full run's window (quick sweeps are not indicative)
+    assert by_id["C1"]["eval_window_s"] == [2.0, 5.0]
+    # C2 ratios from metrics.json, both settings in environment (44)
     m = {
         n: json.loads((out / "runs" / n / "metrics.json").read_text())
-        for n in ("fig3_nn_position", "fig2_pd")
+        for n in (
+            "fig3_nn_position",
+            "fig3_nn_position_frozen",
+            "c2_pd_impedance",
+            "c2_nn_tracking",
+            "c2_pd_tracking",
+            "c2_frozen_tracking",
+        )
     }
-    ratio = m["fig3_nn_position"]["rms_position_error_m"] / m["fig2_pd"]["rms_position_error_m"]
-    assert by_id["C2"]["measured"]["nn_over_pd"] == pytest.approx(ratio, rel=1e-12)
-    # C6 force error from metrics.json
-    f = json.loads((out / "runs" / "fig4_nn_force" / "metrics.json").read_text())["mean_force_N"]
-    assert by_id["C6"]["measured"]["force_mean_error_N"] == pytest.approx(abs(f - 1.0), abs=1e-12)
+    c2 = by_id["C2"]
+    key = "rms_position_error_m"
+    imp = m["fig3_nn_position"][key] / m["c2_pd_impedance"][key]
+    assert c2["measured"]["nn_over_pd_impedance"] == pytest.approx(imp, rel=1e-12)
+    key = "rms_position_error_desired_m"
+    trk = m["c2_nn_tracking"][key] / m["c2_pd_tracking"][key]
+    assert c2["measured"]["nn_over_pd_tracking"] == pytest.approx(trk, rel=1e-12)
+    frz = m["c2_nn_tracking"][key] / m["c2_frozen_tracking"][key]
+    assert c2["measured"]["nn_over_frozen_tracking"] == pytest.approx(frz, rel=1e-12)
+    assert set(c2["threshold"]) == {"nn_over_pd_tracking", "nn_over_pd_impedance"}
+    assert set(c2["reported"]) == {"nn_over_frozen_tracking", "nn_over_frozen_impedance"}
+    # C3: the one-actuator parts and the frozen-twin comparison are judged
+    c3 = by_id["C3"]
+    assert c3["op"]["one_actuator.dist_constant.position_ratio"] == "<="
+    assert c3["threshold"]["dist_sine.orientation_ratio_over_frozen"] == pytest.approx(1.1)
+    # C6 force errors from metrics.json
+    f = json.loads((out / "runs" / "fig4_nn_force" / "metrics.json").read_text())
+    c6 = by_id["C6"]["measured"]
+    assert c6["force_mean_error_N"] == pytest.approx(abs(f["mean_force_N"] - 1.0), abs=1e-12)
+    assert c6["force_rms_error_N"] == pytest.approx(f["rms_force_error_N"], abs=1e-12)
+    # every claim states its window; headline runs report their first 2 s
+    for c in claims:
+        w = c["eval_window_s"]
+        assert isinstance(w, list) and len(w) == 2 and 0.0 <= w[0] < w[1], c["id"]
+    for cid, name in (("C2", "fig2_pd"), ("C6", "fig4_nn_force"), ("C7", "free_to_contact")):
+        tr = by_id[cid]["evidence"]["first_2s"][name]
+        assert tr["window_s"][0] == 0.0 and tr["max_error_mm"] >= tr["rms_error_mm"] > 0.0
+    assert by_id["C6"]["evidence"]["first_2s"]["fig4_nn_force"]["force_overshoot_N"] is not None
+    assert by_id["C7"]["evidence"]["first_2s"]["free_to_contact"]["force_overshoot_N"] is None
+    # C5: every not-achievable grid point is judged at its scaled amplitude
+    c5 = by_id["C5"]
+    for name in c5["evidence"]["not achievable at the paper's amplitude (not judged there)"]:
+        assert c5["op"][f"{name}_scaled.saturation_events"] == "=="
+
+
+def test_claims_table_script_on_the_quick_claims(quick, tmp_path):
+    import subprocess
+    import sys
+
+    from ccrobot.report.claims.markdown import BEGIN, END
+
+    out = quick[0]
+    claims = json.loads((out / "claims.json").read_text())
+    script = Path(__file__).resolve().parents[2] / "scripts" / "claims_table.py"
+    r = subprocess.run(
+        [sys.executable, str(script), str(out)], capture_output=True, text=True, check=True
+    )
+    rows = [line for line in r.stdout.splitlines() if line.startswith("| C")]
+    assert [row.split("|")[1].strip() for row in rows] == [c["id"] for c in claims]
+    for row, c in zip(rows, claims, strict=True):
+        assert row.rstrip().endswith(f"**{c['verdict']}** |")
+    readme = tmp_path / "README.md"
+    readme.write_text(f"# x\n{BEGIN}\nold\n{END}\n")
+    check = [sys.executable, str(script), str(out), "--check", str(readme)]
+    assert subprocess.run(check, capture_output=True).returncode == 1
+    subprocess.run([sys.executable, str(script), str(out), "--write", str(readme)], check=True)
+    assert subprocess.run(check, capture_output=True).returncode == 0
+    assert r.stdout in readme.read_text()
 
 
 def test_validator_rejects_inconsistent_claims(quick):

@@ -1,4 +1,12 @@
-"""Evaluation: every claim of the table against the runs, as ``claims.json`` entries."""
+"""Evaluation: every claim of the table against the runs, as ``claims.json`` entries.
+
+A measured part whose rule has ``op = None`` is *reported*: it stays in ``measured``
+but has no threshold, op or part verdict and does not enter the verdict.
+Every entry states ``eval_window_s: [start, end]``: the measure's own
+``evidence["eval_window_s"]`` when it sets one, else the window of the runs it
+names in ``evidence["runs"]`` (the most common one; ``evidence["eval_window_s_by_run"]``
+lists every run's when they differ).
+"""
 
 from __future__ import annotations
 
@@ -16,7 +24,11 @@ from ccrobot.report.results import Results
 def _resolve(spec: ClaimSpec, part: str, R: Results) -> tuple[str, Any]:
     for rule in spec.rules:
         if fnmatch.fnmatchcase(part, rule.parts):
-            thr = rule.threshold(R) if callable(rule.threshold) else rule.threshold
+            if rule.op is None:
+                return None, None
+            thr = rule.threshold
+            if callable(thr):
+                thr = thr(R, part) if rule.per_part else thr(R)
             return rule.op, thr
     raise ClaimsError(f"claim {spec.id}: no rule for measured part {part!r}")
 
@@ -34,16 +46,37 @@ def _clean_number(v: Any) -> Any:
     return v
 
 
+def _window(evidence: dict[str, Any], R: Results) -> list[float] | None:
+    if evidence.get("eval_window_s") is not None:
+        return [float(x) for x in evidence["eval_window_s"]]
+    by_run = {}
+    for name in evidence.get("runs") or {}:
+        o = R[name]
+        w = (o.metrics or {}).get("eval_window_s") if o is not None else None
+        if w is not None:
+            by_run[name] = [float(x) for x in w]
+    if not by_run:
+        return None
+    windows = [tuple(w) for w in by_run.values()]
+    common = max(set(windows), key=windows.count)
+    if len(set(windows)) > 1:
+        evidence["eval_window_s_by_run"] = by_run
+    return list(common)
+
+
 def evaluate_claim(spec: ClaimSpec, R: Results) -> dict[str, Any]:
     """One claims.json entry."""
     measured, evidence = spec.measure(R)
     measured = {k: _clean_number(v) for k, v in measured.items()}
     ops, thresholds = {}, {}
     for part in measured:
-        ops[part], thresholds[part] = _resolve(spec, part, R)
+        op, thr = _resolve(spec, part, R)
+        if op is not None:
+            ops[part], thresholds[part] = op, thr
     part_verdicts = {
-        k: ("PASS" if compare(measured[k], thresholds[k], ops[k]) else "FAIL") for k in measured
+        k: ("PASS" if compare(measured[k], thresholds[k], ops[k]) else "FAIL") for k in ops
     }
+    window = _window(evidence, R)
     return {
         "id": spec.id,
         "claim": spec.claim,
@@ -52,8 +85,10 @@ def evaluate_claim(spec: ClaimSpec, R: Results) -> dict[str, Any]:
         "metric": spec.metric,
         "threshold": _clean_number(thresholds),
         "op": ops,
-        "verdict": verdict(measured, thresholds, ops),
+        "verdict": verdict({k: measured[k] for k in ops}, thresholds, ops),
         "part_verdicts": part_verdicts,
+        "reported": [k for k in measured if k not in ops],
+        "eval_window_s": window,
         "evidence": _clean_number(evidence),
     }
 

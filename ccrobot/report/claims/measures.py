@@ -8,7 +8,13 @@ from typing import Any
 import numpy as np
 
 from ccrobot.report.claims.achievability import impedance_achievable
-from ccrobot.report.claims.thresholds import ONE_MM, PAPER_KP, START_WINDOW_S
+from ccrobot.report.claims.thresholds import (
+    ONE_MM,
+    PAPER_KP,
+    SETTLE_FRACTION,
+    START_WINDOW_S,
+    TRANSIENT_WINDOW_S,
+)
 from ccrobot.report.claims.verdicts import Number
 from ccrobot.report.results import Results, RunOutcome
 
@@ -52,6 +58,63 @@ def _max(a: np.ndarray) -> Number:
     return float(np.max(a)) if a.size else None
 
 
+def _force_axes(o: RunOutcome) -> list[int]:
+    if not o.config["impedance.enabled"]:
+        return []
+    return [i for i, m in enumerate(o.config["impedance.mode"]) if m == "force"]
+
+
+def transients(
+    R: Results, name: str, window_s: float = TRANSIENT_WINDOW_S
+) -> dict[str, Any] | None:
+    """The first ``window_s`` of a run: position error and force transient.
+
+    * ``max_error_mm`` / ``rms_error_mm``: ``‖(x, y) − (x_c, y_c)‖`` over ``[0, min(window_s, T)]``;
+    * ``force_overshoot_N``: ``max(0, max sign(F_d)·(F − F_d))`` over that window on the first
+      force-controlled axis (true contact force), ``force_overshoot_fraction`` the same over ``|F_d|``;
+    * ``force_settling_s``: the time after which ``|F − F_d| ≤ SETTLE_FRACTION·|F_d|`` for the rest
+      of the run (``None`` and ``force_settled = False`` if the last sample is outside the band).
+
+    Force entries are ``None`` where the run has no force reference. ``None`` for a run without a log.
+    """
+    o = R[name]
+    log = R.log(name) if o is not None and o.metrics is not None else None
+    if o is None or log is None or not log["t"].size:
+        return None
+    t = log["t"]
+    t1 = min(window_s, float(t[-1]))
+    m = t <= t1 + 1e-12
+    e = _pos_err(log)[m]
+    out: dict[str, Any] = {
+        "window_s": [0.0, t1],
+        "max_error_mm": _mm(_max(e)),
+        "rms_error_mm": _mm(_rms(e)),
+        "force_overshoot_N": None,
+        "force_overshoot_fraction": None,
+        "force_settling_s": None,
+        "force_settled": None,
+    }
+    axes = _force_axes(o)
+    if axes and "Fd" in log:
+        i = axes[0]
+        fd, f = log["Fd"][:, i], log["F"][:, i]
+        if np.all(np.abs(fd) > 0):
+            over = max(0.0, float(np.max(np.sign(fd[m]) * (f[m] - fd[m]))))
+            outside = np.abs(f - fd) > SETTLE_FRACTION * np.abs(fd)
+            out["force_overshoot_N"] = over
+            out["force_overshoot_fraction"] = over / float(np.max(np.abs(fd[m])))
+            out["force_settled"] = not bool(outside[-1])
+            if not outside.any():
+                out["force_settling_s"] = float(t[0])
+            elif not outside[-1]:
+                out["force_settling_s"] = float(t[int(np.flatnonzero(outside)[-1]) + 1])
+    return out
+
+
+def _first_2s(R: Results, names: list[str]) -> dict[str, Any]:
+    return {n: transients(R, n) for n in names}
+
+
 # ----------------------------------------------------------------------------- measures
 Measure = Callable[[Results], tuple[dict[str, Number], dict[str, Any]]]
 
@@ -60,23 +123,50 @@ def _kp_sweep(R: Results) -> list[RunOutcome]:
     return sorted(R.group("kp_sweep"), key=lambda o: float(o.spec.params["kp"]))
 
 
+def crossing_kp(kps: list[float], errs: list[Number], level: float = ONE_MM) -> Number:
+    """The Kp at which the RMS error crosses ``level`` [m], log-log interpolated.
+
+    The bracket is the last sweep step where the error goes from ``≥ level`` to
+    ``< level`` and stays below for every larger Kp:
+    ``ln Kp = ln K_0 + (ln level − ln e_0)(ln K_1 − ln K_0)/(ln e_1 − ln e_0)``.
+    ``None`` when the sweep never stays below ``level``, when it is below already at its
+    smallest Kp (no extrapolation), or when an error in the bracket is missing.
+    """
+    i = next(
+        (j for j in range(len(kps)) if all(e is not None and e < level for e in errs[j:])), None
+    )
+    if i is None or i == 0 or errs[i - 1] is None or not errs[i - 1] > 0 or not errs[i] > 0:
+        return None
+    k0, k1, e0, e1 = kps[i - 1], kps[i], float(errs[i - 1]), float(errs[i])
+    if e0 == e1:
+        return None
+    lk = np.log(k0) + (np.log(level) - np.log(e0)) * (np.log(k1) - np.log(k0)) / (
+        np.log(e1) - np.log(e0)
+    )
+    return float(np.exp(lk))
+
+
 def measure_c1(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
     runs = _kp_sweep(R)
+    kps = [float(o.spec.params["kp"]) for o in runs]
     errs = [o.metric("rms_position_error_m") for o in runs]
     kp_min: Number = None
     for i, o in enumerate(runs):
         if all(e is not None and e < ONE_MM for e in errs[i:]):
             kp_min = float(o.spec.params["kp"])
             break
+    k_cross = crossing_kp(kps, errs)
     ev = {
         "rms_position_error_mm_by_kp": {
             f"{o.spec.params['kp']:g}": _mm(e) for o, e in zip(runs, errs, strict=True)
         },
+        "smallest_kp_below_1mm": kp_min,
         "eval_window_s": runs[0].metrics.get("eval_window_s") if runs and runs[0].metrics else None,
         "runs": _runs(R, [o.spec.name for o in runs]),
-        "rule": "smallest Kp from which on every larger Kp of the sweep gives RMS error < 1 mm",
+        "rule": "Kp where the RMS error crosses 1 mm, log-log interpolated between the bracketing sweep "
+        "points (from there on every larger Kp stays below 1 mm)",
     }
-    return {"smallest_kp_below_1mm": kp_min, "any_kp_below_1mm": kp_min}, ev
+    return {"kp_at_1mm": k_cross, "kp_at_1mm_in_sweep": k_cross}, ev
 
 
 def kp_band(R: Results) -> list[float]:
@@ -92,42 +182,91 @@ def kp_range(R: Results) -> list[float]:
     return [min(kps), max(kps)]
 
 
+#: Claim C2 settings: setting → (metric, {controller: run}); every run in environment (44).
+C2_SETTINGS: dict[str, tuple[str, dict[str, str]]] = {
+    "tracking": (
+        "rms_position_error_desired_m",
+        {"nn": "c2_nn_tracking", "pd": "c2_pd_tracking", "frozen": "c2_frozen_tracking"},
+    ),
+    "impedance": (
+        "rms_position_error_m",
+        {"nn": "fig3_nn_position", "pd": "c2_pd_impedance", "frozen": "fig3_nn_position_frozen"},
+    ),
+}
+
+
 def measure_c2(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
-    names = ["fig3_nn_position", "fig2_pd", "fig3_nn_position_frozen"]
-    nn, pd, fr = (R.metric(n, "rms_position_error_m") for n in names)
-    ev = {
-        "rms_position_error_mm": {n: _mm(R.metric(n, "rms_position_error_m")) for n in names},
-        "rms_position_error_vs_desired_mm": {
-            n: _mm(R.metric(n, "rms_position_error_desired_m")) for n in names
-        },
-        "rms_orientation_error_mrad": {
-            n: _mm(R.metric(n, "rms_orientation_error_rad")) for n in names
-        },
-        "runs": _runs(R, names),
-        "note": "errors against the commanded trajectory x_c each controller tracks (x_c = x_d for PD)",
+    """NN vs FL-PD on equal terms (both in environment (44)): tracking x_d without the impedance
+    filter, and x_c behind the same filter (45); the frozen twin isolates learning from gain."""
+    measured: dict[str, Number] = {}
+    ev: dict[str, Any] = {}
+    names: list[str] = []
+    for setting, (key, runs) in C2_SETTINGS.items():
+        err = {c: R.metric(n, key) for c, n in runs.items()}
+        measured[f"nn_over_pd_{setting}"] = _ratio(err["nn"], err["pd"])
+        measured[f"nn_over_frozen_{setting}"] = _ratio(err["nn"], err["frozen"])
+        ev[setting] = {
+            "error_against": "x_d" if key.endswith("desired_m") else "x_c",
+            "rms_position_error_mm": {runs[c]: _mm(v) for c, v in err.items()},
+            "rms_orientation_error_mrad": {
+                n: _mm(
+                    R.metric(
+                        n,
+                        "rms_orientation_error_desired_rad"
+                        if key.endswith("desired_m")
+                        else "rms_orientation_error_rad",
+                    )
+                )
+                for n in runs.values()
+            },
+        }
+        names += list(runs.values())
+    paper = ["fig2_pd", "fig3_nn_position", "fig3_nn_position_frozen"]
+    ev["fig3_setting (PD in free space against x_d, NN against x_c)"] = {
+        "rms_position_error_mm": {n: _mm(R.metric(n, "rms_position_error_m")) for n in paper},
+        "nn_over_pd": _ratio(
+            R.metric("fig3_nn_position", "rms_position_error_m"),
+            R.metric("fig2_pd", "rms_position_error_m"),
+        ),
     }
-    return {"nn_over_pd": _ratio(nn, pd), "nn_over_frozen": _ratio(nn, fr)}, ev
+    ev["first_2s"] = _first_2s(R, paper)
+    ev["runs"] = _runs(R, list(dict.fromkeys(names + paper)))
+    ev["note"] = (
+        "verdict parts: nn_over_pd_* (the paper's claim); nn_over_frozen_* are reported, not judged "
+        "(learning vs the robust PD's gain, ≈ 1000 N/m against the FL-PD's ≈ 320 N/m)"
+    )
+    return measured, ev
+
+
+def _part(variant: str) -> str:
+    """Measured-part prefix of a robustness variant (``one_dist_sine`` → ``one_actuator.dist_sine``)."""
+    return "one_actuator." + variant[4:] if variant.startswith("one_") else variant
 
 
 def _robust(R: Results, variants: tuple[str, ...]) -> tuple[dict[str, Number], dict[str, Any]]:
+    """NN perturbed/unperturbed ratios (judged ≤ ROBUST_RATIO) and their ratio to the frozen
+    twin's (judged ≤ FROZEN_MARGIN); FL-PD ratios in the same environment as evidence."""
     measured: dict[str, Number] = {}
-    ev: dict[str, Any] = {"absolute": {}, "pd_ratios": {}}
+    ev: dict[str, Any] = {"absolute": {}, "frozen_ratios": {}, "pd_ratios": {}}
     names = []
-    for ctrl in ("nn", "pd"):
-        base = f"robust_{ctrl}_nominal"
-        names.append(base)
-        for v in variants:
-            name = f"robust_{ctrl}_{v}"
-            names.append(name)
-            for q, key in (
-                ("position", "rms_position_error_m"),
-                ("orientation", "rms_orientation_error_rad"),
-            ):
-                r = _ratio(R.metric(name, key), R.metric(base, key))
-                if ctrl == "nn":
-                    measured[f"{v}.{q}_ratio"] = r
-                else:
-                    ev["pd_ratios"][f"{v}.{q}_ratio"] = r
+    for v in variants:
+        for q, key in (
+            ("position", "rms_position_error_m"),
+            ("orientation", "rms_orientation_error_rad"),
+        ):
+            r = {
+                c: _ratio(R.metric(f"robust_{c}_{v}", key), R.metric(f"robust_{c}_nominal", key))
+                for c in ("nn", "frozen", "pd")
+            }
+            measured[f"{_part(v)}.{q}_ratio"] = r["nn"]
+            measured[f"{_part(v)}.{q}_ratio_over_frozen"] = _ratio(r["nn"], r["frozen"])
+            ev["frozen_ratios"][f"{_part(v)}.{q}_ratio"] = r["frozen"]
+            ev["pd_ratios"][f"{_part(v)}.{q}_ratio"] = r["pd"]
+    for ctrl in ("nn", "frozen", "pd"):
+        names += [f"robust_{ctrl}_nominal"] + [f"robust_{ctrl}_{v}" for v in variants]
+    ev["setting"] = (
+        "NN, frozen twin and FL-PD all in environment (44) behind impedance filter (45), errors against x_c"
+    )
     for n in names:
         ev["absolute"][n] = {
             "rms_position_error_mm": _mm(R.metric(n, "rms_position_error_m")),
@@ -138,7 +277,7 @@ def _robust(R: Results, variants: tuple[str, ...]) -> tuple[dict[str, Number], d
 
 
 def measure_c3(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
-    return _robust(R, ("dist_constant", "dist_sine"))
+    return _robust(R, ("dist_constant", "dist_sine", "one_dist_constant", "one_dist_sine"))
 
 
 def measure_c4(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
@@ -146,10 +285,32 @@ def measure_c4(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
 
 
 def measure_c5(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
+    """Achievable grid points at the paper's amplitude; the others at the scaled amplitude
+    (``*_scaled``: thresholds × ``amplitude_scale``, no saturation event allowed)."""
     measured: dict[str, Number] = {}
-    judged, not_achievable = {}, {}
+    judged, not_achievable, scaled = {}, {}, {}
     for o in R.group("environment"):
         ok, peak = impedance_achievable(o.config)
+        if "amplitude_scale" in o.spec.params:
+            s = float(o.spec.params["amplitude_scale"])
+            sat = (o.metrics or {}).get("saturation_events") if o.ok else None
+            scaled[o.spec.name] = {
+                "Me": o.spec.params["Me"],
+                "Be": o.spec.params["Be"],
+                "Ke": o.spec.params["Ke"],
+                "amplitude_scale": s,
+                "paper_amplitude_peak_torque_over_limit": o.spec.params.get("peak_over_limit"),
+                "peak_torque_over_limit": peak,
+                "rms_position_error_mm": _mm(o.metric("rms_position_error_m")),
+                "rms_orientation_error_mrad": _mm(o.metric("rms_orientation_error_rad")),
+                "saturation_events": sat,
+                "status": _status(o),
+                **({"note": o.spec.note} if o.spec.note else {}),
+            }
+            measured[f"{o.spec.name}.position_mm"] = _mm(o.metric("rms_position_error_m"))
+            measured[f"{o.spec.name}.orientation_mrad"] = _mm(o.metric("rms_orientation_error_rad"))
+            measured[f"{o.spec.name}.saturation_events"] = None if sat is None else float(sat)
+            continue
         row = {
             "Me": o.spec.params["Me"],
             "Be": o.spec.params["Be"],
@@ -170,8 +331,11 @@ def measure_c5(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
             not_achievable[o.spec.name] = row
     ev = {
         "judged (impedance achievable)": judged,
-        "not judged (impedance not achievable)": not_achievable,
+        "not achievable at the paper's amplitude (not judged there)": not_achievable,
+        "judged at the scaled amplitude": scaled,
         "achievability": "peak min-norm actuator torque for nominal inverse dynamics + environment wrench along x_d <= effort limit",
+        "scaled_rule": "amplitude x limit / (1.1 x predicted peak torque); thresholds x the same factor; no saturation event",
+        "runs": _runs(R, [o.spec.name for o in R.group("environment")]),
     }
     return measured, ev
 
@@ -181,6 +345,7 @@ def measure_c6(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
     o = R[name]
     measured: dict[str, Number] = {
         "force_mean_error_N": None,
+        "force_rms_error_N": None,
         "x_rms_error_mm": None,
         "psi_rms_error_mrad": None,
     }
@@ -193,16 +358,17 @@ def measure_c6(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
         mean_f = o.metric("mean_force_N")
         w = _window_mask(log, o)
         measured["force_mean_error_N"] = None if mean_f is None else abs(mean_f - float(fd[1]))
+        measured["force_rms_error_N"] = o.metric("rms_force_error_N")
         measured["x_rms_error_mm"] = _mm(_rms(log["x"][w, 0] - log["xc"][w, 0]))
         measured["psi_rms_error_mrad"] = _mm(_rms(log["x"][w, 2] - log["xc"][w, 2]))
         ev.update(
             {
                 "mean_force_N": mean_f,
                 "desired_force_N": float(fd[1]),
-                "rms_force_error_N": o.metric("rms_force_error_N"),
                 "x_rms_error_vs_desired_mm": _mm(_rms(log["x"][w, 0] - log["xd"][w, 0])),
                 "psi_rms_error_vs_desired_mrad": _mm(_rms(log["x"][w, 2] - log["xd"][w, 2])),
                 "eval_window_s": o.metrics.get("eval_window_s") if o.metrics else None,
+                "first_2s": _first_2s(R, [name]),
             }
         )
     return measured, ev
@@ -237,6 +403,7 @@ def measure_c7(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
                 if log["F"].size
                 else None,
                 "eval_window_s": o.metrics.get("eval_window_s") if o.metrics else None,
+                "first_2s": _first_2s(R, [name]),
                 "controller": f"{o.config['controller.type']} with impedance filter enabled = {o.config['impedance.enabled']} for the whole run (no mode switch)",
             }
         )
@@ -270,6 +437,7 @@ def measure_c8(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
         if "signal.z_norm" in ln:
             measured["initial_weight_norm"] = float(ln["signal.z_norm"][0])
         measured["last_over_first_window"] = _ratio(last, first)
+        ev["eval_window_s"] = [0.0, T]  # first and last windows of the whole run
         ev.update(
             {
                 "window_s": W,
@@ -330,7 +498,7 @@ def measure_c9(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
     """Tracking before / after the failure of actuator 2 (``faults`` group)."""
     measured: dict[str, Number] = {"aware_qp.after_rms_mm": None, "aware_qp.diverged": None}
     names = ["fault_4rrr_aware", "fault_4rrr_aware_qp", "fault_4rrr_unaware", "fault_3rrr_unaware"]
-    ev: dict[str, Any] = {"runs": _runs(R, names)}
+    ev: dict[str, Any] = {"runs": _runs(R, names), "first_2s": _first_2s(R, names[:2])}
     for name in names:
         o = R[name]
         log = R.log(name) if o is not None and o.metrics is not None else None
@@ -347,6 +515,7 @@ def measure_c9(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
         ev[f"{key}.saturation_events"] = o.metrics.get("saturation_events") if o.metrics else None
         ev[f"{key}.diverged"] = o.status == "diverged"
         if key == "aware_qp":
+            ev["eval_window_s"] = [tf, float(log["t"][-1]) if log["t"].size else tf]
             measured["aware_qp.after_rms_mm"] = _mm(after)
             measured["aware_qp.diverged"] = 1.0 if o.status == "diverged" else 0.0
     return measured, ev

@@ -21,6 +21,7 @@ CLAIM_SCHEMA: dict[str, Any] = {
         "op",
         "verdict",
         "evidence",
+        "eval_window_s",
     ],
     "properties": {
         "id": {"type": "string", "pattern": r"^C[0-9]+$"},
@@ -42,6 +43,13 @@ CLAIM_SCHEMA: dict[str, Any] = {
         "part_verdicts": {
             "type": "object",
             "additionalProperties": {"type": "string", "enum": ["PASS", "FAIL"]},
+        },
+        "reported": {"type": "array", "items": {"type": "string"}},
+        "eval_window_s": {
+            "type": ["array", "null"],
+            "items": {"type": "number"},
+            "minItems": 2,
+            "maxItems": 2,
         },
         "evidence": {"type": "object"},
     },
@@ -104,9 +112,10 @@ def schema_errors(instance: Any, schema: Mapping[str, Any], path: str = "$") -> 
 def validate_claims(claims: Any) -> None:
     """Check a claims.json document against :data:`CLAIMS_SCHEMA` and its own consistency.
 
-    Beyond the schema: ``threshold`` and ``op`` have exactly the parts of
-    ``measured``, ids are unique, and every ``verdict`` (and part verdict) is
-    what :func:`verdict` gives for the numbers.
+    Beyond the schema: ``threshold`` and ``op`` have the same parts, the
+    judged ones; every other part of ``measured`` is listed in ``reported``
+    (measured, not judged); ids are unique; and every ``verdict`` (and part
+    verdict) is what :func:`verdict` gives for the judged numbers.
 
     Raises:
         ClaimsError: listing every problem found.
@@ -117,10 +126,14 @@ def validate_claims(claims: Any) -> None:
         if len(set(ids)) != len(ids):
             errs.append(f"$: duplicate claim ids {ids}")
         for i, c in enumerate(claims):
-            m, t, o = c["measured"], c["threshold"], c["op"]
-            if set(t) != set(m) or set(o) != set(m):
-                errs.append(f"$[{i}] ({c['id']}): measured, threshold and op parts differ")
+            m_all, t, o = c["measured"], c["threshold"], c["op"]
+            reported = set(c.get("reported") or [])
+            if set(t) != set(o) or set(t) | reported != set(m_all) or set(t) & reported:
+                errs.append(
+                    f"$[{i}] ({c['id']}): threshold and op parts must be the measured parts not reported"
+                )
                 continue
+            m = {k: m_all[k] for k in t}
             for k in m:
                 if o[k] == "in" and not isinstance(t[k], list):
                     errs.append(f"$[{i}].threshold.{k}: op 'in' needs [lo, hi]")
