@@ -70,3 +70,7 @@ BOUNDED_MM = 1e3 * BOUNDED_FRACTION * PAPER_AMPLITUDE_M
 #: "learning matters" (claim C8): leaving the NN output f̂ out of the force makes the RMS
 #: position error at least this many times the full NN's.
 LEARNING_MATTERS_RATIO = 1.2
+#: ``nn_tuned`` (beyond the paper): RMS position error target over [2, 10] s [mm] (against x_c
+#: with environment (44), against x_d in free space) and the frozen twin's minimum error ratio.
+TUNED_RMS_MM = 0.5
+TUNED_FROZEN_RATIO = 1.5
