@@ -440,6 +440,133 @@ def _sampling_rate(R: Results) -> list:
     ]
 
 
+def _xy_stiffness(cfg: Any) -> float:
+    """The zero-weight NN's stiffness on x: ``(K_v + ρ Z_M) Λ s²`` [N/m]."""
+    from ccrobot.experiments.config import vector
+
+    n = len(cfg["trajectory.center"])
+    kv, rho, lam, s = (
+        vector(cfg[k], n, k)
+        for k in ("controller.kv", "controller.rho", "controller.lambda", "controller.task_scale")
+    )
+    return float((kv[0] + rho[0] * float(cfg["controller.zm"])) * lam[0] * s[0] ** 2)
+
+
+#: Rows of the variants table: run name → what it is.
+_VARIANT_ROWS = {
+    "fig3_nn_position": "paper's single NN (Fig. 3)",
+    "fig3_nn_position_frozen": "its frozen twin (eta1 = eta2 = 0)",
+    "ablation_no_fhat": "single NN, f_hat left out of the force",
+    "ablation_fixed_robust_gain": "single NN, robust gain frozen at rho*Z_M",
+    "variant_nn_partitioned": "paper's partitioned NN (three networks, eq. 33), same gains",
+    "nn_tuned": "nn_tuned: partitioned, per-axis gains (beyond the paper)",
+    "nn_tuned_frozen": "nn_tuned frozen twin",
+    "nn_tuned_free": "nn_tuned without environment (error against x_d)",
+}
+
+
+def _variants(R: Results, claims: list[dict[str, Any]]) -> list:
+    """Learning ablations and NN variants side by side, and the nn_tuned targets."""
+    from ccrobot.experiments.stability import zero_weight_loop
+    from ccrobot.report.claims.thresholds import TUNED_FROZEN_RATIO, TUNED_RMS_MM
+
+    base = R.metric("fig3_nn_position", "rms_position_error_m")
+    rows = []
+    for name, what in _VARIANT_ROWS.items():
+        o = R[name]
+        if o is None:
+            continue
+        e = o.metric("rms_position_error_m")
+        rows.append(
+            [
+                name,
+                what,
+                o.status,
+                _mm(R, name, "rms_position_error_m"),
+                _mm(R, name, "rms_position_error_desired_m"),
+                _mm(R, name, "rms_orientation_error_rad"),
+                fmt((o.metrics or {}).get("saturation_events")),
+                fmt(None if e is None or not base else e / base),
+                _window_text(R, name),
+            ]
+        )
+    if not rows:
+        return [Para("No variant run in this set.")]
+    c8 = _claim(claims, "C8")
+    tuned, frozen, free = (R[n] for n in ("nn_tuned", "nn_tuned_frozen", "nn_tuned_free"))
+    parts = []
+    if tuned is not None and frozen is not None and free is not None:
+        e = tuned.metric("rms_position_error_m")
+        ef = frozen.metric("rms_position_error_m")
+        efree = free.metric("rms_position_error_desired_m")
+        ratio = None if e is None or ef is None or not e > 0 else ef / e
+        checks = [
+            (
+                f"RMS error against x_c {fmt(None if e is None else 1e3 * e)} mm ≤ {TUNED_RMS_MM:g} mm",
+                e is not None and 1e3 * e <= TUNED_RMS_MM,
+            ),
+            (
+                f"frozen twin {fmt(ratio)}× worse ≥ {TUNED_FROZEN_RATIO:g}×",
+                ratio is not None and ratio >= TUNED_FROZEN_RATIO,
+            ),
+            (
+                f"free space: RMS error against x_d {fmt(None if efree is None else 1e3 * efree)} mm ≤ "
+                f"{TUNED_RMS_MM:g} mm, status {free.status}",
+                efree is not None and 1e3 * efree <= TUNED_RMS_MM and free.status == "complete",
+            ),
+        ]
+        w = (tuned.metrics or {}).get("eval_window_s")
+        indicative = "" if w == [2.0, 10.0] else " (indicative: the targets are set for [2, 10] s)"
+        log = R.log("nn_tuned_free")
+        step = (
+            1e3 * float(np.max(np.linalg.norm(np.diff(log["xd"][:, :2], axis=0), axis=1)))
+            if log is not None and log["xd"].shape[0] > 1
+            else None
+        )
+        k_psi, _ = _yaw_gain(free.config)
+        loop = zero_weight_loop(free.config)
+        J, T = float(loop.mass[-1, -1]), loop.period
+        stiff = (
+            _xy_stiffness(tuned.config) / _xy_stiffness(R["fig3_nn_position"].config)
+            if R["fig3_nn_position"] is not None
+            else None
+        )
+        parts.append(
+            Para(
+                f"nn_tuned targets{indicative}: "
+                + "; ".join(f"{t}: {'PASS' if ok else 'FAIL'}" for t, ok in checks)
+                + f". The reference moves up to {fmt(step)} mm per control tick; there is no prediction term "
+                f"(the learned f_hat and the feedback on r = ė + Λe carry the tracking). Its yaw gain K_v + ρ Z_M = "
+                f"{fmt(k_psi)} N m s/rad keeps the free-space yaw loop stable at {1.0 / T:g} Hz (K T / J = "
+                f"{fmt(k_psi * T / J)}, spectral radius {fmt(loop.spectral_radius, 4)}); its x, y zero-weight "
+                f"stiffness (K_v + ρ Z_M) Λ is {fmt(stiff)}× the paper's."
+            )
+        )
+    return [
+        Para(
+            "Learning separated from gain (C8) and the NN variants, each against the paper's single NN "
+            f"(last column: RMS error / single NN's). C8 ablation parts: f_hat left out "
+            f"{fmt(c8['measured'].get('ablation_no_fhat_over_nn'))}×, robust gain frozen "
+            f"{fmt(c8['measured'].get('ablation_fixed_robust_gain_over_nn'))}× (C8 {c8['verdict']})."
+        ),
+        Table(
+            [
+                "run",
+                "what",
+                "status",
+                "RMS vs x_c [mm]",
+                "RMS vs x_d [mm]",
+                "RMS orientation [mrad]",
+                "saturation events",
+                "/ single NN",
+                "window",
+            ],
+            rows,
+        ),
+        *parts,
+    ]
+
+
 def _history(info: SessionInfo) -> list[Para]:
     """Earlier sessions that computed runs (their wall times are the ones that measure the set)."""
     rows = [
@@ -667,6 +794,9 @@ def build_document(
     )
     doc.sections.append(
         Section("Sampling rate: the paper's gains in free space", _sampling_rate(R))
+    )
+    doc.sections.append(
+        Section("Beyond the paper: learning ablations and NN variants", _variants(R, claims))
     )
     c7 = _claim(claims, "C7")
     doc.sections.append(

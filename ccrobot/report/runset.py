@@ -37,6 +37,9 @@ Groups (paper section in brackets):
   rate whose zero-weight spectral radius is < 1 (computed,
   :func:`stable_rate_overrides`): 2 kHz where the attached environment adds
   no mass on yaw (``Me = 0``), 1 kHz elsewhere.
+* ``variants`` – the paper's partitioned NN (three networks) on the Fig. 3
+  setting, and the per-axis tuned ``nn_tuned`` with its frozen twin and in free
+  space (beyond the paper).
 
 Budget rule: a sweep run whose plant needs more than
 :data:`STIFF_SUBSTEPS` RK4 sub-steps per control period (a stiff
@@ -209,7 +212,17 @@ GROUPS: tuple[str, ...] = (
     "faults",
     "ablation",
     "sampling_rate",
+    "variants",
 )
+
+#: NN variants next to the paper's single network: run name → (shipped scenario, overrides).
+#: ``nn_tuned`` is judged on its own targets (``TUNED_*`` in ``claims/thresholds.py``).
+VARIANTS: dict[str, tuple[str, dict[str, Any]]] = {
+    "variant_nn_partitioned": ("nn_position", {"controller.partitioned": True}),
+    "nn_tuned": ("nn_tuned", {}),
+    "nn_tuned_frozen": ("nn_tuned", {"controller.eta1": 0.0, "controller.eta2": 0.0}),
+    "nn_tuned_free": ("nn_tuned", {"environment.kind": "none"}),
+}
 
 #: Learning ablations of the Fig. 3 NN (claim C8): run name → ``controller.ablation``
 #: (same scenario, duration and window as ``fig3_nn_position``).
@@ -438,6 +451,9 @@ def paper_run_set(quick: bool = False, budget: bool = True) -> list[RunSpec]:
                 params={"rate_hz": hz},
             )
         )
+    for name, (scenario, ov) in VARIANTS.items():
+        over = {"duration": d.headline_s, **ov, **ev}
+        specs.append(RunSpec(name, scenario, tuple(over.items()), "variants"))
     for name, ablation in ABLATION.items():
         over = {"duration": d.headline_s, "controller.ablation": ablation, **ev}
         specs.append(

@@ -6,6 +6,7 @@ from ccrobot.report.runset import (
     ABLATION,
     FAULTS,
     SAMPLING_RATES_HZ,
+    VARIANTS,
     paper_run_set,
     stable_rate_overrides,
 )
@@ -51,3 +52,12 @@ def test_ablation_and_fault_runs():
         "fault_3rrr_unaware": "min_norm",
     }
     assert specs["fault_4rrr_aware_qp"].config()["redundancy.method"] == "bounded_qp"
+
+
+def test_variant_runs():
+    specs = {s.name: s for s in paper_run_set(quick=True) if s.group == "variants"}
+    assert set(specs) == set(VARIANTS)
+    assert specs["variant_nn_partitioned"].config()["controller.partitioned"] is True
+    frozen = specs["nn_tuned_frozen"].config()
+    assert frozen["controller.eta1"] == 0.0 and frozen["controller.eta2"] == 0.0
+    assert specs["nn_tuned_free"].config()["environment.kind"] == "none"
