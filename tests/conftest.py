@@ -4,11 +4,17 @@ from __future__ import annotations
 
 import contextlib
 import io
+import os
 from pathlib import Path
 
 import pytest
 
 import ccrobot
+
+# The suite compiles some twenty engine structures on a cold cache; -O0 builds them about three
+# times faster than the -O2 default (the flags are part of the cache key, the numbers agree to
+# rounding). Set CCROBOT_COMPILE_OPT=-O2 to test the shipped flags.
+os.environ.setdefault("CCROBOT_COMPILE_OPT", "-O0")
 
 
 @pytest.fixture(scope="session")

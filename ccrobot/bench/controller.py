@@ -43,9 +43,9 @@ def bench_controller_tick(number: int = 2000, repeat: int = 5) -> dict[str, Any]
     us_np = 1e6 * cpu_best(np_step, max(50, number // 20), repeat)
     prep = prepare(cfg, check=False)
     eng = prep.engine
-    from ccrobot.engine.loop import ENGINE_FLAGS
+    from ccrobot.engine.loop import engine_flags
 
-    info = compile_function_info(eng.pre_fn, eng.key_extra, flags=ENGINE_FLAGS)
+    info = compile_function_info(eng.pre_fn, eng.key_extra, flags=engine_flags())
     fc = FastCall(info.function)
     fc.args[0][:] = prep.state
     fc.args[1][:] = prep.params

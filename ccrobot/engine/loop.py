@@ -78,8 +78,40 @@ from ccrobot.symbolic.dynamics import SymbolicRobot
 
 SX, MX = ca.SX, ca.MX
 
-#: Compiler flags of the engine library (``-O3``; ``-fno-math-errno`` lets sqrt inline).
+#: Compiler flags of the engine library (``-O2``; ``-fno-math-errno`` lets sqrt inline).
 ENGINE_FLAGS: tuple[str, ...] = ("-O2", "-march=native", "-fno-math-errno", "-fPIC", "-shared")
+
+#: Environment variable choosing the optimization level of the engine library.
+OPT_ENV = "CCROBOT_COMPILE_OPT"
+#: Its valid values (``-O0`` compiles ~3x faster and runs several times slower: test suites).
+OPT_LEVELS = ("-O0", "-O1", "-O2", "-O3")
+
+
+def engine_flags() -> tuple[str, ...]:
+    """:data:`ENGINE_FLAGS` with the optimization level of ``CCROBOT_COMPILE_OPT`` (default ``-O2``).
+
+    The flags are part of the compile cache key. An invalid value is reported
+    once on stderr and ignored.
+    """
+    import os
+
+    opt = os.environ.get(OPT_ENV, "").strip()
+    if not opt:
+        return ENGINE_FLAGS
+    if opt not in OPT_LEVELS:
+        if opt not in _warned_opt:
+            _warned_opt.add(opt)
+            import sys
+
+            print(
+                f"warning: {OPT_ENV}={opt!r} is not one of {', '.join(OPT_LEVELS)}; using -O2",
+                file=sys.stderr,
+            )
+        return ENGINE_FLAGS
+    return (opt, *ENGINE_FLAGS[1:])
+
+
+_warned_opt: set[str] = set()
 
 #: Largest number of RK4 sub-steps per tick unrolled in the tick (more run as a loop).
 UNROLL_SUBSTEPS = 4
@@ -600,7 +632,7 @@ class Engine:
             )
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            info = compile_function_info(f, self.key_extra, flags=ENGINE_FLAGS)
+            info = compile_function_info(f, self.key_extra, flags=engine_flags())
         self.compile_warnings.extend(str(w.message) for w in caught)
         self._compiled[key] = info
         return info
@@ -630,6 +662,8 @@ def clear_engines() -> None:
 
 __all__ = [
     "ENGINE_FLAGS",
+    "OPT_ENV",
+    "engine_flags",
     "Engine",
     "EngineSpec",
     "clear_engines",
