@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pytest
+
 from ccrobot.report.runset import (
     ABLATION,
     FAULTS,
@@ -12,8 +14,13 @@ from ccrobot.report.runset import (
 )
 
 
-def test_sampling_rate_group_and_computed_rates():
-    specs = {s.name: s for s in paper_run_set(quick=True)}
+@pytest.fixture(scope="module")
+def quick_specs():
+    return {s.name: s for s in paper_run_set(quick=True)}
+
+
+def test_sampling_rate_group_and_computed_rates(quick_specs):
+    specs = quick_specs
     rates = sorted(
         dict(s.overrides)["control.rate_hz"] for s in specs.values() if s.group == "sampling_rate"
     )
@@ -36,8 +43,8 @@ def test_sampling_rate_group_and_computed_rates():
     assert stable_rate_overrides("nn_position", {}) == ({}, "")
 
 
-def test_ablation_and_fault_runs():
-    specs = {s.name: s for s in paper_run_set(quick=True)}
+def test_ablation_and_fault_runs(quick_specs):
+    specs = quick_specs
     fig3 = dict(specs["fig3_nn_position"].overrides)
     for name, ablation in ABLATION.items():
         ov = dict(specs[name].overrides)
@@ -54,8 +61,8 @@ def test_ablation_and_fault_runs():
     assert specs["fault_4rrr_aware_qp"].config()["redundancy.method"] == "bounded_qp"
 
 
-def test_variant_runs():
-    specs = {s.name: s for s in paper_run_set(quick=True) if s.group == "variants"}
+def test_variant_runs(quick_specs):
+    specs = {n: s for n, s in quick_specs.items() if s.group == "variants"}
     assert set(specs) == set(VARIANTS)
     assert specs["variant_nn_partitioned"].config()["controller.partitioned"] is True
     frozen = specs["nn_tuned_frozen"].config()
