@@ -90,10 +90,12 @@ from ccrobot.types import FloatArray
 __all__ = [
     "ZeroWeightLoop",
     "closed_loop_matrix",
+    "NYQUIST_MARGIN",
     "lowest_stable_rate",
     "plant_discretization",
     "rate_overrides",
     "spectral_radii",
+    "stability_margins",
     "zero_weight_loop",
     "zero_weight_spectral_radius",
 ]
@@ -424,25 +426,55 @@ def spectral_radii(cfg: ScenarioConfig) -> dict[str, float]:
     return {loop.contact: loop.spectral_radius}
 
 
+#: Smallest real part a zero-weight eigenvalue may have for a rate to count as stable with
+#: margin. A mode with ``z < −0.5`` lies near the Nyquist frequency: it flips sign every tick
+#: and decays by less than half per tick, and friction and the torque limits (outside the
+#: linear loop) keep exciting it. Measured on ``free_to_contact`` without ``task_scale``
+#: (10 s): at 2 kHz (``z = −0.83``, spectral radius 0.997) 17314 saturation events and a
+#: 16.8 mm maximum error; at 5 kHz (``z ≥ 0.27``) none and 7.3 mm.
+NYQUIST_MARGIN = -0.5
+
+
+def stability_margins(cfg: ScenarioConfig) -> tuple[float, float]:
+    """``(worst spectral radius, smallest real part of an eigenvalue)`` over :func:`spectral_radii`'s loops."""
+    loops = (
+        [zero_weight_loop(cfg, contact=c) for c in (False, True)]
+        if cfg["environment.kind"] == "wall"
+        else [zero_weight_loop(cfg)]
+    )
+    return (
+        max(loop.spectral_radius for loop in loops),
+        min(float(np.min(loop.eigenvalues.real)) for loop in loops),
+    )
+
+
 def lowest_stable_rate(
-    scenario: str, overrides: Mapping[str, Any], rates_hz: Sequence[float]
+    scenario: str,
+    overrides: Mapping[str, Any],
+    rates_hz: Sequence[float],
+    min_real: float | None = NYQUIST_MARGIN,
 ) -> tuple[float | None, dict[float, float]]:
-    """The lowest of ``rates_hz`` at which every zero-weight loop of the scenario is stable.
+    """The lowest of ``rates_hz`` at which every zero-weight loop of the scenario is stable with margin.
+
+    Stable with margin: spectral radius ``< 1`` and no eigenvalue with real part
+    below ``min_real`` (:data:`NYQUIST_MARGIN`; ``None``: the spectral radius alone).
 
     Args:
         scenario: Shipped scenario name or TOML path.
         overrides: Dotted-key overrides (without the rate keys).
         rates_hz: Candidate control rates [Hz] (``plant.dt`` follows, :func:`rate_overrides`).
+        min_real: Smallest allowed real part of an eigenvalue.
 
     Returns:
-        ``(rate or None if none is stable, {rate: worst spectral radius})``.
+        ``(rate or None if none qualifies, {rate: worst spectral radius})``.
     """
     from ccrobot.experiments.config import load_scenario
 
     radii: dict[float, float] = {}
     for hz in sorted(float(r) for r in rates_hz):
         cfg = load_scenario(scenario, {**dict(overrides), **rate_overrides(hz)})
-        radii[hz] = max(spectral_radii(cfg).values())
-        if radii[hz] < 1.0:
+        radius, lowest = stability_margins(cfg)
+        radii[hz] = radius
+        if radius < 1.0 and (min_real is None or lowest >= min_real):
             return hz, radii
     return None, radii

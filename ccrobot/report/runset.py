@@ -34,9 +34,9 @@ Groups (paper section in brackets):
 * ``sampling_rate`` – the paper's gains in free space (no environment, no task
   scaling) at :data:`SAMPLING_RATES_HZ`. ``free_to_contact`` (without
   ``task_scale``) and every environment grid point run at the lowest studied
-  rate whose zero-weight spectral radius is < 1 (computed,
-  :func:`stable_rate_overrides`): 2 kHz where the attached environment adds
-  no mass on yaw (``Me = 0``), 1 kHz elsewhere.
+  rate whose zero-weight loop is stable with margin (spectral radius < 1 and
+  no eigenvalue below :data:`~ccrobot.experiments.stability.NYQUIST_MARGIN`;
+  computed, :func:`stable_rate_overrides`).
 * ``variants`` – the paper's partitioned NN (three networks) on the Fig. 3
   setting, and the per-axis tuned ``nn_tuned`` with its frozen twin and in free
   space (beyond the paper).
@@ -59,7 +59,7 @@ from typing import Any
 
 from ccrobot.errors import ConfigError
 from ccrobot.experiments.config import ScenarioConfig, load_scenario
-from ccrobot.experiments.stability import rate_overrides
+from ccrobot.experiments.stability import NYQUIST_MARGIN, rate_overrides
 
 #: Sub-steps per control period above which a sweep run counts as stiff (budget rule).
 STIFF_SUBSTEPS = 4.0
@@ -190,7 +190,6 @@ COMPARISON: dict[str, tuple[str, dict[str, Any]]] = {
     "c2_pd_impedance": ("pd", {**ENV_44, **IMPEDANCE_45}),
 }
 
-
 #: Headline runs: run name → shipped scenario.
 HEADLINE: dict[str, tuple[str, str]] = {
     "fig2_pd": ("pd", "fig2"),
@@ -253,7 +252,7 @@ def _stable_rate(
 def stable_rate_overrides(
     scenario: str, overrides: Mapping[str, Any]
 ) -> tuple[dict[str, float], str]:
-    """Rate keys of the lowest :data:`SAMPLING_RATES_HZ` rate whose zero-weight loop is stable.
+    """Rate keys of the lowest :data:`SAMPLING_RATES_HZ` rate whose zero-weight loop is stable with margin.
 
     The spectral radius is computed (:func:`~ccrobot.experiments.stability.lowest_stable_rate`),
     not assumed. Returns ``({}, "")`` when that is the scenario's own rate (or no
@@ -266,8 +265,8 @@ def stable_rate_overrides(
     if rate == own:
         return {}, ""
     return rate_overrides(rate), (
-        f"run at {rate / 1e3:g} kHz, the lowest studied rate whose zero-weight spectral radius is < 1 "
-        f"(spectral radius {text})"
+        f"run at {rate / 1e3:g} kHz, the lowest studied rate whose zero-weight loop is stable with "
+        f"margin (spectral radius < 1, no eigenvalue below {NYQUIST_MARGIN:g}; spectral radius {text})"
     )
 
 

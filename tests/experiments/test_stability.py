@@ -256,8 +256,11 @@ def test_sampling_rate_known_answers():
     leaves the unit circle at 1 kHz (z ≈ −2.76) and is inside from 2 kHz (z ≈ −0.83);
     the lowest stable studied rate is 2 kHz, and with environment (44) attached 1 kHz."""
     rates = (1000.0, 2000.0, 5000.0)
-    rate, radii = lowest_stable_rate("nn_position", PAPER_FREE_SPACE, rates)
+    # the spectral radius alone picks 2 kHz; with the Nyquist margin (no eigenvalue below
+    # −0.5: the yaw-rate mode z ≈ 1 − K T / J is −0.83 at 2 kHz, +0.27 at 5 kHz) 5 kHz
+    rate, radii = lowest_stable_rate("nn_position", PAPER_FREE_SPACE, rates, min_real=None)
     assert rate == 2000.0
+    assert lowest_stable_rate("nn_position", PAPER_FREE_SPACE, rates)[0] == 5000.0
     assert radii[1000.0] == pytest.approx(2.7633, abs=1e-3)
     assert radii[2000.0] < 1.0
     loop = zero_weight_loop(
