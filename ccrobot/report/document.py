@@ -740,6 +740,7 @@ def build_document(
     )
     c5 = _claim(claims, "C5")
     env = R.group("environment")
+    grid = [o for o in env if "amplitude_scale" not in o.spec.params]
     achievable = {o.spec.name: impedance_achievable(o.config) for o in env}
     env_rows = [
         [
@@ -767,8 +768,10 @@ def build_document(
                 "Paper Sec. 4: Me, Be, Ke varied from 0 to 0.9, 0 to 100 and 0 to 18: 'as long as the desired impedance is "
                 "achievable, the controller is able to control the system'. Achievable here: the minimum-norm actuator torque for "
                 "the desired motion against the environment stays within the effort limit. "
-                f"Measured: C5 {c5['verdict']} ({sum(1 for v in c5['part_verdicts'].values() if v == 'PASS')}/{len(c5['measured'])} parts pass "
-                f"over {sum(1 for v in achievable.values() if v[0])} achievable of {len(env)} grid points).",
+                f"Measured: C5 {c5['verdict']} ({sum(1 for v in c5['part_verdicts'].values() if v == 'PASS')}/{len(c5['measured'])} parts pass). "
+                f"At the paper's amplitude {sum(1 for o in grid if achievable[o.spec.name][0])} of {len(grid)} grid points are "
+                f"achievable; each of the others is judged again at amplitude × limit / (1.1 × predicted peak torque) (runs *_scaled, "
+                f"'×s' in the figure) with the thresholds scaled alike and no saturation event.",
                 "no environment result",
             )
             + [

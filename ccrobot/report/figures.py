@@ -200,7 +200,9 @@ def robustness(R: Results) -> Figure | None:
 
 
 def environment(R: Results, achievable: dict[str, bool]) -> Figure | None:
-    runs = R.group("environment")
+    """RMS error per grid point at the paper's amplitude; a not-achievable point also shows its
+    scaled-amplitude re-run (``<point>_scaled``, claim C5) as ``×s: error``."""
+    runs = [o for o in R.group("environment") if "amplitude_scale" not in o.spec.params]
     if not runs:
         return None
     Mes = sorted({float(o.spec.params["Me"]) for o in runs})
@@ -223,6 +225,11 @@ def environment(R: Results, achievable: dict[str, bool]) -> Figure | None:
             txt = "div." if v is None else f"{1e3 * v:.3g}"
             if not achievable.get(o.spec.name, True):
                 txt += "\n(n/a)"
+                sc = R[f"{o.spec.name}_scaled"]
+                if sc is not None:
+                    vs = sc.metric("rms_position_error_m")
+                    s_amp = float(sc.spec.params["amplitude_scale"])
+                    txt += f"\n×{s_amp:.2g}: " + ("div." if vs is None else f"{1e3 * vs:.3g}")
             ax.text(
                 j,
                 i,

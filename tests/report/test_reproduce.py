@@ -175,29 +175,30 @@ def test_claims_validate_and_verdicts_follow_from_numbers(quick):
         assert c5["op"][f"{name}_scaled.saturation_events"] == "=="
 
 
-def test_claims_table_script_on_the_quick_claims(quick, tmp_path):
-    import subprocess
-    import sys
+def test_claims_table_script_on_the_quick_claims(quick, tmp_path, capsys):
+    import importlib.util
 
     from ccrobot.report.claims.markdown import BEGIN, END
 
     out = quick[0]
     claims = json.loads((out / "claims.json").read_text())
-    script = Path(__file__).resolve().parents[2] / "scripts" / "claims_table.py"
-    r = subprocess.run(
-        [sys.executable, str(script), str(out)], capture_output=True, text=True, check=True
-    )
-    rows = [line for line in r.stdout.splitlines() if line.startswith("| C")]
+    path = Path(__file__).resolve().parents[2] / "scripts" / "claims_table.py"
+    spec = importlib.util.spec_from_file_location("claims_table_script", path)
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    assert script.main([str(out)]) == 0
+    table = capsys.readouterr().out
+    rows = [line for line in table.splitlines() if line.startswith("| C")]
     assert [row.split("|")[1].strip() for row in rows] == [c["id"] for c in claims]
     for row, c in zip(rows, claims, strict=True):
         assert row.rstrip().endswith(f"**{c['verdict']}** |")
     readme = tmp_path / "README.md"
     readme.write_text(f"# x\n{BEGIN}\nold\n{END}\n")
-    check = [sys.executable, str(script), str(out), "--check", str(readme)]
-    assert subprocess.run(check, capture_output=True).returncode == 1
-    subprocess.run([sys.executable, str(script), str(out), "--write", str(readme)], check=True)
-    assert subprocess.run(check, capture_output=True).returncode == 0
-    assert r.stdout in readme.read_text()
+    assert script.main([str(out), "--check", str(readme)]) == 1
+    assert script.main([str(out), "--write", str(readme)]) == 0
+    assert script.main([str(out), "--check", str(readme)]) == 0
+    assert table in readme.read_text()
+    assert script.main([str(tmp_path / "missing")]) == 2
 
 
 def test_validator_rejects_inconsistent_claims(quick):
