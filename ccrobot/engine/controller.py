@@ -105,6 +105,10 @@ class ControllerSpec:
             raise ConfigError("a 'law' controller needs its task law and parameter template")
         if self.distribution not in METHODS:
             raise ConfigError(f"distribution {self.distribution!r}: valid are {', '.join(METHODS)}")
+        if self.nn_mode not in INPUT_MODES:
+            raise ConfigError(f"nn_mode {self.nn_mode!r}: valid are {', '.join(INPUT_MODES)}")
+        if self.force_axes and not self.impedance:
+            raise ConfigError("force axes need the impedance filter")
 
     def key(self) -> tuple:
         """Everything structural (the cache-key part)."""
@@ -120,10 +124,6 @@ class ControllerSpec:
             self.distribution,
             self.nn_ablation,
         )
-        if self.nn_mode not in INPUT_MODES:
-            raise ConfigError(f"nn_mode {self.nn_mode!r}: valid are {', '.join(INPUT_MODES)}")
-        if self.force_axes and not self.impedance:
-            raise ConfigError("force axes need the impedance filter")
 
 
 def _nn_template(spec: ControllerSpec, n: int) -> NNParams:

@@ -1,4 +1,4 @@
-"""``CCROBOT_COMPILE_OPT`` picks the engine library's optimization level (part of the cache key)."""
+"""Engine structure checks: ``CCROBOT_COMPILE_OPT`` (part of the cache key) and the controller spec."""
 
 from __future__ import annotations
 
@@ -18,3 +18,16 @@ def test_invalid_level_warns_once_and_keeps_the_default(monkeypatch, capsys):
     assert engine_flags() == ENGINE_FLAGS
     err = capsys.readouterr().err
     assert err.count("CCROBOT_COMPILE_OPT") == 1 and "-O2" in err
+
+
+def test_controller_spec_rejects_inconsistent_structure():
+    """The structural checks run on construction (an unknown NN input mode, force axes without a filter)."""
+    import pytest
+
+    from ccrobot.engine.controller import ControllerSpec
+    from ccrobot.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="nn_mode"):
+        ControllerSpec("nn", nn_mode="bogus")
+    with pytest.raises(ConfigError, match="impedance"):
+        ControllerSpec("nn", force_axes=(1,))
