@@ -198,3 +198,16 @@ def test_readme_claims_table_is_generated_from_the_committed_full_run():
     assert find_block(readme) == readme_block(claims), (
         "regenerate: python scripts/claims_table.py tests/data/reproduce_full --write README.md"
     )
+
+
+def test_claims_of_no_runs_are_valid_and_fail():
+    """With every run missing (a derived threshold such as C8's has nothing to derive from),
+    claims.json still validates and every claim fails: nothing crashes."""
+    from ccrobot.report.claims.evaluate import evaluate_claims
+    from ccrobot.report.results import Results
+
+    claims = evaluate_claims(Results({}))
+    validate_claims(claims)
+    assert {c["verdict"] for c in claims} == {"FAIL"}
+    c8 = next(c for c in claims if c["id"] == "C8")
+    assert c8["threshold"]["ablation_fixed_robust_gain_over_nn"] is None

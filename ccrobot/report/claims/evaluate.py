@@ -28,7 +28,7 @@ def _resolve(spec: ClaimSpec, part: str, R: Results) -> tuple[str, Any]:
                 return None, None
             thr = rule.threshold
             if callable(thr):
-                thr = thr(R, part) if rule.per_part else thr(R)
+                thr = _clean_number(thr(R, part) if rule.per_part else thr(R))
             return rule.op, thr
     raise ClaimsError(f"claim {spec.id}: no rule for measured part {part!r}")
 

@@ -32,7 +32,7 @@ CLAIM_SCHEMA: dict[str, Any] = {
         "threshold": {
             "type": "object",
             "additionalProperties": {
-                "type": ["number", "array"],
+                "type": ["number", "array", "null"],
                 "items": {"type": "number"},
                 "minItems": 2,
                 "maxItems": 2,
@@ -137,6 +137,8 @@ def validate_claims(claims: Any) -> None:
             for k in m:
                 if o[k] == "in" and not isinstance(t[k], list):
                     errs.append(f"$[{i}].threshold.{k}: op 'in' needs [lo, hi]")
+                if t[k] is None:  # a threshold derived from a run that is missing: the part fails
+                    continue
                 if o[k] != "in" and isinstance(t[k], list):
                     errs.append(f"$[{i}].threshold.{k}: op {o[k]!r} needs a number")
             if errs:

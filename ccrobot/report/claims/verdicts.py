@@ -25,11 +25,14 @@ class ClaimsError(CcrobotError, ValueError):
 
 
 def compare(measured: Number, threshold: Any, op: str) -> bool:
-    """``measured op threshold``; ``None`` (not measured) never passes. ``in``: closed interval ``[lo, hi]``."""
+    """``measured op threshold``; ``None`` (not measured, or a threshold derived from a missing
+    measurement) never passes. ``in``: closed interval ``[lo, hi]``."""
     if op not in OPS:
         raise ClaimsError(f"op {op!r} is not one of {', '.join(OPS)}")
     if measured is None or (isinstance(measured, float) and not math.isfinite(measured)):
         return False
+    if threshold is None or (isinstance(threshold, float) and not math.isfinite(threshold)):
+        return False  # a threshold derived from a missing measurement
     m = float(measured)
     if op == "in":
         lo, hi = threshold
