@@ -51,3 +51,16 @@ def quick_reproduction(tmp_path_factory) -> tuple[Path, int, str, str]:
     with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(stderr):
         rc = main(["reproduce", "--out", str(out), "--quick", "--workers", "2", "--quiet"])
     return out, rc, stdout.getvalue(), stderr.getvalue()
+
+
+def pytest_collection_modifyitems(config, items):
+    """Groups for ``pytest -n 2 --dist loadgroup`` (pytest-xdist): one worker per test file, so
+    module fixtures are built once, and one worker for every user of the shared quick
+    reproduction, so it is built once. Without xdist the marks do nothing."""
+    for item in items:
+        if "quick_reproduction" in getattr(item, "fixturenames", ()):
+            group = "quick_reproduction"
+        else:
+            group = item.nodeid.split("::", 1)[0]
+        item.add_marker(pytest.mark.xdist_group(group))
+

@@ -184,7 +184,8 @@ def check_trajectory(
 ) -> dict[str, float]:
     """Before running: the desired trajectory must be reachable, away from singularities and within torque limits.
 
-    Samples one period of the slowest oscillation (or the run). The torque
+    Samples one period of the slowest oscillation (or the run, if shorter),
+    ``n_samples`` points per period of the fastest one (at least 20). The torque
     check uses the nominal rigid-body model: the task wrench
     ``Mbar ẍ_d + hbar`` resolved with minimum norm must stay below the
     effort limits.
@@ -198,7 +199,15 @@ def check_trajectory(
     horizon = (
         min(float(cfg["duration"]), 1.0 / float(np.min(f)) if f.size else 0.0) + trajectory.ramp_s
     )
-    times = np.linspace(0.0, max(horizon, 0.0), n_samples)
+    # n_samples per period of the fastest oscillation (at least 20 points): a short run checks
+    # the part of the trajectory it uses as densely as a full period is checked
+    fast = float(np.max(f)) if f.size else 0.0
+    n = (
+        n_samples
+        if fast == 0.0
+        else int(min(n_samples, max(20, math.ceil(n_samples * horizon * fast))))
+    )
+    times = np.linspace(0.0, max(horizon, 0.0), n)
     q = None
     worst_cond, worst_tau = 0.0, 0.0
     limit = robot.effort_limit

@@ -33,6 +33,7 @@ import pytest
 
 import ccrobot
 from ccrobot.cli import main
+from ccrobot.experiments import compiler_available
 from ccrobot.experiments.runner import load_run
 from ccrobot.report import paper_run_set
 from ccrobot.report.manifest import MANIFEST_NAME, RESULT_STATUSES, Manifest, sha256_file
@@ -45,13 +46,22 @@ QUICK = paper_run_set(quick=True)
 HASHES = {s.name: s.config().config_hash() for s in QUICK}
 REPO = Path(ccrobot.__file__).resolve().parents[1]
 MARKER_VAR = "CCROBOT_KILL_TEST_MARKER"
-#: The reference engine (no compile cache involved; the default may be "compiled").
-ENGINE = "numpy"
-#: Recorded runs before the group kill (of 26).
+#: The compiled engine when a compiler exists: the session's shared quick reproduction (the
+#: autouse fixture below) has already built every engine of the set into the same cache, so
+#: these runs load libraries instead of simulating at numpy speed.
+ENGINE = "compiled" if compiler_available()[0] else "numpy"
+#: Recorded runs before the group kill.
 KILL_AFTER = 5
 STARTUP_TIMEOUT_S = 120.0
 #: How long the killed processes may take to disappear.
 DEATH_TIMEOUT_S = 5.0
+
+
+@pytest.fixture(autouse=True)
+def _warm_cache(quick_reproduction):
+    """The compile cache holds the quick set's engines (and this file joins its xdist group)."""
+    out, rc, _, err = quick_reproduction
+    assert rc == 0, err
 
 
 def _cli(*argv: str) -> tuple[int, str, str]:

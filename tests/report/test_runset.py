@@ -30,15 +30,16 @@ def test_sampling_rate_group_and_computed_rates(quick_specs):
         if s.group == "sampling_rate":
             assert ov["plant.dt"] == 1.0 / ov["control.rate_hz"]
             assert ov["environment.kind"] == "none" and ov["controller.task_scale"] == 1.0
-    # free_to_contact without task scaling, and the Me = Be = 0 grid points: 2 kHz (computed)
+    # free_to_contact without task scaling, and the Me = Be = 0 grid points: 5 kHz (computed:
+    # the lowest studied rate stable with the Nyquist margin)
     ftc = dict(specs["free_to_contact"].overrides)
-    assert ftc["controller.task_scale"] == 1.0 and ftc["control.rate_hz"] == 2000.0
+    assert ftc["controller.task_scale"] == 1.0 and ftc["control.rate_hz"] == 5000.0
     assert "spectral radius" in specs["free_to_contact"].note
     for name, s in specs.items():
         if s.group == "environment" and not name.endswith("_scaled"):
             rate = dict(s.overrides).get("control.rate_hz", 1000.0)
             me, be = s.params["Me"], s.params["Be"]
-            assert rate == (2000.0 if me == 0 and be == 0 else 1000.0), name
+            assert rate == (5000.0 if me == 0 and be == 0 else 1000.0), name
     # at the scenario's own rate nothing is added
     assert stable_rate_overrides("nn_position", {}) == ({}, "")
 
