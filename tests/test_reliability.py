@@ -328,9 +328,11 @@ def test_no_other_module_opens_a_server():
 
 # ----------------------------------------------------------------------------- bounded long runs
 def _bounded(scenario: str, duration: float) -> dict[str, float]:
-    """Run ``scenario`` for ``duration`` and check it stays bounded; returns the numbers."""
+    """Run ``scenario`` for ``duration`` (default engine) and check it stays bounded; returns the numbers."""
+    from ccrobot.experiments import run
+
     cfg = load_scenario(scenario, {"duration": duration})
-    res = run_scenario(cfg)
+    res = run(cfg)
     m, log = res.metrics, res.log
     assert not res.diverged and res.error is None, res.error
     assert m["simulated_s"] == pytest.approx(duration)

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ccrobot.experiments import load_scenario, run_scenario
+from ccrobot.experiments import load_scenario, run
 
 
 def _run(method: str, aware: bool, log_lambda: bool = False):
@@ -27,7 +27,8 @@ def _run(method: str, aware: bool, log_lambda: bool = False):
             "log.constraint_forces": log_lambda,
         },
     )
-    return run_scenario(cfg, check=False)
+    # default engine: compiled where it can (log.constraint_forces runs on numpy)
+    return run(cfg, check=False)
 
 
 @pytest.fixture(scope="module")

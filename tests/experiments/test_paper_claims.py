@@ -36,7 +36,7 @@ import pytest
 from ccrobot.control.redundancy import resolve_redundancy
 from ccrobot.experiments.build import robots_for, trajectory_from_config
 from ccrobot.experiments.config import load_scenario, matrix
-from ccrobot.experiments.runner import run_scenario
+from ccrobot.experiments.engines import run
 from ccrobot.experiments.stability import zero_weight_spectral_radius
 
 _CACHE: dict[tuple, dict] = {}
@@ -45,7 +45,10 @@ _CACHE: dict[tuple, dict] = {}
 def measure(
     scenario: str, duration: float | None = None, eval_start: float | None = None, **overrides
 ) -> dict:
-    """Run once per session; metrics plus per-axis errors over the evaluation window."""
+    """Run once per session; metrics plus per-axis errors over the evaluation window.
+
+    The default engine (compiled when a C compiler exists; it agrees with numpy to ~1e-15 m,
+    tests/engine) keeps these end-to-end runs short."""
     over = {k.replace("__", "."): v for k, v in overrides.items()}
     if duration is not None:
         over["duration"] = duration
@@ -54,7 +57,7 @@ def measure(
     key = (scenario, tuple(sorted((k, repr(v)) for k, v in over.items())))
     if key not in _CACHE:
         cfg = load_scenario(scenario, over)
-        res = run_scenario(cfg)
+        res = run(cfg)
         m = dict(res.metrics)
         log = res.log
         t0 = m["eval_window_s"][0]
