@@ -18,7 +18,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--quick",
         action="store_true",
-        help="reduced set with ~1 s runs (under a minute; for tests)",
+        help="reduced set of ~50 mostly 1 s runs (minutes; for tests and a first look)",
     )
     parser.add_argument(
         "--workers",
