@@ -23,7 +23,6 @@ returns a :class:`ControllerType`, loaded the first time the registry is read).
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Protocol
@@ -32,6 +31,7 @@ import numpy as np
 
 from ccrobot.errors import ConfigError
 from ccrobot.keys import Key
+from ccrobot.plugins import Registry, check_keys
 from ccrobot.types import FloatArray
 
 #: Entry-point group of third-party controllers.
@@ -145,19 +145,26 @@ class ControllerType:
     def __post_init__(self) -> None:
         if not self.name or not self.name.replace("_", "").isalnum():
             raise ConfigError(f"controller type name {self.name!r} must be a non-empty identifier")
-        for k in self.keys:
-            if not k.startswith("controller.") or k == "controller.type":
-                raise ConfigError(
-                    f"controller {self.name!r}: key {k!r} must be 'controller.<name>' (not controller.type)"
-                )
+        check_keys("controller", self.name, self.keys, "controller.", "controller.type")
         if not self.engine:
             object.__setattr__(self, "engine", "law" if self.task_law is not None else "numpy")
         if self.engine not in ("builtin", "law", "numpy"):
             raise ConfigError(f"controller {self.name!r}: engine {self.engine!r} is unknown")
 
 
-_REGISTRY: dict[str, ControllerType] = {}
-_state = {"version": 0, "entry_points": False}
+def _load_shipped() -> None:
+    import ccrobot.control.builtin  # noqa: F401 - registers pd, nn, none
+
+
+_REGISTRY: Registry[ControllerType] = Registry(
+    "controller",
+    "controller.type",
+    ControllerType,
+    lambda ct: ct.name,
+    ENTRY_POINT_GROUP,
+    ("pd", "nn", "none"),
+    _load_shipped,
+)
 
 
 def register_controller(ct: ControllerType, *, replace: bool = False) -> ControllerType:
@@ -167,66 +174,22 @@ def register_controller(ct: ControllerType, *, replace: bool = False) -> Control
         ConfigError: the name is taken, or a key clashes with another type's
             key of the same name but a different kind or default.
     """
-    if not isinstance(ct, ControllerType):
-        raise ConfigError(f"register_controller needs a ControllerType, got {type(ct).__name__}")
-    if ct.name in _REGISTRY and not replace:
-        raise ConfigError(f"controller type {ct.name!r} is already registered")
-    for other in _REGISTRY.values():
-        if other.name == ct.name:
-            continue
-        for k, key in ct.keys.items():
-            o = other.keys.get(k)
-            if o is not None and (o.kind, o.default) != (key.kind, key.default):
-                raise ConfigError(
-                    f"controller {ct.name!r}: key {k!r} clashes with controller {other.name!r} "
-                    f"(kind/default {key.kind}/{key.default!r} vs {o.kind}/{o.default!r})"
-                )
-    _REGISTRY[ct.name] = ct
-    _state["version"] += 1
-    return ct
+    return _REGISTRY.register(ct, replace=replace)
 
 
 def unregister_controller(name: str) -> None:
     """Remove a registered type (tests; the shipped types cannot be removed)."""
-    if name in ("pd", "nn", "none"):
-        raise ConfigError(f"the shipped controller {name!r} cannot be unregistered")
-    if _REGISTRY.pop(name, None) is not None:
-        _state["version"] += 1
-
-
-def _load_entry_points() -> None:
-    if _state["entry_points"]:
-        return
-    _state["entry_points"] = True
-    from importlib.metadata import entry_points
-
-    for ep in entry_points(group=ENTRY_POINT_GROUP):
-        try:
-            ct = ep.load()()
-        except Exception as exc:  # a broken plug-in must not break ccrobot
-            import sys
-
-            print(
-                f"warning: controller entry point {ep.name!r} could not be loaded ({exc}); skipped",
-                file=sys.stderr,
-            )
-            continue
-        if ct.name not in _REGISTRY:
-            register_controller(ct)
+    _REGISTRY.unregister(name)
 
 
 def controller_types() -> dict[str, ControllerType]:
     """Every registered controller type (shipped, then entry points, then registered at run time)."""
-    import ccrobot.control.builtin  # noqa: F401 - registers pd, nn, none
-
-    _load_entry_points()
-    return dict(_REGISTRY)
+    return _REGISTRY.items()
 
 
 def registry_version() -> int:
     """Changes whenever a type is (un)registered (schema caches key on it)."""
-    controller_types()
-    return int(_state["version"])
+    return _REGISTRY.version()
 
 
 def get_controller_type(name: str) -> ControllerType:
@@ -235,25 +198,12 @@ def get_controller_type(name: str) -> ControllerType:
     Raises:
         ConfigError: unknown name (with the closest match and the valid names).
     """
-    types = controller_types()
-    ct = types.get(name)
-    if ct is None:
-        close = difflib.get_close_matches(str(name), list(types), n=1)
-        hint = f"; did you mean {close[0]!r}?" if close else ""
-        raise ConfigError(
-            f"controller.type = {name!r} is not a registered controller{hint} "
-            f"(valid: {', '.join(sorted(types))})"
-        )
-    return ct
+    return _REGISTRY.get(name)
 
 
 def controller_keys() -> dict[str, Key]:
     """The ``controller.*`` keys of every registered type (the first definition of a shared key wins)."""
-    out: dict[str, Key] = {}
-    for ct in controller_types().values():
-        for k, key in ct.keys.items():
-            out.setdefault(k, key)
-    return out
+    return _REGISTRY.keys()
 
 
 def zero_gains(n: int) -> LinearGains:

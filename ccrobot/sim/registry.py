@@ -24,13 +24,13 @@ returns an :class:`EnvironmentType`).
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
 from ccrobot.errors import ConfigError
 from ccrobot.keys import Key
+from ccrobot.plugins import Registry, check_keys
 
 #: Entry-point group of third-party environments.
 ENTRY_POINT_GROUP = "ccrobot.environments"
@@ -60,20 +60,22 @@ class EnvironmentType:
             raise ConfigError(f"environment kind must be an identifier, got {self.kind!r}")
         if not callable(self.build):
             raise ConfigError(f"environment {self.kind!r}: build must be callable")
-        for k, key in self.keys.items():
-            if not k.startswith("environment.") or k == "environment.kind":
-                raise ConfigError(
-                    f"environment {self.kind!r}: key {k!r} must start with 'environment.' "
-                    "(and not be environment.kind)"
-                )
-            if not isinstance(key, Key):
-                raise ConfigError(
-                    f"environment {self.kind!r}: key {k!r} must be a ccrobot.keys.Key"
-                )
+        check_keys("environment", self.kind, self.keys, "environment.", "environment.kind")
 
 
-_REGISTRY: dict[str, EnvironmentType] = {}
-_state = {"version": 0, "entry_points": False}
+def _load_shipped() -> None:
+    import ccrobot.sim.builtin  # noqa: F401 - registers none, mass_spring_damper, wall
+
+
+_REGISTRY: Registry[EnvironmentType] = Registry(
+    "environment",
+    "environment.kind",
+    EnvironmentType,
+    lambda et: et.kind,
+    ENTRY_POINT_GROUP,
+    SHIPPED,
+    _load_shipped,
+)
 
 
 def register_environment(et: EnvironmentType, *, replace: bool = False) -> EnvironmentType:
@@ -83,94 +85,36 @@ def register_environment(et: EnvironmentType, *, replace: bool = False) -> Envir
         ConfigError: the kind is taken, or a key clashes with another kind's
             key of the same name but a different kind or default.
     """
-    if not isinstance(et, EnvironmentType):
-        raise ConfigError(f"register_environment needs an EnvironmentType, got {type(et).__name__}")
-    if et.kind in _REGISTRY and not replace:
-        raise ConfigError(f"environment kind {et.kind!r} is already registered")
-    if et.kind in SHIPPED and _REGISTRY.get(et.kind) is not None and replace:
-        raise ConfigError(f"the shipped environment {et.kind!r} cannot be replaced")
-    for other in _REGISTRY.values():
-        if other.kind == et.kind:
-            continue
-        for k, key in et.keys.items():
-            o = other.keys.get(k)
-            if o is not None and (o.kind, o.default) != (key.kind, key.default):
-                raise ConfigError(
-                    f"environment {et.kind!r}: key {k!r} clashes with environment {other.kind!r} "
-                    f"(kind/default {key.kind}/{key.default!r} vs {o.kind}/{o.default!r})"
-                )
-    _REGISTRY[et.kind] = et
-    _state["version"] += 1
-    return et
+    return _REGISTRY.register(et, replace=replace)
 
 
 def unregister_environment(kind: str) -> None:
     """Remove a registered kind (tests; the shipped kinds cannot be removed)."""
-    if kind in SHIPPED:
-        raise ConfigError(f"the shipped environment {kind!r} cannot be unregistered")
-    if _REGISTRY.pop(kind, None) is not None:
-        _state["version"] += 1
-
-
-def _load_entry_points() -> None:
-    if _state["entry_points"]:
-        return
-    _state["entry_points"] = True
-    from importlib.metadata import entry_points
-
-    for ep in entry_points(group=ENTRY_POINT_GROUP):
-        try:
-            et = ep.load()()
-        except Exception as exc:  # a broken plug-in must not break ccrobot
-            import sys
-
-            print(
-                f"warning: environment entry point {ep.name!r} could not be loaded ({exc}); skipped",
-                file=sys.stderr,
-            )
-            continue
-        if isinstance(et, EnvironmentType) and et.kind not in _REGISTRY:
-            register_environment(et)
+    _REGISTRY.unregister(kind)
 
 
 def environment_types() -> dict[str, EnvironmentType]:
     """Every registered kind (shipped, then entry points, then registered at run time)."""
-    import ccrobot.sim.builtin  # noqa: F401 - registers none, mass_spring_damper, wall
-
-    _load_entry_points()
-    return dict(_REGISTRY)
+    return _REGISTRY.items()
 
 
 def get_environment_type(kind: str) -> EnvironmentType:
     """The registered :class:`EnvironmentType` of ``kind``.
 
     Raises:
-        ConfigError: no such kind (with the closest registered names).
+        ConfigError: no such kind (with the closest registered name).
     """
-    types = environment_types()
-    et = types.get(kind)
-    if et is None:
-        close = difflib.get_close_matches(str(kind), list(types), n=2)
-        hint = f" (did you mean {' or '.join(map(repr, close))}?)" if close else ""
-        raise ConfigError(
-            f"unknown environment.kind {kind!r}{hint}; registered: {', '.join(types)}"
-        )
-    return et
+    return _REGISTRY.get(kind)
 
 
 def environment_keys() -> dict[str, Key]:
     """The ``environment.*`` keys of every registered kind (each once)."""
-    out: dict[str, Key] = {}
-    for et in environment_types().values():
-        for k, key in et.keys.items():
-            out.setdefault(k, key)
-    return out
+    return _REGISTRY.keys()
 
 
 def registry_version() -> int:
     """Changes whenever a kind is registered or removed (the schema re-assembles)."""
-    environment_types()
-    return int(_state["version"])
+    return _REGISTRY.version()
 
 
 __all__ = [
