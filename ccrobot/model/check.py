@@ -1,7 +1,7 @@
 """``ccrobot check``: is a robot model usable?
 
 Exit codes: 0 usable; 1 model built but unusable (loops do not close at
-home, under-actuated, mobility ≤ 0, singular home, non-planar); 2 no model
+home, under-actuated, mobility ≤ 0, singular home, rpy-singular task frame); 2 no model
 can be built (:class:`~ccrobot.errors.UrdfError`).
 """
 
@@ -83,13 +83,14 @@ def check_model(robot: RobotModel) -> CheckReport:
     rep.n_actuated = robot.n_act
     rep.task_coordinates = list(robot.task_coordinates)
     q0 = robot.q_home
-    problems = list(robot.planar_problems)
+    problems = list(robot.model_problems)
     if problems:
         rep.problems = [f"{robot.description.path}: {p}" for p in problems]
         rep.exit_code = 1
         return rep
-    # Numerical rank of the stacked in-plane loop Jacobian at home: singular
-    # values above RANK_RTOL * sigma_max count (RANK_RTOL = 1e-9).
+    # Numerical rank of the (reduced) loop Jacobian at home: singular values
+    # above RANK_RTOL * sigma_max count (RANK_RTOL = 1e-9); the reduction kept
+    # exactly that many of the cuts' rows.
     if robot.n_loops:
         Jc = robot.constraint_jacobian(q0)
         s = np.linalg.svd(Jc, compute_uv=False)
@@ -103,7 +104,7 @@ def check_model(robot: RobotModel) -> CheckReport:
     rep.residual_at_home_m = res
     if res > HOME_RESIDUAL_TOL:
         problems.append(
-            f"loops do not close at q = 0 (mismatch {res:.3e} m > {HOME_RESIDUAL_TOL:g} m): joint origins must encode the assembled home pose"
+            f"loops do not close at q = 0 (mismatch {res:.3e} m or rad > {HOME_RESIDUAL_TOL:g}): joint origins must encode the assembled home pose"
         )
     if rep.mobility <= 0:
         problems.append(

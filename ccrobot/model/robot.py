@@ -1,15 +1,15 @@
 """``RobotModel``: a closed-chain robot as a Pinocchio tree plus loop closures.
 
-Kinematics and dynamics use Pinocchio's algorithms on the open tree; the loop
-closures are position constraints between the two frames of every cut joint.
-Because the scope is planar mechanisms (all joint axes parallel to the plane
-normal ``n``), each revolute loop closure removes two in-plane translations;
-the constraint used throughout is
+Kinematics and dynamics use Pinocchio's algorithms on the open tree; every
+loop is cut at one joint, whose closure rows (revolute 5, spherical 3,
+fixed 6; :mod:`ccrobot.model.cuts`) must vanish. Redundant rows (a planar
+mechanism in 3D) are dropped once, at the home configuration
+(:mod:`ccrobot.model.closure`); the reduced constraint used throughout is
 
-.. math:: c(q) = E\\,(p_1(q) - p_2(q)) \\in \\mathbb{R}^{2 n_{loops}},
+.. math:: c(q) \\in \\mathbb{R}^{n_c},\\qquad n_c = \\operatorname{rank} J_c(q_{home}).
 
-with ``E = [e1; e2]`` the in-plane basis. Task coordinates are the in-plane
-position of the task frame and its rotation ``yaw`` about ``n``.
+Task coordinates are a subset of ``x y z roll pitch yaw`` of the task frame
+(:mod:`ccrobot.model.rpy`); planar robots use ``x y yaw``.
 
 Velocity maps (``A = [J_c; J_t]``, square when the mobility equals the number
 of task coordinates):
@@ -26,7 +26,8 @@ constraint forces and ``J_t S = I``):
 
 where ``a_0`` is the tree acceleration for ``ẍ = 0`` (``J_c a_0 = -\\dot J_c
 \\dot q``, ``J_t a_0 = -\\dot J_t \\dot q``). ``F`` is the wrench the
-end-effector exerts on the environment (DESIGN.md).
+end-effector exerts on the environment (DESIGN.md); ``h`` includes gravity
+(−9.81 m/s² along world z).
 """
 
 from __future__ import annotations
@@ -45,6 +46,9 @@ from ccrobot.errors import (
     UnreachablePose,
     UrdfError,
 )
+from ccrobot.model.closure import Closure
+from ccrobot.model.cuts import LoopCut
+from ccrobot.model.rpy import RPY_SINGULAR_COS, TaskCoordinates, rpy_of
 from ccrobot.model.urdf import RobotDescription
 
 FloatArray = NDArray[np.float64]
@@ -175,10 +179,10 @@ class RobotModel:
                 placements.append((body.parentJoint, placement))
             self._loop_frames.append((ids[0], ids[1]))
             (j1, M1), (j2, M2) = placements[-2], placements[-1]
+            # Pinocchio's own point (or 6D) contact of the cut: a test oracle and the bench.
+            kind = pin.ContactType.CONTACT_6D if lp.type == "fixed" else pin.ContactType.CONTACT_3D
             self.constraint_models.append(
-                pin.RigidConstraintModel(
-                    pin.ContactType.CONTACT_3D, model, j1, M1, j2, M2, pin.ReferenceFrame.LOCAL
-                )
+                pin.RigidConstraintModel(kind, model, j1, M1, j2, M2, pin.ReferenceFrame.LOCAL)
             )
         tb = model.frames[model.getFrameId(description.task.link, pin.FrameType.BODY)]
         To = description.task.origin
@@ -192,14 +196,10 @@ class RobotModel:
         )
         self.model = model
         self.data = model.createData()
-        self._loop_axes_local = [lp.axis for lp in description.loops]
-        self._setup_plane()
         self.q_home = np.zeros(self.n_tree)
+        self._setup_closure()
         self._zero_v = np.zeros(self.n_tree)
         self._tril = np.tril_indices(self.n_tree, -1)
-        self._yaw_ref = 0.0
-        if "yaw" in self.task_coordinates:  # unwrap yaw within ±π of its value at q = 0
-            self._yaw_ref = float(self._raw_task(self.q_home)[self.task_coordinates.index("yaw")])
         self.home_pose = (
             np.array(description.task.home, dtype=float)
             if description.task.home is not None
@@ -211,67 +211,53 @@ class RobotModel:
         self.characteristic_length = self._characteristic_length()
 
     # ------------------------------------------------------------------ setup
-    def _setup_plane(self) -> None:
-        """Find the common joint axis and the in-plane basis; flag non-planar models."""
+    def _setup_closure(self) -> None:
+        """Loop cuts, their row reduction at home, task coordinates; the common axis if planar."""
         model, data = self.model, self.data
-        pin.computeJointJacobians(model, data, np.zeros(model.nq))
+        desc = self.description
+        q0 = self.q_home
+        pin.framesForwardKinematics(model, data, q0)
+        Rt = data.oMf[self.task_frame_id].rotation
+        task = TaskCoordinates(self.task_coordinates, rpy_of(Rt))
+        cuts = [LoopCut(lp.type, lp.axis) for lp in desc.loops]
+        self.closure = Closure(
+            cuts, self._loop_frames, self.task_frame_id, task, [lp.name for lp in desc.loops]
+        )
+        pin.computeJointJacobians(model, data, q0)
         pin.updateFramePlacements(model, data)
+        Jc_full, _ = self.closure.jacobians(model, data, full=True)
+        self.closure.reduce(Jc_full, RANK_RTOL)
+        #: Independent closure rows at home (the reduced constraint's size).
+        self.n_constraint_rows = self.closure.n_rows
+        self._square = self.n_constraint_rows + self.n_task == self.n_tree
+        # The common joint axis of a planar mechanism (None when the axes are not all parallel).
         axes = []
         for j in range(1, model.njoints):
             Jj = pin.getJointJacobian(model, data, j, pin.ReferenceFrame.WORLD)
             axes.append(Jj[3:, model.idx_vs[j]])
-        for (f1, _), ax in zip(self._loop_frames, self._loop_axes_local, strict=True):
-            axes.append(data.oMf[f1].rotation @ ax)
-        self.planar_problems: list[str] = []
-        n = axes[0] / np.linalg.norm(axes[0]) if axes else np.array([0.0, 0.0, 1.0])
-        names = list(self.joint_names) + [lp.name for lp in self.description.loops]
-        off = [
-            nm
-            for nm, ax in zip(names, axes, strict=True)
-            if np.linalg.norm(np.cross(n, ax / np.linalg.norm(ax))) > 1e-9
-        ]
-        if off:
-            self.planar_problems.append(
-                f"non-planar: the axes of {', '.join(repr(o) for o in off)} are not parallel to the axis "
-                f"{np.round(n, 6).tolist()} of {names[0]!r} (only planar mechanisms are in scope)"
+        for (f1, _), cut in zip(self._loop_frames, cuts, strict=True):
+            if cut.kind != "revolute":
+                axes = []
+                break
+            axes.append(data.oMf[f1].rotation @ cut.axis)
+        n = axes[0] / np.linalg.norm(axes[0]) if axes else None
+        if n is not None and any(
+            np.linalg.norm(np.cross(n, ax / np.linalg.norm(ax))) > 1e-9 for ax in axes
+        ):
+            n = None
+        if n is not None and n[2] < 0:
+            n = -n
+        #: Common joint axis in the world frame of a planar mechanism, else ``None``.
+        self.plane_normal = n
+        #: Problems found while building (reported by ``check``).
+        self.model_problems: list[str] = []
+        cp = task.pitch_cos(Rt)
+        if task.has_angles and abs(cp) < RPY_SINGULAR_COS:
+            self.model_problems.append(
+                f"the task frame's pitch at home is {math.degrees(math.acos(min(1.0, abs(cp)))):.4g} deg: "
+                f"roll/pitch/yaw rates are singular there (|cos(pitch)| < {RPY_SINGULAR_COS:g}); "
+                "rotate the task frame (<task rpy>)"
             )
-        if n[2] < 0 and abs(n[2]) > 1 - 1e-12:
-            n = -n  # keep the world x-y orientation when the axes point along -z
-        ref = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-        e1 = ref - n * (ref @ n)
-        e1 /= np.linalg.norm(e1)
-        e2 = np.cross(n, e1)
-        self.plane_normal, self._e1, self._e2 = n, e1, e2
-        self._E = np.vstack([e1, e2])
-        self.n_constraint_rows = 2 * self.n_loops
-        self._square = self.n_constraint_rows + self.n_task == self.n_tree
-        # Rows of the task Jacobian built from the 6D frame Jacobian (LOCAL_WORLD_ALIGNED).
-        rows = []
-        for c in self.task_coordinates:
-            r = np.zeros(6)
-            if c == "x":
-                r[:3] = e1
-            elif c == "y":
-                r[:3] = e2
-            else:
-                r[3:] = n
-            rows.append(r)
-        self._task_rows = np.array(rows)
-        # Stacked-frame selectors used by _kin: frames = loop sides (1, 2 per loop) then the task frame.
-        self._kin_frames = [f for pair in self._loop_frames for f in pair] + [self.task_frame_id]
-        nf = len(self._kin_frames)
-        nc = self.n_constraint_rows
-        P = np.zeros((nc + self.n_task, 6 * nf))
-        Ppos = np.zeros((nc, 3 * nf))
-        for k in range(self.n_loops):
-            P[2 * k : 2 * k + 2, 12 * k : 12 * k + 3] = self._E
-            P[2 * k : 2 * k + 2, 12 * k + 6 : 12 * k + 9] = -self._E
-            Ppos[2 * k : 2 * k + 2, 6 * k : 6 * k + 3] = self._E
-            Ppos[2 * k : 2 * k + 2, 6 * k + 3 : 6 * k + 6] = -self._E
-        P[nc:, 6 * (nf - 1) :] = self._task_rows
-        self._P, self._Ppos = P, Ppos
-        self._jac_buf = np.zeros((6 * nf, self.n_tree))
-        self._pos_buf = np.zeros(3 * nf)
 
     def _characteristic_length(self) -> float:
         """Mean distance from the task point to the loop-closure points at home [m]."""
@@ -279,10 +265,7 @@ class RobotModel:
             return 1.0
         pin.framesForwardKinematics(self.model, self.data, self.q_home)
         pt = self.data.oMf[self.task_frame_id].translation
-        d = [
-            np.linalg.norm(self._E @ (self.data.oMf[f2].translation - pt))
-            for _, f2 in self._loop_frames
-        ]
+        d = [np.linalg.norm(self.data.oMf[f2].translation - pt) for _, f2 in self._loop_frames]
         L = float(np.mean(d))
         return L if L > 1e-9 else 1.0
 
@@ -309,40 +292,15 @@ class RobotModel:
 
     def _raw_task(self, q: FloatArray) -> FloatArray:
         pin.framesForwardKinematics(self.model, self.data, q)
-        return self._task_from_data()
-
-    def _task_from_data(self) -> FloatArray:
-        M = self.data.oMf[self.task_frame_id]
-        out = np.empty(self.n_task)
-        for k, c in enumerate(self.task_coordinates):
-            if c == "x":
-                out[k] = self._e1 @ M.translation
-            elif c == "y":
-                out[k] = self._e2 @ M.translation
-            else:
-                Re1 = M.rotation @ self._e1
-                yaw = math.atan2(self._e2 @ Re1, self._e1 @ Re1)
-                out[k] = self._yaw_ref + _wrap(yaw - self._yaw_ref)
-        return out
+        return self.closure.task_pose(self.data)
 
     def _kin(self, q: FloatArray) -> _Kin:
-        """Constraint, task and their Jacobians at ``q`` (one kinematics pass).
-
-        The 6D frame Jacobians (LOCAL_WORLD_ALIGNED) of all loop sides and the
-        task frame are stacked into one buffer and mapped to the in-plane rows
-        with a single matrix product (``self._P``).
-        """
+        """Constraint, task and their Jacobians at ``q`` (one kinematics pass)."""
         model, data = self.model, self.data
         pin.computeJointJacobians(model, data, q)
-        buf = self._jac_buf
-        pos = self._pos_buf
-        for k, fid in enumerate(self._kin_frames):
-            buf[6 * k : 6 * k + 6] = pin.getFrameJacobian(model, data, fid, _LWA)
-            pos[3 * k : 3 * k + 3] = pin.updateFramePlacement(model, data, fid).translation
-        A = self._P @ buf
-        nc = self.n_constraint_rows
-        c = self._Ppos @ pos
-        return _Kin(c, self._task_from_data(), A[:nc], A[nc:], A)
+        pin.updateFramePlacements(model, data)
+        c, x, Jc, Jt = self.closure.kinematics(model, data)
+        return _Kin(c, x, Jc, Jt, np.vstack([Jc, Jt]))
 
     def _newton_matrix(self, q: FloatArray) -> FloatArray:
         return self._kin(q).A
@@ -356,7 +314,7 @@ class RobotModel:
         return self._check_q(q)[self.actuated_index].copy()
 
     def loop_closure_error(self, q: ArrayLike) -> FloatArray:
-        """3D position mismatch of every cut joint, shape (n_loops, 3) [m]."""
+        """3D position mismatch ``p₁ − p₂`` of every cut joint in world coordinates, shape (n_loops, 3) [m]."""
         q = self._check_q(q)
         pin.framesForwardKinematics(self.model, self.data, q)
         return np.array(
@@ -366,36 +324,40 @@ class RobotModel:
             ]
         ).reshape(self.n_loops, 3)
 
+    def loop_closure_rows(self, q: ArrayLike) -> FloatArray:
+        """All closure rows of every cut (before the reduction), shape (n_full_rows,) [m, rad].
+
+        Labels and units: ``closure.full_row_labels``, ``closure.full_row_units``.
+        """
+        pin.framesForwardKinematics(self.model, self.data, self._check_q(q))
+        return self.closure.full_rows(self.data)
+
     def constraint_residual(self, q: ArrayLike) -> float:
-        """Largest loop-closure position mismatch at ``q`` [m] (0 without loops)."""
+        """Largest loop-closure mismatch at ``q``: ``‖R₁ᵀ(p₂ − p₁)‖`` [m] or an angular row [rad] (0 without loops)."""
         if not self.n_loops:
             return 0.0
-        return float(np.max(np.linalg.norm(self.loop_closure_error(q), axis=1)))
+        pin.framesForwardKinematics(self.model, self.data, self._check_q(q))
+        return self.closure.residual(self.data)
 
     def constraint(self, q: ArrayLike) -> FloatArray:
-        """In-plane loop-closure constraint ``c(q)``, shape (2 n_loops,) [m]."""
-        return self._kin(self._check_q(q)).c
+        """Reduced loop-closure constraint ``c(q)``, shape (n_constraint_rows,) [m, rad]."""
+        pin.framesForwardKinematics(self.model, self.data, self._check_q(q))
+        return self.closure.constraint(self.data)
 
     def constraint_jacobian(self, q: ArrayLike) -> FloatArray:
-        """``J_c = ∂c/∂q``, shape (2 n_loops, n_tree)."""
+        """``J_c = ∂c/∂q``, shape (n_constraint_rows, n_tree)."""
         return self._kin(self._check_q(q)).Jc
 
     def loop_joint_rate_jacobian(self, q: ArrayLike) -> FloatArray:
-        """Rate of every cut joint: ``ω_rel = nᵀ(ω_2 − ω_1) = G q̇``, shape (n_loops, n_tree).
+        """Rate of every revolute cut joint: ``ω_rel = (R₁a)ᵀ(ω_2 − ω_1) = G q̇``, shape (n_loops, n_tree).
 
-        Used for friction at the loop joints (generalized force ``−Gᵀ f``).
+        Used for friction at the loop joints (generalized force ``−Gᵀ f``);
+        rows of spherical and fixed cuts are zero (no friction modelled there).
         """
         q = self._check_q(q)
         pin.computeJointJacobians(self.model, self.data, q)
         pin.updateFramePlacements(self.model, self.data)
-        G = np.empty((self.n_loops, self.n_tree))
-        n = self.plane_normal
-        for k, (f1, f2) in enumerate(self._loop_frames):
-            G[k] = n @ (
-                pin.getFrameJacobian(self.model, self.data, f2, _LWA)[3:]
-                - pin.getFrameJacobian(self.model, self.data, f1, _LWA)[3:]
-            )
-        return G
+        return self.closure.rate_jacobian(self.model, self.data)
 
     @property
     def loop_frame_ids(self) -> list[tuple[int, int]]:
@@ -586,15 +548,8 @@ class RobotModel:
     def _drift(self, q: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
         model, data = self.model, self.data
         pin.forwardKinematics(model, data, q, v, self._zero_v)
-        E = self._E
-        dc = np.empty(self.n_constraint_rows)
-        for k, (f1, f2) in enumerate(self._loop_frames):
-            a1 = pin.getFrameClassicalAcceleration(model, data, f1, _LWA).linear
-            a2 = pin.getFrameClassicalAcceleration(model, data, f2, _LWA).linear
-            dc[2 * k : 2 * k + 2] = E @ (a1 - a2)
-        a = pin.getFrameClassicalAcceleration(model, data, self.task_frame_id, _LWA)
-        dt = self._task_rows @ np.concatenate([a.linear, a.angular])
-        return dc, dt
+        pin.updateFramePlacements(model, data)
+        return self.closure.drifts(model, data)
 
     def task_dynamics(self, q: ArrayLike, xdot: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """Rigid-body task-space dynamics ``Mbar ẍ + hbar = Jᵀ τ_a − F``.
@@ -667,16 +622,16 @@ class RobotModel:
 
     # ---------------------------------------------------------------- singularity
     def singularity_measure(self, q: ArrayLike) -> float:
-        """Condition number of the actuation map with the yaw column scaled.
+        """Condition number of the actuation map with the angle columns scaled.
 
-        The yaw column of ``J`` is divided by the characteristic length ``L``
-        (mean distance from the task point to the loop-closure points at
-        home, 0.06 m on the 4RRR) so all columns have units rad/m. Returns
-        ``inf`` at a singularity; 1 is isotropic.
+        The roll/pitch/yaw columns of ``J`` are divided by the characteristic
+        length ``L`` (mean distance from the task point to the loop-closure
+        points at home, 0.06 m on the 4RRR) so all columns have units rad/m.
+        Returns ``inf`` at a singularity; 1 is isotropic.
         """
         J = self.jacobian_actuated_from_task(q).copy()
-        if "yaw" in self.task_coordinates:
-            J[:, self.task_coordinates.index("yaw")] /= self.characteristic_length
+        for k in self.closure.task.ang_rows:
+            J[:, k] /= self.characteristic_length
         s = np.linalg.svd(J, compute_uv=False)
         if s[-1] <= 1e-300:
             return math.inf

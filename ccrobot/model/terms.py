@@ -1,15 +1,15 @@
 """Robot terms from Pinocchio: the numeric implementation of :class:`ccrobot.laws.terms.RobotTerms`.
 
-One ``computeAllTerms`` pass gives ``M``, ``h`` and every frame Jacobian and
-classical acceleration at ``(q, v)``; a fixed selection matrix maps the
-stacked 6D frame quantities (LOCAL_WORLD_ALIGNED) of the loop-cut frames and
-the task frame to the in-plane constraint rows, the task rows and the
-loop-joint rates:
+One ``computeAllTerms`` pass gives ``M``, ``h`` and every frame Jacobian,
+velocity and classical acceleration at ``(q, v)``; the robot's
+:class:`~ccrobot.model.closure.Closure` maps the loop-cut frames and the task
+frame to the reduced constraint rows, the task rows and the loop-joint
+rates (the same object :class:`~ccrobot.model.RobotModel` uses, over this
+object's own Pinocchio data):
 
-* constraint ``c``: ``E (p₁ − p₂)`` per loop (``E`` the in-plane basis);
-* task: ``e₁·p``, ``e₂·p`` and the yaw ``atan2(e₂·R e₁, e₁·R e₁)`` unwrapped
-  within ±π of the home yaw (as :class:`~ccrobot.model.RobotModel`);
-* loop-joint rate ``G``: ``n·(ω₂ − ω₁)`` per loop.
+* constraint ``c``: the cut rows of :mod:`ccrobot.model.cuts`, reduced at home;
+* task: a subset of ``x y z roll pitch yaw`` (:mod:`ccrobot.model.rpy`);
+* loop-joint rate ``G``: ``(R₁a)·(ω₂ − ω₁)`` per revolute cut.
 
 The maps are checked against :class:`RobotModel`'s public Jacobians and drift
 at a closed, non-trivial configuration when the object is built (1e-10). The
@@ -17,8 +17,6 @@ symbolic implementation is :class:`ccrobot.symbolic.terms.SymbolicTerms`.
 """
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 import pinocchio as pin
@@ -67,47 +65,7 @@ class PinocchioTerms:
 
     # ------------------------------------------------------------------ setup
     def _setup_selection(self) -> None:
-        r = self.robot
-        n = np.asarray(r.plane_normal, dtype=float)
-        ref = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-        e1 = ref - n * (ref @ n)
-        e1 /= np.linalg.norm(e1)
-        e2 = np.cross(n, e1)
-        self._e1, self._e2, self._n = e1, e2, n
-        E = np.vstack([e1, e2])
-        self._E = E
-        loops = r.loop_frame_ids
-        self._loop_frames = [f for pair in loops for f in pair]
-        self._frames = self._loop_frames + [r.task_frame_id]
-        nf = len(self._frames)
-        nc, nt, nl = self.n_c, self.n_task, self.n_loops
-        sel = np.zeros((nc + nt + nl, 6 * nf))
-        for k in range(nl):
-            b1, b2 = 6 * (2 * k), 6 * (2 * k + 1)
-            sel[2 * k : 2 * k + 2, b1 : b1 + 3] = E
-            sel[2 * k : 2 * k + 2, b2 : b2 + 3] = -E
-            sel[nc + nt + k, b2 + 3 : b2 + 6] = n
-            sel[nc + nt + k, b1 + 3 : b1 + 6] = -n
-        bt = 6 * (nf - 1)
-        for i, c in enumerate(r.task_coordinates):
-            if c == "x":
-                sel[nc + i, bt : bt + 3] = e1
-            elif c == "y":
-                sel[nc + i, bt : bt + 3] = e2
-            else:
-                sel[nc + i, bt + 3 : bt + 6] = n
-        self._sel = sel
-        self._sel_drift = sel[: nc + nt]
-        self._sel_c = sel[:nc, : 6 * len(self._loop_frames)]
-        self._yaw_index = r.task_coordinates.index("yaw") if "yaw" in r.task_coordinates else -1
-        self._yaw_ref = (
-            float(r.task_pose(r.q_home)[self._yaw_index]) if self._yaw_index >= 0 else 0.0
-        )
-        self._task_frame = r.task_frame_id
-        self._pose_rows = np.zeros((nt, 3))
-        for i, c in enumerate(r.task_coordinates):
-            if c in ("x", "y"):
-                self._pose_rows[i] = e1 if c == "x" else e2
+        self._closure = self.robot.closure
 
     def _mass_matrix_is_full(self) -> bool:
         """Whether ``computeAllTerms`` fills both triangles of ``M`` (Pinocchio-version dependent)."""
@@ -146,63 +104,31 @@ class PinocchioTerms:
             if mine.shape != theirs.shape or np.max(np.abs(mine - theirs), initial=0.0) > 1e-10:
                 raise ModelProblem(f"{r.name}: the robot terms' {what} disagrees with RobotModel")
 
-    # ------------------------------------------------------------------ helpers
-    def _task_pose_data(self) -> FloatArray:
-        M = self._data.oMf[self._task_frame]
-        out = self._pose_rows @ M.translation
-        iy = self._yaw_index
-        if iy >= 0:
-            Re1 = M.rotation @ self._e1
-            yaw = math.atan2(float(self._e2 @ Re1), float(self._e1 @ Re1)) - self._yaw_ref
-            out[iy] = self._yaw_ref + ((yaw + math.pi) % (2.0 * math.pi) - math.pi)
-        return out
-
-    def _loop_residual_data(self) -> FloatArray:
-        d = self._data
-        P = np.array([d.oMf[f].translation for f in self._loop_frames])
-        return ((P[0::2] - P[1::2]) @ self._E.T).ravel()
-
     # ------------------------------------------------------------------ protocol
     def stage_terms(self, q: FloatArray, v: FloatArray) -> StageTermsNumpy:
         """``M, h, J_c, J_t, G, J̇_c v, J̇_t v, x`` at ``(q, v)`` (one Pinocchio pass)."""
         m, d = self._model, self._data
         pin.computeAllTerms(m, d, q, v)
         pin.updateFramePlacements(m, d)
-        frames = self._frames
-        JJ = self._sel @ np.concatenate([pin.getFrameJacobian(m, d, f, _LWA) for f in frames])
-        drift = self._sel_drift @ np.concatenate(
-            [pin.getFrameClassicalAcceleration(m, d, f, _LWA).vector for f in frames]
-        )
-        nc, nt = self.n_c, self.n_task
+        Jc, Jt, G, dc, dt, x = self._closure.stage(m, d, v)
         M = np.array(d.M)
         if not self._M_full:
             M[self._il] = M[self._iu]
-        G = JJ[nc + nt :] if self.n_loops else None
-        return StageTermsNumpy(
-            M,
-            np.array(d.nle),
-            JJ[:nc],
-            JJ[nc : nc + nt],
-            G,
-            drift[:nc],
-            drift[nc:],
-            self._task_pose_data(),
-        )
+        return StageTermsNumpy(M, np.array(d.nle), Jc, Jt, G if self.n_loops else None, dc, dt, x)
 
     def constraint(self, q: FloatArray) -> FloatArray:
-        """In-plane loop constraint ``c(q)`` [m]."""
+        """Reduced loop constraint ``c(q)`` [m, rad]."""
         pin.framesForwardKinematics(self._model, self._data, q)
-        return self._loop_residual_data()
+        return self._closure.constraint(self._data)
 
     def constraint_jacobian(self, q: FloatArray) -> FloatArray:
         """``J_c(q)``."""
         m, d = self._model, self._data
+        if not self.n_loops:
+            return np.zeros((0, self.n_tree))
         pin.computeJointJacobians(m, d, q)
         pin.updateFramePlacements(m, d)
-        frames = self._loop_frames
-        if not frames:
-            return np.zeros((0, self.n_tree))
-        return self._sel_c @ np.concatenate([pin.getFrameJacobian(m, d, f, _LWA) for f in frames])
+        return self._closure.constraint_jacobian(m, d)
 
     def mass_matrix(self, q: FloatArray) -> FloatArray:
         """``M(q)`` (both triangles)."""
@@ -225,7 +151,7 @@ class PinocchioTerms:
 
     def task_pose(self, q: FloatArray) -> FloatArray:
         pin.framesForwardKinematics(self._model, self._data, q)
-        return self._task_pose_data()
+        return self._closure.task_pose(self._data)
 
 
 def pinocchio_terms(robot: RobotModel) -> PinocchioTerms:

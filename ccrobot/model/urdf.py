@@ -4,14 +4,17 @@ A ccrobot robot is a standard URDF of the *open tree* plus three kinds of
 element that Pinocchio's parser ignores and that are read here with
 ``xml.etree``:
 
-* ``<loop_joint name type="revolute">`` with ``<link1 link xyz rpy/>``,
-  ``<link2 link xyz rpy/>`` and ``<axis xyz/>`` (optionally ``<dynamics
-  damping friction/>``): a cut joint; the two frames coincide when the loop
-  is closed.
+* ``<loop_joint name type>`` with ``<link1 link xyz rpy/>``,
+  ``<link2 link xyz rpy/>``: a cut joint, ``type`` one of ``revolute`` (with
+  ``<axis xyz/>`` in frame 1, optionally ``<dynamics damping friction/>``),
+  ``spherical`` or ``fixed``; its closure rows are in
+  :mod:`ccrobot.model.cuts` (the two frames' origins coincide, and for
+  revolute the axes, for fixed the frames, when the loop is closed).
 * standard ``<transmission>`` elements: their ``<joint name>`` children name
   the actuated joints, in actuator order.
 * ``<task link coordinates="x y yaw" home="..." [xyz rpy]/>``: the task frame
-  (``xyz``/``rpy`` an optional offset in the link frame) and its coordinates.
+  (``xyz``/``rpy`` an optional offset in the link frame) and its coordinates,
+  a subset of ``x y z roll pitch yaw`` (:mod:`ccrobot.model.rpy`).
 
 Everything that would make a model impossible to build raises
 :class:`~ccrobot.errors.UrdfError` (CLI exit code 2) with the file, the
@@ -28,9 +31,12 @@ from pathlib import Path
 import numpy as np
 
 from ccrobot.errors import UrdfError
+from ccrobot.model.cuts import CUT_ROWS
+from ccrobot.model.rpy import TASK_COORDINATES
 
-TASK_COORDINATES = ("x", "y", "yaw")
 _TREE_JOINT_TYPES = ("revolute", "fixed")
+#: ``<loop_joint type>`` values.
+LOOP_JOINT_TYPES = tuple(CUT_ROWS)
 
 
 @dataclass(frozen=True)
@@ -41,9 +47,10 @@ class LoopJoint:
         name: Loop joint name.
         link1, link2: The two links it connects.
         origin1, origin2: 4x4 placements of the joint frame in each link frame.
-        axis: Joint axis in the link1 joint frame, unit vector.
-        damping: Viscous friction [N m s/rad].
-        friction: Coulomb friction [N m].
+        axis: Joint axis in the link1 joint frame, unit vector (revolute).
+        damping: Viscous friction [N m s/rad] (revolute).
+        friction: Coulomb friction [N m] (revolute).
+        type: ``"revolute"`` (5 closure rows), ``"spherical"`` (3) or ``"fixed"`` (6).
     """
 
     name: str
@@ -54,6 +61,7 @@ class LoopJoint:
     axis: np.ndarray
     damping: float = 0.0
     friction: float = 0.0
+    type: str = "revolute"
 
 
 @dataclass(frozen=True)
@@ -269,9 +277,10 @@ def parse_robot_description(text: str, path: str = "<string>") -> RobotDescripti
             )
         loop_names.add(lname)
         ltype = lj.get("type", "")
-        if ltype != "revolute":
+        if ltype not in LOOP_JOINT_TYPES:
             raise UrdfError(
-                f'{path}: loop_joint {lname!r} has type {ltype!r}; only type="revolute" is supported'
+                f"{path}: loop_joint {lname!r} has type {ltype!r}; use one of "
+                f"{', '.join(LOOP_JOINT_TYPES)}"
             )
         ends = []
         for tag in ("link1", "link2"):
@@ -300,6 +309,12 @@ def parse_robot_description(text: str, path: str = "<string>") -> RobotDescripti
         if np.linalg.norm(axis) < 1e-12:
             raise UrdfError(f"{path}: loop_joint {lname!r} axis is zero; give a unit direction")
         damping, friction = _dynamics(lj, f"loop_joint {lname!r}", path)
+        if ltype != "revolute" and (damping or friction):
+            raise UrdfError(
+                f"{path}: loop_joint {lname!r} ({ltype}) has <dynamics damping={damping} "
+                f"friction={friction}>; joint friction is modelled on revolute loop joints only "
+                "(remove it or use 0)"
+            )
         loops.append(
             LoopJoint(
                 lname,
@@ -310,6 +325,7 @@ def parse_robot_description(text: str, path: str = "<string>") -> RobotDescripti
                 axis / np.linalg.norm(axis),
                 damping,
                 friction,
+                ltype,
             )
         )
 

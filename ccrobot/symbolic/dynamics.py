@@ -7,7 +7,7 @@ that module (see its docstring):
 .. math::
 
     M(q)\\ddot q + h(q, \\dot q) = B^T\\tau_a + J_c^T\\lambda - J_t^T F,
-    \\qquad c(q) = E\\,(p_1(q) - p_2(q)),\\qquad x = t(q),
+    \\qquad c(q) = r(q)_{\\text{rows}},\\qquad x = t(q),
 
     A = \\begin{bmatrix}J_c\\\\ J_t\\end{bmatrix},\\quad
     S = A^{-1}\\begin{bmatrix}0\\\\ I\\end{bmatrix},\\quad
@@ -15,7 +15,12 @@ that module (see its docstring):
 
     \\bar M = S^T M S,\\qquad \\bar h = S^T\\,(M a_0 + h(q, S\\dot x)),\\qquad J = B S,
 
-so that :math:`\\bar M\\ddot x + \\bar h = J^T\\tau_a - F` with
+with ``r`` the loop cuts' rows (:mod:`ccrobot.model.cuts`: revolute 5,
+spherical 3, fixed 6, the fixed cut's ``log₃`` written with its series near
+the identity so it is differentiable there) and ``rows`` the reduction the
+model chose at home (:mod:`ccrobot.model.closure`); ``t`` is a subset of
+``x y z roll pitch yaw`` (:mod:`ccrobot.model.rpy`). So
+:math:`\\bar M\\ddot x + \\bar h = J^T\\tau_a - F` with
 :math:`\\dot q_a = J\\dot x`. These are the closed-chain counterparts of the
 paper's task-space quantities, eqs. (25)-(28): :math:`S` plays the role of
 :math:`J^\\#` (exact here, since the loop constraints make
@@ -58,7 +63,7 @@ from ccrobot.model.robot import RobotModel
 
 SX = ca.SX
 
-__all__ = ["SymbolicRobot"]
+__all__ = ["SymbolicRobot", "cut_rows_sx"]
 
 
 def _skew_coeffs(a: np.ndarray) -> np.ndarray:
@@ -166,18 +171,17 @@ class SymbolicRobot:
 
     Attributes:
         robot: The numeric model the expressions are generated from.
-        n_tree, n_task, n_act, n_c: Dimensions (``n_c = 2 n_loops``).
+        n_tree, n_task, n_act, n_c: Dimensions (``n_c`` the reduced closure rows).
         q: Tree configuration symbol, shape (n_tree, 1) [rad].
         v: Tree velocity symbol, shape (n_tree, 1) [rad/s].
         a: Tree acceleration symbol, shape (n_tree, 1) [rad/s²].
         xdot: Task velocity symbol, shape (n_task, 1) [m/s, rad/s].
         M: Mass matrix ``M(q)``, (n_tree, n_tree) [kg m²] (revolute joints).
         h: Bias ``h(q, v)`` = Coriolis/centrifugal + gravity, (n_tree, 1) [N m].
-        c: In-plane loop constraint ``c(q)``, (n_c, 1) [m].
-        t: Task pose ``x = t(q)``, (n_task, 1) [m, rad]. Yaw is
-            ``atan2(e2·R e1, e1·R e1)`` unwrapped within ±π of the home yaw,
-            as in :class:`RobotModel`; only its derivatives enter the
-            dynamics (for planar mechanisms ``∂yaw/∂q = nᵀ J_ω``).
+        c: Reduced loop constraint ``c(q)``, (n_c, 1) [m, rad].
+        t: Task pose ``x = t(q)``, (n_task, 1) [m, rad]; roll and yaw
+            unwrapped within ±π of their home values, as in :class:`RobotModel`
+            (for planar mechanisms ``∂yaw/∂q = nᵀ J_ω``).
         Jc, Jt: ``∂c/∂q`` (n_c, n_tree) and ``∂t/∂q`` (n_task, n_tree).
         Jc_dot_v, Jt_dot_v: ``J̇_c v``, ``J̇_t v`` as functions of (q, v).
         A: ``[J_c; J_t]``, (n_tree, n_tree) for the shipped robots.
@@ -210,7 +214,6 @@ class SymbolicRobot:
         self.n_act = int(robot.n_act)
         self.n_c = int(robot.n_constraint_rows)
         self._joints = self._read_joints(model)
-        self._plane_basis()
 
         self.q = SX.sym("q", self.n_tree)
         self.v = SX.sym("v", self.n_tree)
@@ -304,14 +307,6 @@ class SymbolicRobot:
                     f"(motion subspace {np.round(col, 6).tolist()})"
                 )
         return joints
-
-    def _plane_basis(self) -> None:
-        # Same rule as RobotModel: e1 is the world x (or y) axis projected on the plane.
-        n = np.asarray(self.robot.plane_normal, dtype=float)
-        ref = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-        e1 = ref - n * (ref @ n)
-        e1 /= np.linalg.norm(e1)
-        self._n, self._e1, self._e2 = n, e1, np.cross(n, e1)
 
     def _local_placement(self, j: int, qj: SX) -> _Placement:
         """``liMi`` of joint ``j``: joint placement times joint motion."""
@@ -432,32 +427,35 @@ class SymbolicRobot:
 
     # ------------------------------------------------------------ loops, task
     def _constraint_expr(self) -> SX:
-        E = _const(np.vstack([self._e1, self._e2]))
+        """The reduced closure rows (the model's row selection of every cut's rows)."""
         rows = []
-        for f1, f2 in self.robot.loop_frame_ids:
-            _, p1 = self.frame_placement(f1)
-            _, p2 = self.frame_placement(f2)
-            rows.append(ca.mtimes(E, p1 - p2))
-        return ca.vertcat(*rows) if rows else SX.zeros(0, 1)
+        for cut, (f1, f2) in zip(self.robot.closure.cuts, self.robot.loop_frame_ids, strict=True):
+            R1, p1 = self.frame_placement(f1)
+            R2, p2 = self.frame_placement(f2)
+            rows.append(cut_rows_sx(cut, R1, p1, R2, p2))
+        if not rows:
+            return SX.zeros(0, 1)
+        full = ca.vertcat(*rows)
+        return full[self.robot.closure.rows.tolist()]
 
     def _task_expr(self) -> SX:
         R, p = self.frame_placement(self.robot.task_frame_id)
-        e1, e2 = _const(self._e1), _const(self._e2)
-        coords = self.robot.task_coordinates
+        task = self.robot.closure.task
+        home = task.home_angles
         out = []
-        for name in coords:
-            if name == "x":
-                out.append(ca.dot(e1, p))
-            elif name == "y":
-                out.append(ca.dot(e2, p))
+        for name in self.robot.task_coordinates:
+            if name in ("x", "y", "z"):
+                out.append(p[("x", "y", "z").index(name)])
+            elif name == "pitch":
+                out.append(ca.atan2(-R[2, 0], ca.sqrt(R[2, 1] ** 2 + R[2, 2] ** 2)))
             else:
-                # yaw = atan2(e2·R e1, e1·R e1), unwrapped within ±π of the home yaw:
-                # yaw_ref + atan2 of the in-plane axis rotated back by yaw_ref.
-                ref = float(self.robot.task_pose(self.robot.q_home)[coords.index(name)])
-                Re1 = ca.mtimes(R, e1)
-                s, c = ca.dot(e2, Re1), ca.dot(e1, Re1)
+                # roll = atan2(R21, R22), yaw = atan2(R10, R00), unwrapped within ±π of
+                # home: ref + atan2 of the angle rotated back by ref.
+                k = 0 if name == "roll" else 2
+                s_, c_ = (R[2, 1], R[2, 2]) if name == "roll" else (R[1, 0], R[0, 0])
+                ref = float(home[k])
                 cr, sr = math.cos(ref), math.sin(ref)
-                out.append(ref + ca.atan2(s * cr - c * sr, c * cr + s * sr))
+                out.append(ref + ca.atan2(s_ * cr - c_ * sr, c_ * cr + s_ * sr))
         return ca.vertcat(*out)
 
     def _solve(self, A: SX, b: SX) -> SX:
@@ -472,6 +470,37 @@ class SymbolicRobot:
 
     def __repr__(self) -> str:
         return f"SymbolicRobot({self.robot.name!r}, n_tree={self.n_tree}, n_task={self.n_task}, n_act={self.n_act})"
+
+
+def _vee_skew(A: SX) -> SX:
+    """``vee(A − Aᵀ)/2`` of a 3x3 expression."""
+    return 0.5 * ca.vertcat(A[2, 1] - A[1, 2], A[0, 2] - A[2, 0], A[1, 0] - A[0, 1])
+
+
+def _log3(R: SX) -> SX:
+    """``log₃(R)`` = ``t/sin t · vee(R − Rᵀ)/2`` with ``cos t = (tr R − 1)/2``.
+
+    ``t/sin t`` as a function of ``y = 1 − cos t``: ``acos(1 − y)/sqrt(y(2 − y))``,
+    replaced by its series ``1 + y/3 + 2y²/15 + 2y³/35`` for ``y < 1e-4`` (relative
+    error below 1e-16 there; the closed form loses ~1e-12 to rounding at that y), so the expression and its derivatives are finite at the
+    identity (the closed cut). Valid for rotation angles below π.
+    """
+    y = 1.0 - 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
+    ys = ca.fmax(y, 1e-4)
+    exact = ca.acos(1.0 - ys) / ca.sqrt(ys * (2.0 - ys))
+    series = 1.0 + y / 3.0 + 2.0 * y**2 / 15.0 + 2.0 * y**3 / 35.0
+    return ca.if_else(y < 1e-4, series, exact) * _vee_skew(R)
+
+
+def cut_rows_sx(cut, R1: SX, p1: SX, R2: SX, p2: SX) -> SX:  # noqa: ANN001 - a LoopCut
+    """The rows of one loop cut (:class:`ccrobot.model.cuts.LoopCut`) as SX."""
+    pos = ca.mtimes(R1.T, p2 - p1)
+    if cut.kind == "spherical":
+        return pos
+    if cut.kind == "revolute":
+        s = ca.mtimes(R1.T, ca.mtimes(R2, _const(cut.axis)))
+        return ca.vertcat(pos, ca.mtimes(_const(cut.bc), s))
+    return ca.vertcat(pos, _log3(ca.mtimes(R1.T, R2)))
 
 
 def _inverse_motion_matrix(X: _Placement) -> SX:

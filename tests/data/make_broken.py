@@ -18,7 +18,8 @@ EXPECTED = {
     "not_xml.urdf": (2, "not well-formed XML"),
     "truncated.urdf": (2, "not well-formed XML"),
     "loop_missing_link.urdf": (2, "leg9_distal"),
-    "loop_prismatic.urdf": (2, 'only type="revolute"'),
+    "loop_prismatic.urdf": (2, "use one of revolute, spherical, fixed"),
+    "loop_spherical_friction.urdf": (2, "friction is modelled on revolute loop joints only"),
     "duplicate_link.urdf": (2, "duplicate link name"),
     "duplicate_joint.urdf": (2, "duplicate joint name"),
     "zero_mass.urdf": (2, "mass must be > 0"),
@@ -28,9 +29,12 @@ EXPECTED = {
     "transmission_missing_joint.urdf": (2, "leg7_actuator"),
     "continuous_joint.urdf": (2, "continuous"),
     "loops_not_closed.urdf": (1, "do not close"),
+    "loop_axes_misaligned.urdf": (1, "do not close"),
     "under_actuated.urdf": (1, "under-actuated"),
     "too_many_loops.urdf": (1, "mobility"),
-    "non_planar.urdf": (1, "non-planar"),
+    # a tilted actuator axis is a legal spatial model; here it leaves 7 independent
+    # closure rows (mobility 2) for a 3-coordinate task
+    "non_planar.urdf": (1, "mobility 2 differs"),
 }
 
 
@@ -63,6 +67,14 @@ def build() -> dict[str, str]:
         "continuous_joint.urdf": _sub(
             r'<joint name="leg2_elbow" type="revolute">',
             '<joint name="leg2_elbow" type="continuous">',
+        ),
+        "loop_spherical_friction.urdf": _sub(
+            r'<loop_joint name="leg3_platform" type="revolute"',
+            '<loop_joint name="leg3_platform" type="spherical"',
+        ),
+        "loop_axes_misaligned.urdf": _sub(
+            r'<link2 link="platform" xyz="0.04242640687119284 -0.04242640687119286 0.0" rpy="0 0 0"/>',
+            '<link2 link="platform" xyz="0.04242640687119284 -0.04242640687119286 0.0" rpy="0.01 0 0"/>',
         ),
         "loops_not_closed.urdf": _sub(
             r'<link1 link="leg3_distal" xyz="0.3 0.0 0.0"',
