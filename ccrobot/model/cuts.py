@@ -27,7 +27,8 @@ and the drifts ``J̇ v`` follow by differentiating once more (the formulas are
 in the functions; each is checked against finite differences and against
 the CasADi implementation in the tests). ``J_log`` is the inverse right
 Jacobian of SO(3), ``I + ½[θ]× + β(t)[θ]×²`` with ``t = ‖θ‖`` and
-``β = 1/t² − (1 + cos t)/(2 t sin t)`` (Pinocchio's ``Jlog3``).
+``β = 1/t² − (1 + cos t)/(2 t sin t)`` (Pinocchio's ``Jlog3``, evaluated here
+with a series below 1e-2 rad).
 """
 
 from __future__ import annotations
@@ -48,8 +49,9 @@ CUT_ROW_UNITS = {
     "spherical": ("m", "m", "m"),
     "fixed": ("m", "m", "m", "rad", "rad", "rad"),
 }
-#: Below this rotation angle [rad] the log map's coefficients use their series.
-_SERIES_ANGLE = 1e-2
+#: Below this rotation angle [rad] the log map's coefficients use their series
+#: (truncation below 1e-16; the closed forms cancel: ~1e-16/t³ in γ).
+_SERIES_ANGLE = 0.1
 
 
 def axis_complement(a: FloatArray) -> FloatArray:
@@ -89,13 +91,27 @@ def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
 def _log_beta_gamma(t: float) -> tuple[float, float]:
     """``β(t)`` of ``J_log`` and ``γ(t) = β'(t)/t`` (series below :data:`_SERIES_ANGLE`)."""
     if t < _SERIES_ANGLE:
+        # β = 1/t² − cot(t/2)/(2t) from the Laurent series of cot
         t2 = t * t
-        return 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0, 1.0 / 360.0 + t2 / 7560.0
+        beta = 1 / 12 + t2 * (1 / 720 + t2 * (1 / 30240 + t2 * (1 / 1209600 + t2 / 47900160)))
+        gamma = 1 / 360 + t2 * (1 / 7560 + t2 * (1 / 201600 + t2 / 5987520))
+        return beta, gamma
     cot = 1.0 / math.tan(0.5 * t)
     csc2 = 1.0 / math.sin(0.5 * t) ** 2
     beta = 1.0 / t**2 - cot / (2.0 * t)
     dbeta = -2.0 / t**3 + cot / (2.0 * t**2) + csc2 / (4.0 * t)
     return beta, dbeta / t
+
+
+def _jlog3(th: FloatArray) -> tuple[FloatArray, float, float]:
+    """``(J_log(θ), β, γ)``: the inverse right Jacobian of SO(3) at ``θ = log₃(R)``.
+
+    Written here rather than ``pin.Jlog3``, whose closed form loses ~1e-10 to
+    cancellation at rotation angles of 1e-4 to 1e-3 rad (a cut near closure).
+    """
+    beta, gamma = _log_beta_gamma(float(np.linalg.norm(th)))
+    K = _skew(th[None])[0]
+    return np.eye(3) + 0.5 * K + beta * (K @ K), beta, gamma
 
 
 class LoopCut:
@@ -200,7 +216,8 @@ class CutSet:
             u = (R2[r] @ self.axes_rev)[:, :, 0]
             B[r, 3:5] = ((self.bc_rev @ R1T[r]) @ _skew(u)) @ (J1[r, 3:] - J2[r, 3:])
         for k in self.fix:
-            B[k, 3:] = pin.Jlog3(R1[k].T @ R2[k]) @ (R2[k].T @ (J2[k, 3:] - J1[k, 3:]))
+            Jl = _jlog3(pin.log3(R1[k].T @ R2[k]))[0]
+            B[k, 3:] = Jl @ (R2[k].T @ (J2[k, 3:] - J1[k, 3:]))
         return B.reshape(-1, n)[self.select]
 
     def drift(
@@ -246,12 +263,11 @@ class CutSet:
         for k in self.fix:
             Rrel = R1[k].T @ R2[k]
             th = pin.log3(Rrel)
-            Jl = pin.Jlog3(Rrel)
+            Jl, beta, gamma = _jlog3(th)
             Om = w2[k] - w1[k]
             wb = R2[k].T @ Om
             dwb = R2[k].T @ (A2[k, 3:] - al1[k] - np.cross(w2[k], Om))
             thd = Jl @ wb
-            beta, gamma = _log_beta_gamma(float(np.linalg.norm(th)))
             K, Kd = _skew(th[None])[0], _skew(thd[None])[0]
             dJl = 0.5 * Kd + gamma * float(th @ thd) * (K @ K) + beta * (Kd @ K + K @ Kd)
             B[k, 3:] = Jl @ dwb + dJl @ wb

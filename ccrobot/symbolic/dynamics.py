@@ -477,19 +477,29 @@ def _vee_skew(A: SX) -> SX:
     return 0.5 * ca.vertcat(A[2, 1] - A[1, 2], A[0, 2] - A[2, 0], A[1, 0] - A[0, 1])
 
 
-def _log3(R: SX) -> SX:
-    """``log₃(R)`` = ``t/sin t · vee(R − Rᵀ)/2`` with ``cos t = (tr R − 1)/2``.
+#: Taylor coefficients of asin(s)/s in u = s²: (2n)! / (4ⁿ (n!)² (2n + 1)).
+_ASIN_OVER_S = [
+    math.factorial(2 * n) / (4**n * math.factorial(n) ** 2 * (2 * n + 1)) for n in range(9)
+]
 
-    ``t/sin t`` as a function of ``y = 1 − cos t``: ``acos(1 − y)/sqrt(y(2 − y))``,
-    replaced by its series ``1 + y/3 + 2y²/15 + 2y³/35`` for ``y < 1e-4`` (relative
-    error below 1e-16 there; the closed form loses ~1e-12 to rounding at that y), so the expression and its derivatives are finite at the
-    identity (the closed cut). Valid for rotation angles below π.
+
+def _log3(R: SX) -> SX:
+    """``log₃(R) = t/sin t · w`` with ``w = vee(R − Rᵀ)/2 = sin t · axis``, ``cos t = (tr R − 1)/2``.
+
+    ``t/sin t`` is ``atan2(s, cos t)/s`` with ``s = ‖w‖``; for ``u = s² < 1e-2`` and
+    ``cos t > 0`` (a cut near closure) it is the series of ``asin(s)/s`` in ``u``
+    (9 terms, truncation below 1e-18), so the expression and its derivatives are
+    smooth at the identity, where the closed form has a removable 0/0.
     """
-    y = 1.0 - 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
-    ys = ca.fmax(y, 1e-4)
-    exact = ca.acos(1.0 - ys) / ca.sqrt(ys * (2.0 - ys))
-    series = 1.0 + y / 3.0 + 2.0 * y**2 / 15.0 + 2.0 * y**3 / 35.0
-    return ca.if_else(y < 1e-4, series, exact) * _vee_skew(R)
+    w = _vee_skew(R)
+    u = ca.sumsqr(w)
+    c = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
+    series = _ASIN_OVER_S[-1]
+    for a in reversed(_ASIN_OVER_S[:-1]):
+        series = a + u * series
+    s = ca.sqrt(ca.fmax(u, 1e-2))
+    exact = ca.atan2(s, c) / s
+    return ca.if_else(ca.logic_and(u < 1e-2, c > 0), series, exact) * w
 
 
 def cut_rows_sx(cut, R1: SX, p1: SX, R2: SX, p2: SX) -> SX:  # noqa: ANN001 - a LoopCut
