@@ -64,6 +64,7 @@ def plant_from_config(cfg: ScenarioConfig, robot: RobotModel):
         sensors=sensors,
         dt=float(cfg["plant.dt"]),
         faults=faults_from_config(cfg, robot),
+        gravity=tuple(float(v) for v in vector(cfg["plant.gravity"], 3, "plant.gravity")),
     )
 
 

@@ -67,6 +67,11 @@ _BASE_SCHEMA: dict[str, Key] = {
         lo_open=True,
     ),
     "plant.friction": Key(True, "bool", "joint friction from the URDF in the plant"),
+    "plant.gravity": Key(
+        [0.0, 0.0, -9.81],
+        "vector",
+        "plant gravity in world coordinates [m/s²] (the controllers' model keeps (0, 0, -9.81))",
+    ),
     "environment.kind": Key(
         "none",
         "str",

@@ -14,10 +14,11 @@ the attached environment inertia ``M_e`` and the mass scale ``s``:
     = \\begin{bmatrix} Q + B^T\\tau \\\\ -\\dot J_c v \\end{bmatrix},
     \\qquad M' = s M + J_t^T M_e J_t,
 
-    Q = -B^T \\tau_d(t) - s\\,h(q, v) - f_{tree}(v) - G^T f_{loop}(G v)
-        - J_t^T F_r(x, \\dot x) - J_t^T M_e \\dot J_t v,
+    Q = -B^T \\tau_d(t) - s\\,h(q, v) + s\\,\\Gamma(q)(g - g_0) - f_{tree}(v)
+        - G^T f_{loop}(G v) - J_t^T F_r(x, \\dot x) - J_t^T M_e \\dot J_t v,
 
-solved by block elimination (Schur complement ``C = J_c M'^{-1} J_c^T``):
+with ``g`` the plant's gravity, ``g₀`` the model's (in ``h``) and ``Γ`` the
+gravity map (``Γ g`` is the generalized force of gravity ``g``); solved by block elimination (Schur complement ``C = J_c M'^{-1} J_c^T``):
 ``q̈ = Y − Y_J C^{-1}(J_c Y + J̇_c v)``, ``Y = M'^{-1} r``,
 ``Y_J = M'^{-1} J_c^T``; the multipliers ``μ = C^{-1}(J_c Y + J̇_c v)`` are
 the loop-closure forces (the tree feels ``−J_cᵀ μ``). ``M'`` is block
@@ -80,6 +81,8 @@ class PlantParams:
         friction, environment, disturbance, actuation: The sub-laws' parameters.
         mass_scale: ``s``: every link mass and inertia of the plant scaled by it.
         actuated_index: Tree index of each actuator (transmission order).
+        gravity: ``g``: the plant's gravity in world coordinates, (3,) [m/s²].
+        model_gravity: ``g₀``: the gravity the robot terms' ``h`` contains [m/s²].
     """
 
     friction: FrictionParams = nested()
@@ -88,6 +91,8 @@ class PlantParams:
     actuation: ActuationParams = nested()
     mass_scale: Any = runtime()
     actuated_index: tuple[int, ...] = structural()
+    gravity: Any = runtime(default=(0.0, 0.0, -9.81))
+    model_gravity: tuple[float, float, float] = structural(default=(0.0, 0.0, -9.81))
 
 
 @dataclass(frozen=True)
@@ -164,6 +169,9 @@ def stage(xp: Any, terms: RobotTerms, p: PlantParams, t: Any, q: Any, v: Any) ->
     xdot = xp.mv(T.Jt, v)
     tau_d = disturbance_torque(xp, p.disturbance, t)
     Q = -xp.scatter(n, p.actuated_index, tau_d) - s * T.h
+    if T.gravity_map is not None:  # the plant's gravity g instead of the model's g0
+        dg = p.gravity - xp.stack([float(g) for g in p.model_gravity])
+        Q = Q + s * xp.mv(T.gravity_map, dg)
     Qf, Pf = friction_generalized_force(xp, p.friction, v, T.G)
     Q = Q + Qf
     env = p.environment

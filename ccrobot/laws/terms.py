@@ -33,6 +33,9 @@ class StageTerms:
         dc: ``J̇_c v`` (n_c,).
         dt: ``J̇_t v`` (n_task,).
         x: Task pose (n_task,).
+        gravity_map: ``Γ(q)`` (n_tree, 3): the generalized force of a uniform
+            gravity field ``g`` is ``Γ g`` (``Γ = m J_comᵀ``, ``m`` the total mass)
+            [kg m]; ``h`` contains ``−Γ g₀`` for the model's gravity ``g₀``.
     """
 
     M: Any
@@ -43,6 +46,7 @@ class StageTerms:
     dc: Any
     dt: Any
     x: Any
+    gravity_map: Any = None
 
 
 class RobotTerms(Protocol):

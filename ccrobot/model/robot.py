@@ -539,6 +539,29 @@ class RobotModel:
         v = self._check_q(v, "v")
         return pin.rnea(self.model, self.data, q, v, np.zeros(self.n_tree)).copy()
 
+    @property
+    def gravity(self) -> FloatArray:
+        """The model's gravity ``g₀`` in world coordinates, shape (3,) [m/s²] (in ``h``)."""
+        return np.array(self.model.gravity.linear, dtype=float)
+
+    def gravity_map(self, q: ArrayLike) -> FloatArray:
+        """``Γ(q) = m J_comᵀ`` (n_tree, 3) [kg m]: a gravity field ``g`` exerts ``Γ g`` on the tree.
+
+        ``h(q, 0) = −Γ(q) g₀``; the potential of ``g`` is ``−m gᵀ com(q)``.
+        """
+        q = self._check_q(q)
+        J = pin.jacobianCenterOfMass(self.model, self.data, q)
+        return float(self.data.mass[0]) * np.array(J).T
+
+    def center_of_mass(self, q: ArrayLike) -> FloatArray:
+        """Centre of mass of the whole tree in world coordinates, shape (3,) [m]."""
+        return np.array(pin.centerOfMass(self.model, self.data, self._check_q(q)), dtype=float)
+
+    @property
+    def total_mass(self) -> float:
+        """Mass of the whole tree [kg]."""
+        return float(sum(self.model.inertias[j].mass for j in range(1, self.model.njoints)))
+
     def acceleration_drift(self, q: ArrayLike, v: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """``(J̇_c v, J̇_t v)``: constraint and task accelerations at zero ``q̈``."""
         q = self._check_q(q)

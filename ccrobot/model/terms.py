@@ -33,11 +33,11 @@ _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 class StageTermsNumpy:
     """:class:`ccrobot.laws.terms.StageTerms` fields as numpy arrays (a light record)."""
 
-    __slots__ = ("M", "h", "Jc", "Jt", "G", "dc", "dt", "x")
+    __slots__ = ("M", "h", "Jc", "Jt", "G", "dc", "dt", "x", "gravity_map")
 
-    def __init__(self, M, h, Jc, Jt, G, dc, dt, x):  # noqa: ANN001 - plain record
+    def __init__(self, M, h, Jc, Jt, G, dc, dt, x, gravity_map=None):  # noqa: ANN001 - plain record
         self.M, self.h, self.Jc, self.Jt, self.G = M, h, Jc, Jt, G
-        self.dc, self.dt, self.x = dc, dt, x
+        self.dc, self.dt, self.x, self.gravity_map = dc, dt, x, gravity_map
 
 
 class PinocchioTerms:
@@ -97,6 +97,7 @@ class PinocchioTerms:
             ("task pose", T.x, r.task_pose(q)),
             ("mass matrix", T.M, r.mass_matrix(q)),
             ("constraint", self.constraint(q), r.constraint(q)),
+            ("gravity map", T.gravity_map, r.gravity_map(q)),
         ]
         if self.n_loops:
             checks.append(("loop-joint rate Jacobian", T.G, r.loop_joint_rate_jacobian(q)))
@@ -114,7 +115,10 @@ class PinocchioTerms:
         M = np.array(d.M)
         if not self._M_full:
             M[self._il] = M[self._iu]
-        return StageTermsNumpy(M, np.array(d.nle), Jc, Jt, G if self.n_loops else None, dc, dt, x)
+        Gamma = d.mass[0] * d.Jcom.T  # computeAllTerms fills Jcom
+        return StageTermsNumpy(
+            M, np.array(d.nle), Jc, Jt, G if self.n_loops else None, dc, dt, x, Gamma
+        )
 
     def constraint(self, q: FloatArray) -> FloatArray:
         """Reduced loop constraint ``c(q)`` [m, rad]."""

@@ -70,8 +70,14 @@ def plant_params(
     disturbance: DisturbanceConfig | None,
     faults: FaultConfig | None,
     saturate: bool,
+    gravity: tuple[float, float, float] | None = None,
 ) -> PlantParams:
-    """The plant law's parameters (``robot`` nominal: the mass scale is a parameter)."""
+    """The plant law's parameters (``robot`` nominal: the mass scale is a parameter).
+
+    ``gravity``: the plant's gravity [m/s²] (default: the model's, ``robot.gravity``).
+    """
+    g0 = tuple(float(v) for v in robot.gravity)
+    g = g0 if gravity is None else tuple(float(v) for v in gravity)
     fr = FrictionParams.build(
         np.concatenate([robot.joint_friction, robot.loop_friction]),
         np.concatenate([robot.joint_damping, robot.loop_damping]),
@@ -95,6 +101,8 @@ def plant_params(
         actuation=actuation_params(robot, faults, saturate),
         mass_scale=float(mass_scale),
         actuated_index=tuple(int(i) for i in robot.actuated_index),
+        gravity=np.array(g),
+        model_gravity=g0,  # type: ignore[arg-type]
     )
 
 

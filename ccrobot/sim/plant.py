@@ -22,8 +22,11 @@ actuator selection, ``τ_d`` the disturbance of paper eq. (5) (it subtracts),
 ``f`` the joint friction (:mod:`ccrobot.laws.friction`), ``G`` the loop-joint
 rate Jacobian and ``F = M_e ẍ + F_r`` the environment wrench
 (:mod:`ccrobot.sim.environment`; an attached mass enters the inertia exactly,
-``ẍ = J_t q̈ + J̇_t v``). Gravity is along −z, normal to the plane: it does no
-work and has no potential-energy change.
+``ẍ = J_t q̈ + J̇_t v``). Gravity: ``h`` holds the model's (−9.81 m/s² along
+world z); the plant's own ``gravity`` (default the same) replaces it through
+the gravity map, ``Q += s Γ(q)(g − g₀)`` (:mod:`ccrobot.laws.plant`). For a
+planar robot in the horizontal plane gravity does no work and has no
+potential-energy change.
 
 Integration
 -----------
@@ -250,11 +253,25 @@ class Plant:
         faults: FaultConfig | None = None,
         saturate: bool = True,
         friction_velocity_scale: float = FRICTION_VELOCITY_SCALE,
+        gravity: ArrayLike | None = None,
     ):
         if not isinstance(robot, RobotModel):
             raise ConfigError(
                 f"robot must be a RobotModel (ccrobot.load_robot), got {type(robot).__name__}"
             )
+        if gravity is None:
+            g = robot.gravity
+        else:
+            try:
+                g = np.asarray(gravity, dtype=float)
+            except (TypeError, ValueError):
+                g = np.zeros(0)
+            if g.shape != (3,) or not np.all(np.isfinite(g)):
+                raise ConfigError(
+                    f"gravity={gravity!r} must be 3 finite numbers (world x, y, z) [m/s²]"
+                )
+        #: The plant's gravity in world coordinates [m/s²] (the controllers' model keeps its own).
+        self.gravity = g.copy()
         s = _float(mass_scale, "mass_scale")
         if not (math.isfinite(s) and s > 0):
             raise ConfigError(f"mass_scale={s} must be a finite number > 0")
@@ -319,6 +336,7 @@ class Plant:
             disturbance=disturbance,
             faults=self.faults,
             saturate=self.saturate,
+            gravity=tuple(float(v) for v in self.gravity),
         )
         # terms of the nominal robot: the law applies the mass scale
         self._terms = PinocchioTerms(robot)
@@ -336,6 +354,7 @@ class Plant:
             },
         )
         self._home_substep = self._stable_step(r.q_home)
+        self._com_home = r.center_of_mass(r.q_home)
 
         self.t = 0.0
         self.saturation_events = 0
@@ -693,9 +712,16 @@ class Plant:
         return m
 
     def energy(self) -> float:
-        """Kinetic energy of robot and attached environment mass + environment potential [J]."""
+        """Kinetic energy of robot and attached environment mass + gravity and environment potentials [J].
+
+        The gravity potential is ``−s m gᵀ (com(q) − com(q_home))`` (zero at home;
+        zero everywhere for a planar robot in the horizontal plane).
+        """
         M = self.robot.mass_matrix(self._q)
         E = 0.5 * float(self._v @ M @ self._v)
+        r = self.robot  # its masses carry the mass scale
+        dcom = r.center_of_mass(self._q) - self._com_home
+        E -= r.total_mass * float(self.gravity @ dcom)
         if self._env is not None:
             st = self._current_stage()
             if self._Me is not None:

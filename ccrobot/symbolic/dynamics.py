@@ -178,6 +178,7 @@ class SymbolicRobot:
         xdot: Task velocity symbol, shape (n_task, 1) [m/s, rad/s].
         M: Mass matrix ``M(q)``, (n_tree, n_tree) [kg m²] (revolute joints).
         h: Bias ``h(q, v)`` = Coriolis/centrifugal + gravity, (n_tree, 1) [N m].
+        gravity_map: ``Γ(q)`` (n_tree, 3) [kg m]: gravity ``g`` exerts ``Γ g`` (``h(q, 0) = −Γ g₀``).
         c: Reduced loop constraint ``c(q)``, (n_c, 1) [m, rad].
         t: Task pose ``x = t(q)``, (n_task, 1) [m, rad]; roll and yaw
             unwrapped within ±π of their home values, as in :class:`RobotModel`
@@ -229,6 +230,7 @@ class SymbolicRobot:
         self.Jc = ca.jacobian(self.c, q)
         self.Jt = ca.jacobian(self.t, q)
         self.Jc_dot_v = ca.jtimes(ca.mtimes(self.Jc, v), q, v)
+        self.gravity_map = self._gravity_map_expr()
         self.Jt_dot_v = ca.jtimes(ca.mtimes(self.Jt, v), q, v)
 
         # Closed-chain reduction (RobotModel.task_dynamics, symbolically).
@@ -457,6 +459,16 @@ class SymbolicRobot:
                 cr, sr = math.cos(ref), math.sin(ref)
                 out.append(ref + ca.atan2(s_ * cr - c_ * sr, c_ * cr + s_ * sr))
         return ca.vertcat(*out)
+
+    def _gravity_map_expr(self) -> SX:
+        """``Γ(q) = ∂(Σ m_i c_i(q))/∂qᵀ`` (n_tree, 3): the generalized force of gravity ``g`` is ``Γ g``."""
+        model = self.model
+        msum = SX.zeros(3, 1)
+        for j in range(1, model.njoints):
+            In = model.inertias[j]
+            oMi = self._oMi[j]
+            msum = msum + float(In.mass) * (oMi.p + ca.mtimes(oMi.R, _const(In.lever)))
+        return ca.jacobian(msum, self.q).T
 
     def _solve(self, A: SX, b: SX) -> SX:
         """``A⁻¹ b`` (square), else the least-squares / minimum-norm solution (numpy's ``lstsq``

@@ -67,7 +67,7 @@ class SymbolicTerms:
         self.actuated_index = tuple(int(i) for i in robot.actuated_index)
         G = constant_loop_rate_jacobian(robot)
         q, v = sym.q, sym.v
-        outs = [sym.M, sym.h, sym.Jc, sym.Jt, sym.Jc_dot_v, sym.Jt_dot_v, sym.t]
+        outs = [sym.M, sym.h, sym.Jc, sym.Jt, sym.Jc_dot_v, sym.Jt_dot_v, sym.t, sym.gravity_map]
         self._G_fn = None
         if G is not None:
             self._G = ca.sparsify(ca.SX(ca.DM(G))) if G.size else None
@@ -78,10 +78,10 @@ class SymbolicTerms:
         self._kin_fn = ca.Function("kin", [q], [sym.c, sym.t, ca.vertcat(sym.Jc, sym.Jt)])
 
     def stage_terms(self, q: Any, v: Any) -> StageTerms:
-        M, h, Jc, Jt, dc, dt, x = self._stage_fn(q, v)
+        M, h, Jc, Jt, dc, dt, x, Gamma = self._stage_fn(q, v)
         sp = ca.sparsify
         G = self._G if self._G_fn is None else sp(self._G_fn(q))
-        return StageTerms(sp(M), h, sp(Jc), sp(Jt), G, dc, dt, x)
+        return StageTerms(sp(M), h, sp(Jc), sp(Jt), G, dc, dt, x, sp(Gamma))
 
     def constraint(self, q: Any) -> Any:
         return self.sym.constraint_fn(q)
