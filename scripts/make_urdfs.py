@@ -296,6 +296,176 @@ def five_bar() -> str:
     return "".join(out)
 
 
+def _rpy(R: np.ndarray) -> tuple[float, float, float]:
+    """URDF rpy of a rotation matrix, R = Rz(yaw) Ry(pitch) Rx(roll)."""
+    return (
+        math.atan2(R[2, 1], R[2, 2]),
+        math.atan2(-R[2, 0], math.hypot(R[2, 1], R[2, 2])),
+        math.atan2(R[1, 0], R[0, 0]),
+    )
+
+
+def _origin(T: np.ndarray) -> str:
+    return f'<origin xyz="{_f(*T[:3, 3])}" rpy="{_f(*_rpy(T[:3, :3]))}"/>'
+
+
+def _frame(R: np.ndarray, p: np.ndarray) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = R, p
+    return T
+
+
+def _inertia(mass: float, com, ixx: float, iyy: float, izz: float) -> str:
+    return (
+        f'    <inertial><origin xyz="{_f(*com)}" rpy="0 0 0"/><mass value="{_f(mass)}"/>'
+        f'<inertia ixx="{_f(ixx)}" ixy="0" ixz="0" iyy="{_f(iyy)}" iyz="0" izz="{_f(izz)}"/></inertial>\n'
+    )
+
+
+def delta(
+    *,
+    base_radius=0.20,
+    platform_radius=0.05,
+    arm=0.20,
+    forearm=0.50,
+    arm_angle_deg=30.0,
+    m_arm=0.25,
+    m_forearm=0.10,
+    m_cross=0.02,
+    m_platform=0.30,
+    effort=10.0,
+) -> str:
+    """A 3-leg Delta (Clavel) as its exact 3-RUU equivalent, assembled at ``q = 0``.
+
+    Per leg ``k`` (motor at angle ``120° k`` on the base circle, axis ``t`` tangent):
+    motor R(t) → upper arm → U(t, w) at the elbow → forearm → U(w, t) at the
+    platform, ``w = f × t`` (``f`` the forearm direction). The actuated, first elbow
+    and platform-side axes are parallel (``t``), the two inner ones parallel
+    (``w``): the forearm parallelogram's kinematics, so the platform only
+    translates. Leg 1 carries the platform in the tree; legs 2 and 3 end at their
+    platform-side U cross and close on the platform with a revolute cut about
+    ``t`` (5 rows each: 13 tree joints, 10 constraints, mobility 3).
+
+    Home: arms 30° below the horizontal, forearms in the legs' radial planes.
+    Sizes of a small pick-and-place Delta (base radius 0.2 m, arm 0.2 m,
+    forearm 0.5 m, platform radius 0.05 m); carbon-tube arms 0.25 kg, forearm
+    pairs 0.1 kg, platform with gripper 0.3 kg; 10 N m geared motors.
+    """
+    c, s = math.cos(math.radians(arm_angle_deg)), math.sin(math.radians(arm_angle_deg))
+    z = np.array([0.0, 0.0, 1.0])
+    radial = base_radius + arm * c - platform_radius
+    h = arm * s + math.sqrt(forearm**2 - radial**2)  # platform centre depth below the base
+    center = np.array([0.0, 0.0, -h])
+    out = [
+        '<?xml version="1.0"?>\n<robot name="delta">\n',
+        '  <material name="grey"><color rgba="0.5 0.5 0.55 1"/></material>\n'
+        '  <material name="blue"><color rgba="0.2 0.4 0.8 1"/></material>\n'
+        '  <material name="orange"><color rgba="0.9 0.5 0.1 1"/></material>\n',
+        _link(
+            "base",
+            f'    <visual><origin xyz="0 0 0.01" rpy="0 0 0"/><geometry><cylinder radius="{_f(base_radius + 0.03)}" length="0.02"/></geometry><material name="grey"/></visual>\n',
+        ),
+    ]
+    joints, loops = [], []
+    world = {}
+    lim = f'<limit lower="{_f(-math.pi)}" upper="{_f(math.pi)}" effort="{{e}}" velocity="50"/>'
+    for k in range(3):
+        phi = 2 * math.pi * k / 3
+        er = np.array([math.cos(phi), math.sin(phi), 0.0])
+        t = np.array([-math.sin(phi), math.cos(phi), 0.0])
+        P = base_radius * er
+        a_dir = c * er - s * z
+        E = P + arm * a_dir
+        A = center + platform_radius * er
+        f = (A - E) / forearm
+        w = np.cross(f, t)
+        R_arm = np.column_stack([a_dir, t, np.cross(a_dir, t)])  # x along the arm, y = t
+        R_leg = np.column_stack([f, t, w])  # x along the forearm, y = t, z = w
+        T_arm, T_elb, T_pla = _frame(R_arm, P), _frame(R_leg, E), _frame(R_leg, A)
+        n = f"leg{k + 1}"
+        world[n] = (T_pla, t)
+        out.append(
+            _link(
+                f"{n}_arm",
+                _inertia(m_arm, (arm / 2, 0, 0), 1e-5, m_arm * arm**2 / 12, m_arm * arm**2 / 12)
+                + f'    <visual><origin xyz="{_f(arm / 2, 0, 0)}" rpy="0 0 0"/><geometry><box size="{_f(arm, 0.02, 0.02)}"/></geometry><material name="blue"/></visual>\n',
+            )
+        )
+        out.append(_link(f"{n}_elbow_cross", _inertia(m_cross, (0, 0, 0), 2e-6, 2e-6, 2e-6)))
+        i_perp = m_forearm * forearm**2 / 12
+        i_pair = m_forearm * 0.025**2  # two rods 5 cm apart along t
+        out.append(
+            _link(
+                f"{n}_forearm",
+                _inertia(m_forearm, (forearm / 2, 0, 0), i_pair, i_perp, i_perp + i_pair)
+                + f'    <visual><origin xyz="{_f(forearm / 2, 0, 0)}" rpy="0 0 0"/><geometry><box size="{_f(forearm, 0.05, 0.01)}"/></geometry><material name="orange"/></visual>\n',
+            )
+        )
+        out.append(_link(f"{n}_platform_cross", _inertia(m_cross, (0, 0, 0), 2e-6, 2e-6, 2e-6)))
+        chain = [
+            (f"{n}_motor", "base", f"{n}_arm", T_arm, effort, 0.005, 0.02),
+            (
+                f"{n}_elbow_t",
+                f"{n}_arm",
+                f"{n}_elbow_cross",
+                np.linalg.inv(T_arm) @ T_elb,
+                0.0,
+                0.0,
+                0.002,
+            ),
+            (f"{n}_elbow_w", f"{n}_elbow_cross", f"{n}_forearm", np.eye(4), 0.0, 0.0, 0.002),
+            (
+                f"{n}_platform_w",
+                f"{n}_forearm",
+                f"{n}_platform_cross",
+                np.linalg.inv(T_elb) @ T_pla,
+                0.0,
+                0.0,
+                0.002,
+            ),
+        ]
+        axes = ["0 1 0", "0 1 0", "0 0 1", "0 0 1"]
+        for (jn, par, chi, T, eff, visc, coul), ax in zip(chain, axes, strict=True):
+            joints.append(
+                f'  <joint name="{jn}" type="revolute">\n    <parent link="{par}"/><child link="{chi}"/>\n'
+                f'    {_origin(T)}\n    <axis xyz="{ax}"/>\n    {lim.format(e=_f(eff))}\n'
+                f'    <dynamics damping="{_f(visc)}" friction="{_f(coul)}"/>\n  </joint>\n'
+            )
+    # The platform frame: at leg 1's platform-side joint, world-aligned; leg 1's last
+    # joint (axis t1) carries it; legs 2 and 3 close on it with revolute cuts about t.
+    T1, t1 = world["leg1"]
+    T_platform = _frame(np.eye(3), T1[:3, 3])
+    ip = m_platform * 0.06**2
+    com = center - T1[:3, 3]
+    out.append(
+        _link(
+            "platform",
+            _inertia(m_platform, com, ip / 4 + 1e-5, ip / 4 + 1e-5, ip / 2)
+            + f'    <visual><origin xyz="{_f(*com)}" rpy="0 0 0"/><geometry><cylinder radius="0.06" length="0.01"/></geometry><material name="grey"/></visual>\n',
+        )
+    )
+    joints.append(
+        '  <joint name="leg1_platform_t" type="revolute">\n    <parent link="leg1_platform_cross"/><child link="platform"/>\n'
+        f'    {_origin(np.linalg.inv(T1) @ T_platform)}\n    <axis xyz="{_f(*t1)}"/>\n    {lim.format(e="0.0")}\n'
+        '    <dynamics damping="0.0" friction="0.002"/>\n  </joint>\n'
+    )
+    for k in (2, 3):
+        Tk, _ = world[f"leg{k}"]
+        T2 = np.linalg.inv(T_platform) @ Tk  # frame 2 = frame 1 at home
+        loops.append(
+            f'  <loop_joint name="leg{k}_platform_t" type="revolute">\n'
+            f'    <link1 link="leg{k}_platform_cross" xyz="0 0 0" rpy="0 0 0"/>\n'
+            f'    <link2 link="platform" xyz="{_f(*T2[:3, 3])}" rpy="{_f(*_rpy(T2[:3, :3]))}"/>\n'
+            '    <axis xyz="0 1 0"/>\n    <dynamics damping="0.0" friction="0.002"/>\n  </loop_joint>\n'
+        )
+    out += joints + loops
+    out.extend(_transmission(f"leg{k}_motor") for k in (1, 2, 3))
+    out.append(
+        f'  <task link="platform" coordinates="x y z" xyz="{_f(*com)}" rpy="0 0 0" home="{_f(*center)}"/>\n</robot>\n'
+    )
+    return "".join(out)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default=str(Path(__file__).resolve().parents[1] / "urdf"))
@@ -318,6 +488,7 @@ def main(argv: list[str] | None = None) -> int:
     ]
     (out / "planar_3rrr.urdf").write_text(parallel_rrr("planar_3rrr", piv3, [120, 240, 0], home))
     (out / "five_bar.urdf").write_text(five_bar())
+    (out / "delta.urdf").write_text(delta())
     print(f"wrote URDFs to {out}")
     return 0
 

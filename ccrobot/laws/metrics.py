@@ -4,7 +4,8 @@ Per control tick in the evaluation window ``[t0, t1]`` (``metrics.eval_start``,
 ``metrics.eval_end``), :func:`accumulate` adds the squared errors to running
 sums; :func:`finish` turns them into the metrics of ``metrics.json``:
 
-* ``rms_position_error_m`` = RMS of ``‖(x, y) − (x_c, y_c)‖`` and
+* ``rms_position_error_m`` = RMS of ``‖p − p_c‖`` over the position axes present
+  (``x y z``; ``x y`` on a planar robot) and
   ``max_position_error_m`` its maximum; ``rms_position_error_desired_m``
   against ``x_d``;
 * ``rms_orientation_error_rad`` = RMS of ``ψ − ψ_c`` (and ``…_desired_rad``
@@ -65,12 +66,12 @@ class MetricParams:
     def for_task(
         coordinates: Sequence[str], force_axes: Sequence[int], window: Any, fd: float
     ) -> MetricParams:
-        """The axes from the task coordinates (``x``, ``y``, ``yaw``) and the first force axis."""
+        """The axes from the task coordinates (position ``x y z``, ``yaw``) and the first force axis."""
         coords = list(coordinates)
         return MetricParams(
             window=window,
             fd=fd,
-            position_axes=tuple(i for i, c in enumerate(coords) if c in ("x", "y")),
+            position_axes=tuple(i for i, c in enumerate(coords) if c in ("x", "y", "z")),
             yaw_axis=coords.index("yaw") if "yaw" in coords else -1,
             force_axis=force_axes[0] if force_axes else -1,
         )
