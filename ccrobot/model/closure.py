@@ -116,7 +116,7 @@ class Closure:
         return self._kept_set.rows(*self._placements(data))
 
     def residual(self, data: pin.Data) -> float:
-        """Largest closure mismatch: ``‖R₁ᵀ(p₂ − p₁)‖`` [m] or an angular row [rad]."""
+        """Largest closure mismatch: ``‖p₂ − p₁‖`` [m] or an angular row [rad]."""
         return self.set.residual(self.full_rows(data))
 
     def task_pose(self, data: pin.Data) -> FloatArray:

@@ -7,19 +7,25 @@ fixed orthonormal completion of ``a`` (:func:`axis_complement`):
 
 .. math::
 
-    \\text{revolute (5 rows)}:\\; r = \\begin{bmatrix} R_1^T d \\\\
+    \\text{revolute (5 rows)}:\\; r = \\begin{bmatrix} d \\\\
         b\\cdot R_1^T R_2 a \\\\ c\\cdot R_1^T R_2 a \\end{bmatrix},\\qquad
-    \\text{spherical (3)}:\\; r = R_1^T d,\\qquad
-    \\text{fixed (6)}:\\; r = \\begin{bmatrix} R_1^T d \\\\ \\log_3(R_1^T R_2) \\end{bmatrix}
+    \\text{spherical (3)}:\\; r = d,\\qquad
+    \\text{fixed (6)}:\\; r = \\begin{bmatrix} d \\\\ \\log_3(R_1^T R_2) \\end{bmatrix}
 
-[m for the position rows, rad for the angular rows]. The derivatives use the
+[m for the position rows, rad for the angular rows]. The position rows are in
+world axes, not frame 1's (``R₁ᵀd``): the same manifold and the same norm
+(``R₁`` is orthogonal), multipliers that are world forces, and cheaper
+derivatives (``J = J_{v2} − J_{v1}``, ``J̇v = a₂ − a₁``). Measured on the
+planar 4RRR's compiled engine: frame-1 rows made ``J_c`` 1.6× and ``J̇_c v``
+2× as many instructions, for no gain; for a planar robot the world rows
+reduce to the constant in-plane selection. The derivatives use the
 frames' LOCAL_WORLD_ALIGNED quantities: Jacobians ``J = [J_v; J_ω]`` (6, n),
 velocities ``(v, ω)`` and classical accelerations ``(a, α)`` at ``q̈ = 0``.
 With ``Ω = ω₂ − ω₁`` (world) and ``u = R₂ a``:
 
 .. math::
 
-    \\dot r_p = R_1^T (\\dot d - \\omega_1 \\times d),\\qquad
+    \\dot r_p = \\dot d,\\qquad
     \\dot r_{bc} = -[b; c]\\, R_1^T [u]_\\times \\Omega,\\qquad
     \\dot r_{\\log} = J_{\\log}(R_1^T R_2)\\, R_2^T \\Omega,
 
@@ -188,11 +194,11 @@ class CutSet:
     def rows(self, R1: FloatArray, p1: FloatArray, R2: FloatArray, p2: FloatArray) -> FloatArray:
         """The selected rows of ``r`` [m, rad]."""
         B = np.zeros((self.n_loops, 6))
-        R1T = R1.transpose(0, 2, 1)
-        B[:, :3] = (R1T @ (p2 - p1)[:, :, None])[:, :, 0]
+        B[:, :3] = p2 - p1
         if self.n_rev:
             r = self.rev
-            B[r, 3:5] = (self.bc_rev @ (R1T[r] @ (R2[r] @ self.axes_rev)))[:, :, 0]
+            R1T = R1[r].transpose(0, 2, 1)
+            B[r, 3:5] = (self.bc_rev @ (R1T @ (R2[r] @ self.axes_rev)))[:, :, 0]
         for k in self.fix:
             B[k, 3:] = pin.log3(R1[k].T @ R2[k])
         return B.reshape(-1)[self.select]
@@ -210,7 +216,7 @@ class CutSet:
         n = J1.shape[2]
         B = np.zeros((self.n_loops, 6, n))
         R1T = R1.transpose(0, 2, 1)
-        B[:, :3] = R1T @ (J2[:, :3] - J1[:, :3]) + (R1T @ _skew(p2 - p1)) @ J1[:, 3:]
+        B[:, :3] = J2[:, :3] - J1[:, :3]
         if self.n_rev:
             r = self.rev
             u = (R2[r] @ self.axes_rev)[:, :, 0]
@@ -233,8 +239,7 @@ class CutSet:
     ) -> FloatArray:
         """The selected rows of ``J̇ v``.
 
-        .. math:: w = \\dot d - \\omega_1\\times d,\\quad
-                  \\ddot r_p = R_1^T(\\ddot d - \\alpha_1\\times d - \\omega_1\\times(\\dot d + w));
+        .. math:: \\ddot r_p = \\ddot d = a_2 - a_1\\ (\\text{classical accelerations});
 
         revolute: ``s = R₁ᵀu``, ``ṡ = R₁ᵀz`` with ``z = Ω × u``,
         ``s̈ = R₁ᵀ(ż − ω₁ × z)``, ``ż = Ω̇ × u + Ω × (ω₂ × u)``; fixed:
@@ -244,14 +249,10 @@ class CutSet:
         """
         B = np.zeros((self.n_loops, 6))
         R1T = R1.transpose(0, 2, 1)
-        d = p2 - p1
-        dd = V2[:, :3] - V1[:, :3]
         w1, w2 = V1[:, 3:], V2[:, 3:]
         al1 = A1[:, 3:]
         K1 = _skew(w1)
-        w = dd - (K1 @ d[:, :, None])[:, :, 0]
-        acc = A2[:, :3] - A1[:, :3] - _cross(al1, d) - (K1 @ (dd + w)[:, :, None])[:, :, 0]
-        B[:, :3] = (R1T @ acc[:, :, None])[:, :, 0]
+        B[:, :3] = A2[:, :3] - A1[:, :3]
         if self.n_rev:
             r = self.rev
             u = (R2[r] @ self.axes_rev)[:, :, 0]
@@ -283,7 +284,7 @@ class CutSet:
         return G
 
     def residual(self, r: FloatArray) -> float:
-        """Largest ``‖R₁ᵀ(p₂ − p₁)‖`` [m] or angular row ``|r_i|`` [rad] of the full rows ``r``
+        """Largest ``‖p₂ − p₁‖`` [m] or angular row ``|r_i|`` [rad] of the full rows ``r``
         (a set built without ``keep``)."""
         if not self.n_loops:
             return 0.0

@@ -333,7 +333,7 @@ class RobotModel:
         return self.closure.full_rows(self.data)
 
     def constraint_residual(self, q: ArrayLike) -> float:
-        """Largest loop-closure mismatch at ``q``: ``‖R₁ᵀ(p₂ − p₁)‖`` [m] or an angular row [rad] (0 without loops)."""
+        """Largest loop-closure mismatch at ``q``: ``‖p₂ − p₁‖`` [m] or an angular row [rad] (0 without loops)."""
         if not self.n_loops:
             return 0.0
         pin.framesForwardKinematics(self.model, self.data, self._check_q(q))

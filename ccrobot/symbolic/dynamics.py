@@ -516,7 +516,7 @@ def _log3(R: SX) -> SX:
 
 def cut_rows_sx(cut, R1: SX, p1: SX, R2: SX, p2: SX) -> SX:  # noqa: ANN001 - a LoopCut
     """The rows of one loop cut (:class:`ccrobot.model.cuts.LoopCut`) as SX."""
-    pos = ca.mtimes(R1.T, p2 - p1)
+    pos = p2 - p1  # world axes (ccrobot.model.cuts: same manifold, cheaper derivatives)
     if cut.kind == "spherical":
         return pos
     if cut.kind == "revolute":

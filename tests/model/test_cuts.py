@@ -4,7 +4,7 @@ A synthetic spatial tree (three branches of six revolute joints with random
 axes and offsets, seeded) carries one cut of each type and a 6-coordinate
 task frame. Checked, at random (not closed) configurations:
 
-* the rows against their definitions (``R₁ᵀ(p₂ − p₁)``, ``b·R₁ᵀR₂a``,
+* the rows against their definitions (``p₂ − p₁`` in world axes, ``b·R₁ᵀR₂a``,
   ``log₃(R₁ᵀR₂)``) from Pinocchio's frame placements;
 * ``J_c = ∂r/∂q`` and ``J̇_c v`` against central finite differences
   (step 1e-6: error ≤ 1e-7 for J, ≤ 1e-6 for J̇v; both O(h²));
@@ -112,7 +112,7 @@ def test_rows_match_their_definitions(spatial):
             d.oMf[f2].rotation,
             d.oMf[f2].translation,
         )
-        expect.extend(R1.T @ (p2 - p1))
+        expect.extend(p2 - p1)
         if cut.kind == "revolute":
             b, c = cut.bc
             a = cut.axis
@@ -153,15 +153,20 @@ def test_constraint_jacobian_and_drift_vs_finite_differences(spatial, seed):
 
 
 def test_reduction_keeps_an_independent_subset(spatial):
-    # The three cuts close one cycle A6–B6–C6–A6: their 14 rows constrain the two
-    # independent relative poses (12 coordinates), so 2 rows are redundant everywhere.
-    assert spatial.n_constraint_rows == 12
-    _, J = _full_rows_and_jacobian(spatial, spatial.q_home)
+    # The planar 4RRR read as a spatial mechanism: 3 revolute cuts give 15 rows of rank 6 at
+    # its (assembled) home, where the build-time reduction runs; the kept rows are independent
+    # and span the dropped ones. (Position rows are in world axes: their redundancy holds on
+    # the closure manifold, which the projection keeps the state on.)
+    import ccrobot
+
+    r4 = ccrobot.load_robot("planar_4rrr")
+    assert r4.closure.n_full_rows == 15 and r4.n_constraint_rows == 6
+    rows, J = _full_rows_and_jacobian(r4, r4.q_home)
+    assert np.max(np.abs(rows)) < 1e-12
     s = np.linalg.svd(J, compute_uv=False)
-    assert int(np.sum(s > 1e-9 * s[0])) == 12
-    Jr = J[spatial.closure.rows]
+    assert int(np.sum(s > 1e-9 * s[0])) == 6
+    Jr = J[r4.closure.rows]
     assert np.linalg.svd(Jr, compute_uv=False)[-1] > 1e-6 * s[0]
-    # every dropped row lies in the span of the kept ones
     coef = np.linalg.lstsq(Jr.T, J.T, rcond=None)[0]
     assert np.max(np.abs(Jr.T @ coef - J.T)) < 1e-12
     # without the cycle (two cuts: 8 rows) every row is kept
