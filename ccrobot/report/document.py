@@ -267,6 +267,27 @@ def _section2(quick: bool, n_instances: int) -> list:
     return blocks
 
 
+#: Report inputs that are pure functions of the robot file or the run-set size, computed once
+#: per process (a resumed reproduction, or a test session, rebuilds the document several times).
+_MEMO: dict[tuple, Any] = {}
+
+
+def _memo(key: tuple, compute: Callable[[], Any]) -> Any:
+    if key not in _MEMO:
+        _MEMO[key] = compute()
+    return _MEMO[key]
+
+
+def _workspace_grid(robot: Any) -> Any:
+    """The workspace grid of ``robot`` at its home yaw (keyed by the robot file's digest)."""
+    import hashlib
+
+    from ccrobot.viz.workspace import workspace_grid
+
+    digest = hashlib.sha256(robot.description.xml.encode("utf-8")).hexdigest()
+    return _memo(("workspace_grid", digest), lambda: workspace_grid(robot))
+
+
 def _fixed_point(quick: bool) -> list:
     try:
         from ccrobot.experiments.fixed_point import fixed_point_demo
@@ -277,7 +298,7 @@ def _fixed_point(quick: bool) -> list:
             )
         ]
     try:
-        demo = fixed_point_demo(quick)
+        demo = _memo((fixed_point_demo, bool(quick)), lambda: fixed_point_demo(quick))
         summary = demo.get("summary", {})
         draw: Callable[[Figure], Any] = demo["figure"]
         fig = Figure(figsize=(7.5, 4.5))
@@ -323,7 +344,7 @@ def _workspace(specs: list[RunSpec], R: Results, n_grid: int) -> list:
     try:
         from ccrobot.viz.workspace import workspace_figure
 
-        fig = workspace_figure(robot, pts)
+        fig = workspace_figure(robot, pts, grid=_workspace_grid(robot))
         summary = None
     except ImportError:
         pass

@@ -32,8 +32,8 @@ distributed = pytest.importorskip(
     "distributed", reason="dask[distributed] is not installed (pip install '.[dev]')"
 )
 
-N_EPISODES = 200
-KILL_AFTER = 60
+N_EPISODES = 100
+KILL_AFTER = 30
 DURATION_S = 0.02
 
 

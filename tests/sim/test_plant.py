@@ -195,11 +195,14 @@ def test_regularized_friction_is_dissipative(w, fc, b, ws):
 
 
 # ---------------------------------------------------------------- constraints and accuracy
-def test_loop_residual_stays_tiny_over_10s(robot4):
+@pytest.mark.parametrize(
+    "seconds", [3.0, pytest.param(10.0, marks=pytest.mark.slow)], ids=["3s", "10s"]
+)
+def test_loop_residual_stays_tiny(robot4, seconds):
     p = Plant(robot4, environment=MassSpringDamper.paper(), friction=True)
     p.reset()
     worst = 0.0
-    for k in range(1000):
+    for k in range(round(100 * seconds)):
         p.step(3.0 * _sine_torque(robot4, 0.01 * k), 0.01)
         worst = max(worst, p.constraint_residual())
     travel = np.max(np.abs(p.task_state().x - robot4.home_pose))
