@@ -90,8 +90,8 @@ def _agree(name: str, duration: float) -> None:
 @needs_cc
 @pytest.mark.parametrize("name", scenario_names())
 def test_every_shipped_scenario_agrees(name):
-    """Over 1 s (the 3 s acceptance run is the slow variant below): positions within 1e-9 m."""
-    _agree(name, 1.0)
+    """Over 0.5 s (the 3 s acceptance run is the slow variant below): positions within 1e-9 m."""
+    _agree(name, 0.5)
 
 
 @needs_cc

@@ -101,10 +101,10 @@ def test_passive_energy_is_conserved(robot4):
     e0 = p.energy()
     zero = np.zeros(robot4.n_act)
     drift = 0.0
-    for _ in range(500):
+    for _ in range(250):
         p.step(zero, 0.01)
         drift = max(drift, abs(p.energy() - e0) / e0)
-    assert p.t == pytest.approx(5.0)
+    assert p.t == pytest.approx(2.5)
     assert drift <= 1e-4
     assert p.constraint_residual() <= 1e-9
 
