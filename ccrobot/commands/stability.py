@@ -43,15 +43,13 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from ccrobot.experiments.config import load_scenario, parse_set_options
-    from ccrobot.experiments.stability import rate_overrides, zero_weight_loop
+    from ccrobot.experiments.stability import rate_overrides, scenario_loops
 
     overrides = parse_set_options(args.set)
     rows = []
     for hz in args.rate or [None]:
         cfg = load_scenario(args.scenario, {**overrides, **(rate_overrides(hz) if hz else {})})
-        contacts = (False, True) if cfg["environment.kind"] == "wall" else (None,)
-        for c in contacts:
-            loop = zero_weight_loop(cfg, contact=c, learning=args.learning)
+        for loop in scenario_loops(cfg, learning=args.learning):
             rows.append(loop)
             if not args.json:
                 print(loop.summary())

@@ -94,6 +94,7 @@ __all__ = [
     "lowest_stable_rate",
     "plant_discretization",
     "rate_overrides",
+    "scenario_loops",
     "spectral_radii",
     "stability_margins",
     "zero_weight_loop",
@@ -411,19 +412,19 @@ def rate_overrides(rate_hz: float) -> dict[str, float]:
     return {"control.rate_hz": float(rate_hz), "plant.dt": 1.0 / float(rate_hz)}
 
 
-def spectral_radii(cfg: ScenarioConfig) -> dict[str, float]:
-    """Zero-weight spectral radius per contact state that the scenario can be in.
+def scenario_loops(cfg: ScenarioConfig, *, learning: bool = False) -> list[ZeroWeightLoop]:
+    """The zero-weight loop of every contact state the scenario can be in.
 
     A wall scenario can be in free space and in contact: both linearizations
     (``"free"``, ``"wall"``); any other scenario has one (its contact label).
     """
-    if cfg["environment.kind"] == "wall":
-        return {
-            loop.contact: loop.spectral_radius
-            for loop in (zero_weight_loop(cfg, contact=c) for c in (False, True))
-        }
-    loop = zero_weight_loop(cfg)
-    return {loop.contact: loop.spectral_radius}
+    contacts = (False, True) if cfg["environment.kind"] == "wall" else (None,)
+    return [zero_weight_loop(cfg, contact=c, learning=learning) for c in contacts]
+
+
+def spectral_radii(cfg: ScenarioConfig) -> dict[str, float]:
+    """Zero-weight spectral radius per contact state (:func:`scenario_loops`)."""
+    return {loop.contact: loop.spectral_radius for loop in scenario_loops(cfg)}
 
 
 #: Smallest real part a zero-weight eigenvalue may have for a rate to count as stable with
@@ -436,12 +437,8 @@ NYQUIST_MARGIN = -0.5
 
 
 def stability_margins(cfg: ScenarioConfig) -> tuple[float, float]:
-    """``(worst spectral radius, smallest real part of an eigenvalue)`` over :func:`spectral_radii`'s loops."""
-    loops = (
-        [zero_weight_loop(cfg, contact=c) for c in (False, True)]
-        if cfg["environment.kind"] == "wall"
-        else [zero_weight_loop(cfg)]
-    )
+    """``(worst spectral radius, smallest real part of an eigenvalue)`` over :func:`scenario_loops`."""
+    loops = scenario_loops(cfg)
     return (
         max(loop.spectral_radius for loop in loops),
         min(float(np.min(loop.eigenvalues.real)) for loop in loops),
