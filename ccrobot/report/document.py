@@ -376,7 +376,7 @@ def _yaw_gain(cfg: Any) -> tuple[float, float]:
 
 def _sampling_rate(R: Results) -> list:
     """The sampling-rate study: spectral radius and measured error per rate, and what follows."""
-    from ccrobot.experiments.stability import zero_weight_loop
+    from ccrobot.experiments.stability import NYQUIST_MARGIN, zero_weight_loop
 
     runs = sorted(R.group("sampling_rate"), key=lambda o: float(o.spec.params["rate_hz"]))
     if not runs:
@@ -446,8 +446,9 @@ def _sampling_rate(R: Results) -> list:
         Para(
             "A stable linear loop can still ring: an eigenvalue near −1 is a mode that alternates sign tick to tick, "
             "which friction and the torque limits keep exciting (the saturation events). Consequence for the runs: "
-            "free_to_contact and the environment grid points run at the lowest studied rate whose spectral radius is "
-            "< 1, computed per run, without task_scale: "
+            "free_to_contact and the environment grid points run at the lowest studied rate whose zero-weight loop is "
+            f"stable with margin (spectral radius < 1 and no eigenvalue below {NYQUIST_MARGIN:g}), computed per run, "
+            "without task_scale: "
             + ("; ".join(moved) if moved else "none needed a higher rate")
             + ". controller.task_scale stays an option, and it is a gain change, not only a change of coordinates: the "
             "law works in s ⊙ x with the wrench s ⊙ F', so every yaw gain is multiplied by s² (s = 0.06: K_ψ = "
