@@ -251,7 +251,6 @@ class CutSet:
         R1T = R1.transpose(0, 2, 1)
         w1, w2 = V1[:, 3:], V2[:, 3:]
         al1 = A1[:, 3:]
-        K1 = _skew(w1)
         B[:, :3] = A2[:, :3] - A1[:, :3]
         if self.n_rev:
             r = self.rev
@@ -259,7 +258,7 @@ class CutSet:
             Om = w2[r] - w1[r]
             z = _cross(Om, u)
             zd = _cross(A2[r, 3:] - al1[r], u) + _cross(Om, _cross(w2[r], u))
-            s2 = R1T[r] @ (zd - (K1[r] @ z[:, :, None])[:, :, 0])[:, :, None]
+            s2 = R1T[r] @ (zd - _cross(w1[r], z))[:, :, None]
             B[r, 3:5] = (self.bc_rev @ s2)[:, :, 0]
         for k in self.fix:
             Rrel = R1[k].T @ R2[k]
