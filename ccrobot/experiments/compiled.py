@@ -211,7 +211,7 @@ def engine_spec(cfg: ScenarioConfig, robot: RobotModel, plant: Any, controller: 
     env = plant.params.environment
     if isinstance(env, EnvironmentParams):  # the built-in law: every kind shares one engine
         return EngineSpec(cspec, nsub, SINGULARITY_CHECK_EVERY)
-    env_key = f"{type(env).__qualname__}:{_code_key(env)}:{structural_key(env)}"
+    env_key = f"{_code_key(env)}:{structural_key(env)}"  # structural_key names the class
     return EngineSpec(cspec, nsub, SINGULARITY_CHECK_EVERY, env, env_key)
 
 
