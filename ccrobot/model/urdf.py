@@ -89,7 +89,23 @@ class JointSpec:
 
 @dataclass(frozen=True)
 class RobotDescription:
-    """Everything read from the file, validated, ready for Pinocchio."""
+    """Everything read from a robot file, validated, ready for Pinocchio.
+
+    Every loader (the project URDF here, the Gepetto sidecar in
+    :mod:`ccrobot.model.sidecar`, MJCF in :mod:`ccrobot.model.mjcf_import`)
+    produces one; ``xml`` is always URDF text of the open tree (what
+    ``pin.buildModelFromXML`` reads).
+
+    Attributes:
+        task: The task frame and coordinates, ``None`` when the file names none
+            (third-party formats; :func:`ccrobot.load_robot`'s ``task=`` and
+            ``coordinates=`` supply it).
+        frames: Named frames other than links, ``name → (link, 4x4 placement in
+            the link)``: URDF joint frames, MJCF sites. Usable as a task frame
+            or a loop side.
+        notes: Warnings about the file that did not stop loading (e.g. a
+            referenced mesh that does not exist); the loader emits them.
+    """
 
     path: str
     name: str
@@ -98,7 +114,9 @@ class RobotDescription:
     joints: dict[str, JointSpec]
     loops: tuple[LoopJoint, ...]
     actuated: tuple[str, ...]
-    task: TaskSpec
+    task: TaskSpec | None
+    frames: dict[str, tuple[str, np.ndarray]] = field(default_factory=dict)
+    notes: tuple[str, ...] = ()
 
 
 def _name(elem: ET.Element, what: str, path: str) -> str:
