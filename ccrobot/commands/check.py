@@ -11,8 +11,18 @@ HELP = "Check that a robot (shipped name or URDF path) gives a usable closed-cha
 
 def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
-        "robot", help="shipped robot name (planar_4rrr, planar_3rrr, five_bar) or a .urdf path"
+        "robot",
+        help="shipped robot name (ccrobot list robots) or a robot file: .urdf (a sidecar .yaml beside "
+        "it is read), .xml/.mjcf",
     )
+    parser.add_argument(
+        "--task",
+        help="task frame (link, URDF joint frame, MJCF site or body) if the file names none",
+    )
+    parser.add_argument(
+        "--coordinates", help='task coordinates, a subset of "x y z roll pitch yaw" (e.g. "x y z")'
+    )
+    parser.add_argument("--actuated", help='actuated joints in actuator order (e.g. "mot1 mot2")')
     parser.add_argument("--json", action="store_true", help="print exactly one JSON object")
 
 
@@ -21,7 +31,7 @@ def run(args: argparse.Namespace) -> int:
 
     from ccrobot.model.check import check_robot
 
-    rep = check_robot(args.robot)
+    rep = check_robot(args.robot, args.task, args.coordinates, args.actuated)
     if args.json:
         print(json.dumps(rep.to_json_dict()))
     elif rep.exit_code == 2:

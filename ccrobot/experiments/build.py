@@ -15,7 +15,7 @@ from ccrobot.control.zero import ZeroController
 from ccrobot.errors import ConfigError, SingularConfiguration
 from ccrobot.experiments.config import ScenarioConfig, matrix, vector
 from ccrobot.experiments.trajectory import SineTrajectory, trajectory_from_config
-from ccrobot.model.loader import load_robot
+from ccrobot.model.loader import load_scenario_robot
 from ccrobot.model.robot import RobotModel
 
 
@@ -241,7 +241,7 @@ def check_trajectory(
 
 def robots_for(cfg: ScenarioConfig) -> RobotModel:
     """The nominal model of the scenario's robot (also the plant's before mass scaling)."""
-    return load_robot(cfg["robot"])
+    return load_scenario_robot(cfg)
 
 
 __all__ = [

@@ -42,7 +42,22 @@ _MODES = ("position", "force")
 _BASE_SCHEMA: dict[str, Key] = {
     "name": Key("custom", "str", "scenario name"),
     "description": Key("", "str", "one-line description"),
-    "robot": Key("planar_4rrr", "str", "shipped robot name or URDF path"),
+    "robot": Key(
+        "planar_4rrr",
+        "str",
+        "shipped robot name or robot file (.urdf, .urdf + sidecar .yaml, .xml MJCF)",
+    ),
+    "robot_options.task": Key(
+        "",
+        "str",
+        "task frame (link, URDF joint frame, MJCF site or body) for a file that names none; '' = the file's",
+    ),
+    "robot_options.coordinates": Key(
+        "", "str", "task coordinates, a subset of 'x y z roll pitch yaw'; '' = the file's"
+    ),
+    "robot_options.actuated": Key(
+        "", "str", "actuated joints in actuator order, space-separated; '' = the file's"
+    ),
     "seed": Key(0, "int", "seed of every random generator (sensor noise)", lo=0),
     "duration": Key(10.0, "float", "simulated time [s]", lo=0.0, lo_open=True),
     "control.rate_hz": Key(1000.0, "float", "controller rate [Hz]", lo=0.0, lo_open=True),

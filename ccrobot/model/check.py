@@ -1,13 +1,18 @@
 """``ccrobot check``: is a robot model usable?
 
-Exit codes: 0 usable; 1 model built but unusable (loops do not close at
-home, under-actuated, mobility ≤ 0, singular home, rpy-singular task frame); 2 no model
-can be built (:class:`~ccrobot.errors.UrdfError`).
+Exit codes: 0 usable; 1 model built but unusable (no closed configuration
+found by assembly, under-actuated, mobility ≤ 0, singular home, rpy-singular
+task frame); 2 no model can be built (:class:`~ccrobot.errors.UrdfError`).
+
+A model whose loops are open at ``q = 0`` (third-party files) is assembled
+first (:mod:`ccrobot.model.assembly`); the report says whether that was
+needed (``assembled``: a closed configuration was found; ``q_home``: where).
 """
 
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -17,7 +22,7 @@ from ccrobot.errors import UnreachablePose, UrdfError
 from ccrobot.model.loader import load_robot
 from ccrobot.model.robot import RANK_RTOL, RobotModel
 
-#: Loop mismatch at q = 0 above which the loops "do not close at home" [m].
+#: Loop mismatch at q_home above which the loops "do not close at home" [m].
 HOME_RESIDUAL_TOL = 1e-9
 #: Actuation condition number above which the home pose counts as singular.
 SINGULAR_CONDITION = 1e6
@@ -37,8 +42,12 @@ class CheckReport:
     task_coordinates: list[str] | None = None
     home_pose: list[float] | None = None
     residual_at_home_m: float | None = None
+    assembled: bool | None = None
+    q_home: list[float] | None = None
+    closed_at_zero: bool | None = None
     actuation_condition_at_home: float | None = None
     problems: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
     exit_code: int = 0
 
     def to_json_dict(self) -> dict:
@@ -65,8 +74,17 @@ class CheckReport:
             f"  task coordinates    {' '.join(self.task_coordinates or [])}",
             f"  home pose           {np.round(self.home_pose, 6).tolist() if self.home_pose else None}",
             f"  residual at home    {fmt(self.residual_at_home_m, '.3e')} m",
+            "  assembled           "
+            + (
+                "no closed configuration found"
+                if not self.assembled
+                else "yes (closed at q = 0)"
+                if self.closed_at_zero
+                else f"yes, q_home = {np.round(self.q_home or [], 6).tolist()} rad"
+            ),
             f"  actuation cond.     {fmt(self.actuation_condition_at_home, '.4g')}",
         ]
+        lines += [f"  note: {n}" for n in self.notes]
         if self.problems:
             lines.append("  UNUSABLE:")
             lines += [f"    - {p}" for p in self.problems]
@@ -83,6 +101,10 @@ def check_model(robot: RobotModel) -> CheckReport:
     rep.n_actuated = robot.n_act
     rep.task_coordinates = list(robot.task_coordinates)
     q0 = robot.q_home
+    rep.assembled = bool(robot.assembly.converged)
+    rep.closed_at_zero = bool(robot.assembly.converged and not np.any(q0))
+    rep.q_home = [float(v) for v in q0]
+    rep.residual_at_home_m = float(robot.assembly.residual)
     problems = list(robot.model_problems)
     if problems:
         rep.problems = [f"{robot.description.path}: {p}" for p in problems]
@@ -104,7 +126,7 @@ def check_model(robot: RobotModel) -> CheckReport:
     rep.residual_at_home_m = res
     if res > HOME_RESIDUAL_TOL:
         problems.append(
-            f"loops do not close at q = 0 (mismatch {res:.3e} m or rad > {HOME_RESIDUAL_TOL:g}): joint origins must encode the assembled home pose"
+            f"loops do not close at q_home (mismatch {res:.3e} m or rad > {HOME_RESIDUAL_TOL:g})"
         )
     if rep.mobility <= 0:
         problems.append(
@@ -140,10 +162,22 @@ def check_model(robot: RobotModel) -> CheckReport:
     return rep
 
 
-def check_robot(name_or_path: str | Path) -> CheckReport:
-    """Load and check a robot; never raises for a bad file (exit_code 2 instead)."""
+def check_robot(
+    name_or_path: str | Path,
+    task: str | None = None,
+    coordinates: str | None = None,
+    actuated: str | None = None,
+) -> CheckReport:
+    """Load and check a robot; never raises for a bad file (exit_code 2 instead).
+
+    ``task``, ``coordinates``, ``actuated``: as for :func:`ccrobot.load_robot`.
+    """
     try:
-        robot = load_robot(name_or_path)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            robot = load_robot(name_or_path, task=task, coordinates=coordinates, actuated=actuated)
     except UrdfError as exc:
         return CheckReport(name=Path(str(name_or_path)).stem, problems=[str(exc)], exit_code=2)
-    return check_model(robot)
+    rep = check_model(robot)
+    rep.notes = [str(w.message) for w in caught if issubclass(w.category, UserWarning)]
+    return rep

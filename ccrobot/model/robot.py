@@ -46,6 +46,7 @@ from ccrobot.errors import (
     UnreachablePose,
     UrdfError,
 )
+from ccrobot.model.assembly import ASSEMBLY_TOLERANCE, assemble
 from ccrobot.model.closure import Closure
 from ccrobot.model.cuts import LoopCut
 from ccrobot.model.rpy import RPY_SINGULAR_COS, TaskCoordinates, rpy_of
@@ -101,6 +102,11 @@ class RobotModel:
     """
 
     def __init__(self, description: RobotDescription, *, mass_scale: float = 1.0):
+        if description.task is None:
+            raise UrdfError(
+                f"{description.path}: the file names no task frame; give one (load_robot(..., task=NAME, "
+                'coordinates="x y z"), ccrobot check PATH --task NAME --coordinates "x y z")'
+            )
         self.description = description
         self.name = description.name
         self.mass_scale = float(mass_scale)
@@ -196,7 +202,6 @@ class RobotModel:
         )
         self.model = model
         self.data = model.createData()
-        self.q_home = np.zeros(self.n_tree)
         self._setup_closure()
         self._zero_v = np.zeros(self.n_tree)
         self._tril = np.tril_indices(self.n_tree, -1)
@@ -215,14 +220,23 @@ class RobotModel:
         """Loop cuts, their row reduction at home, task coordinates; the common axis if planar."""
         model, data = self.model, self.data
         desc = self.description
-        q0 = self.q_home
-        pin.framesForwardKinematics(model, data, q0)
-        Rt = data.oMf[self.task_frame_id].rotation
-        task = TaskCoordinates(self.task_coordinates, rpy_of(Rt))
         cuts = [LoopCut(lp.type, lp.axis) for lp in desc.loops]
-        self.closure = Closure(
-            cuts, self._loop_frames, self.task_frame_id, task, [lp.name for lp in desc.loops]
-        )
+        names = [lp.name for lp in desc.loops]
+
+        def closure_at(q: FloatArray) -> Closure:
+            pin.framesForwardKinematics(model, data, q)
+            task = TaskCoordinates(
+                self.task_coordinates, rpy_of(data.oMf[self.task_frame_id].rotation)
+            )
+            return Closure(cuts, self._loop_frames, self.task_frame_id, task, names)
+
+        self.closure = closure_at(np.zeros(self.n_tree))
+        #: How ``q_home`` was found (:mod:`ccrobot.model.assembly`).
+        self.assembly = assemble(self._assembly_rows, self.n_tree, rtol=RANK_RTOL)
+        q0 = self.q_home = self.assembly.q
+        self.closure = closure_at(q0)
+        Rt = data.oMf[self.task_frame_id].rotation
+        task = self.closure.task
         pin.computeJointJacobians(model, data, q0)
         pin.updateFramePlacements(model, data)
         Jc_full, _ = self.closure.jacobians(model, data, full=True)
@@ -251,6 +265,24 @@ class RobotModel:
         self.plane_normal = n
         #: Problems found while building (reported by ``check``).
         self.model_problems: list[str] = []
+        a = self.assembly
+        if not a.converged:
+            if a.residual > ASSEMBLY_TOLERANCE:
+                pin.framesForwardKinematics(model, data, q0)
+                rows = self.closure.full_rows(data)
+                k = int(np.argmax(np.abs(rows)))
+                what = (
+                    f"no closed configuration found: assembly from q = 0 stops at closure residual "
+                    f"{a.residual:.3e} m or rad (tolerance {ASSEMBLY_TOLERANCE:g}), largest in row "
+                    f"{self.closure.full_row_labels[k]} ({rows[k]:.3e} {self.closure.full_row_units[k]}); "
+                    "check that loop's frames, type and axis and the joint axes"
+                )
+            else:
+                what = (
+                    f"assembly closed the loops but did not reach a stationary point (projected gradient "
+                    f"{a.projected_gradient:.3e} rad > {ASSEMBLY_TOLERANCE:g} after {a.iterations} steps)"
+                )
+            self.model_problems.append(what)
         cp = task.pitch_cos(Rt)
         if task.has_angles and abs(cp) < RPY_SINGULAR_COS:
             self.model_problems.append(
@@ -258,6 +290,14 @@ class RobotModel:
                 f"roll/pitch/yaw rates are singular there (|cos(pitch)| < {RPY_SINGULAR_COS:g}); "
                 "rotate the task frame (<task rpy>)"
             )
+
+    def _assembly_rows(self, q: FloatArray) -> tuple[FloatArray, FloatArray, float]:
+        """``(c, ∂c/∂q, residual)`` of every closure row (before the reduction) at ``q``."""
+        model, data = self.model, self.data
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        c, _, Jc, _ = self.closure.kinematics(model, data, full=True)
+        return c, Jc, self.closure.residual(data) if self.n_loops else 0.0
 
     def _characteristic_length(self) -> float:
         """Mean distance from the task point to the loop-closure points at home [m]."""

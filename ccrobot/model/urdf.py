@@ -206,8 +206,20 @@ def read_robot_description(path: str | Path) -> RobotDescription:
     return parse_robot_description(text, spath)
 
 
-def parse_robot_description(text: str, path: str = "<string>") -> RobotDescription:
-    """Validate URDF text; see :func:`read_robot_description`."""
+def parse_robot_description(
+    text: str, path: str = "<string>", *, third_party: bool = False
+) -> RobotDescription:
+    """Validate URDF text; see :func:`read_robot_description`.
+
+    Args:
+        text: URDF text.
+        path: The file it came from (messages; mesh files are looked up beside it).
+        third_party: Read a URDF written for another tool (the Gepetto sidecar
+            layout): no ``<task>`` is needed, a ``continuous`` joint is read as
+            a revolute joint without limits and a joint without ``<limit>`` has
+            effort 0 (each said in ``notes``).
+    """
+    notes: list[str] = []
     try:
         root = ET.fromstring(text)
     except ET.ParseError as exc:
@@ -235,6 +247,18 @@ def parse_robot_description(text: str, path: str = "<string>") -> RobotDescripti
         if jname in joints:
             raise UrdfError(f"{path}: duplicate joint name {jname!r}; joint names must be unique")
         jtype = j.get("type", "")
+        if third_party and jtype == "continuous":
+            j.set("type", "revolute")
+            jtype = "revolute"
+            lim_e = j.find("limit")
+            if lim_e is None:
+                lim_e = ET.SubElement(j, "limit", {"effort": "0", "velocity": "0"})
+            lim_e.set("lower", "-1e6")
+            lim_e.set("upper", "1e6")
+            notes.append(f"joint {jname!r} is continuous: read as revolute without position limits")
+        if third_party and jtype == "revolute" and j.find("limit") is None:
+            ET.SubElement(j, "limit", {"effort": "0", "velocity": "0"})
+            notes.append(f"joint {jname!r} has no <limit>: effort limit 0 N m")
         if jtype not in _TREE_JOINT_TYPES:
             raise UrdfError(
                 f"{path}: joint {jname!r} has type {jtype!r}; tree joints must be one of "
@@ -365,6 +389,21 @@ def parse_robot_description(text: str, path: str = "<string>") -> RobotDescripti
             actuated.append(jn)
 
     tasks = root.findall("task")
+    notes += _missing_meshes(root, path)
+    xml = ET.tostring(root, encoding="unicode") if third_party else text
+    if third_party and not tasks:
+        return RobotDescription(
+            path,
+            name,
+            xml,
+            tuple(links),
+            joints,
+            tuple(loops),
+            tuple(actuated),
+            None,
+            _joint_frames(joints),
+            tuple(notes),
+        )
     if len(tasks) != 1:
         raise UrdfError(
             f'{path}: need exactly one <task link=... coordinates="x y yaw"/> element, found {len(tasks)}'
@@ -387,8 +426,52 @@ def parse_robot_description(text: str, path: str = "<string>") -> RobotDescripti
     home_vals = tuple(_floats(home, len(coords), "<task> home", path)) if home is not None else None
     task = TaskSpec(tlink, coords, home_vals, _origin(te, "<task>", path))
     return RobotDescription(
-        path, name, text, tuple(links), joints, tuple(loops), tuple(actuated), task
+        path,
+        name,
+        xml,
+        tuple(links),
+        joints,
+        tuple(loops),
+        tuple(actuated),
+        task,
+        _joint_frames(joints),
+        tuple(notes),
     )
+
+
+def _joint_frames(joints: dict[str, JointSpec]) -> dict[str, tuple[str, np.ndarray]]:
+    """Every joint's frame: in URDF it is the child link's frame."""
+    return {n: (js.child, np.eye(4)) for n, js in joints.items()}
+
+
+def _missing_meshes(root: ET.Element, path: str) -> list[str]:
+    """Notes for ``<mesh filename>`` references that do not resolve to a file.
+
+    ``package://pkg/rest`` and ``package:///rest`` are looked up as ``rest``
+    relative to the URDF's directory and its parents (no ROS package path
+    here), plain names relative to the URDF's directory.
+    """
+    base = Path(path).resolve().parent if path != "<string>" else Path.cwd()
+    out, seen = [], set()
+    for m in root.iter("mesh"):
+        fn = m.get("filename") or ""
+        if not fn or fn in seen:
+            continue
+        seen.add(fn)
+        rel = fn
+        if fn.startswith("package://"):
+            rest = fn[len("package://") :].lstrip("/")
+            cands = [d / rest for d in (base, *base.parents)]
+            parts = rest.split("/", 1)
+            if len(parts) == 2:
+                cands += [d / parts[1] for d in (base, *base.parents)]
+        elif fn.startswith("file://"):
+            cands = [Path(fn[len("file://") :])]
+        else:
+            cands = [base / rel]
+        if not any(c.is_file() for c in cands):
+            out.append(f"mesh {fn!r} not found: drawn as a primitive in the viewer")
+    return out
 
 
 def _dynamics(elem: ET.Element, what: str, path: str) -> tuple[float, float]:
@@ -431,8 +514,8 @@ def _check_inertial(link: ET.Element, lname: str, path: str) -> None:
         ]
     )
     eig = np.linalg.eigvalsh(I)
-    if eig[0] <= 0.0:
+    if eig[0] < -1e-12 * max(abs(float(eig[-1])), 1e-300):
         raise UrdfError(
-            f"{path}: link {lname!r} inertia tensor is not positive definite (eigenvalues {np.round(eig, 12).tolist()}); "
-            "all principal moments must be > 0"
+            f"{path}: link {lname!r} inertia tensor is not positive (semi-)definite (eigenvalues "
+            f"{np.round(eig, 12).tolist()}); principal moments must be >= 0"
         )

@@ -321,12 +321,12 @@ def _fixed_point(quick: bool) -> list:
 
 def _workspace(specs: list[RunSpec], R: Results, n_grid: int) -> list:
     from ccrobot.experiments.trajectory import trajectory_from_config
-    from ccrobot.model import load_robot
+    from ccrobot.model.loader import load_scenario_robot
 
     ref = R["fig3_nn_position"] or next(iter(R.outcomes.values()), None)
     if ref is None:
         return [Para("no runs: no workspace map")]
-    robot = load_robot(str(ref.config["robot"]))
+    robot = load_scenario_robot(ref.config)
     trajs: dict[str, np.ndarray] = {}
     for name, label in (
         ("fig3_nn_position", "x_d, eqs. (41)–(43) (Fig. 2, 3)"),

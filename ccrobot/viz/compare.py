@@ -139,9 +139,9 @@ def metrics_table(runs: Sequence[RunResult], labels: Sequence[str]) -> str:
 
 
 def _task_index(run: RunResult, coord: str) -> int | None:
-    from ccrobot.model.loader import load_robot
+    from ccrobot.model.loader import load_scenario_robot
 
-    coords = load_robot(run.config["robot"]).task_coordinates
+    coords = load_scenario_robot(run.config).task_coordinates
     return coords.index(coord) if coord in coords else None
 
 

@@ -418,7 +418,7 @@ class RunScene:
 
     Args:
         run: A loaded run (:func:`ccrobot.experiments.runner.load_run`).
-        robot: Its robot (default: ``load_robot(run.config["robot"])``).
+        robot: Its robot (default: ``load_scenario_robot(run.config)``).
         options: Appearance.
 
     Raises:
@@ -428,10 +428,10 @@ class RunScene:
     def __init__(
         self, run: RunResult, robot: RobotModel | None = None, options: SceneOptions | None = None
     ):
-        from ccrobot.model.loader import load_robot
+        from ccrobot.model.loader import load_scenario_robot
 
         self.run = run
-        self.robot = robot if robot is not None else load_robot(run.config["robot"])
+        self.robot = robot if robot is not None else load_scenario_robot(run.config)
         self.options = options or SceneOptions()
         log = run.log
         for key in ("t", "q", "x"):

@@ -24,12 +24,12 @@ EXPECTED = {
     "duplicate_joint.urdf": (2, "duplicate joint name"),
     "zero_mass.urdf": (2, "mass must be > 0"),
     "negative_mass.urdf": (2, "mass must be > 0"),
-    "inertia_not_pd.urdf": (2, "not positive definite"),
+    "inertia_not_pd.urdf": (2, "not positive (semi-)definite"),
     "task_missing_link.urdf": (2, "<task> names link"),
     "transmission_missing_joint.urdf": (2, "leg7_actuator"),
     "continuous_joint.urdf": (2, "continuous"),
-    "loops_not_closed.urdf": (1, "do not close"),
-    "loop_axes_misaligned.urdf": (1, "do not close"),
+    # a loop joint's axes tilted against the plane: no closed configuration exists
+    "loop_axes_misaligned.urdf": (1, "no closed configuration found"),
     "under_actuated.urdf": (1, "under-actuated"),
     "too_many_loops.urdf": (1, "mobility"),
     # a tilted actuator axis is a legal spatial model; here it leaves 7 independent
@@ -75,10 +75,6 @@ def build() -> dict[str, str]:
         "loop_axes_misaligned.urdf": _sub(
             r'<link2 link="platform" xyz="0.04242640687119284 -0.04242640687119286 0.0" rpy="0 0 0"/>',
             '<link2 link="platform" xyz="0.04242640687119284 -0.04242640687119286 0.0" rpy="0.01 0 0"/>',
-        ),
-        "loops_not_closed.urdf": _sub(
-            r'<link1 link="leg3_distal" xyz="0.3 0.0 0.0"',
-            '<link1 link="leg3_distal" xyz="0.31 0.0 0.0"',
         ),
         "non_planar.urdf": _sub(r'<axis xyz="0 0 1"/>', '<axis xyz="1 0 0"/>'),
     }

@@ -37,6 +37,10 @@ KEYS = {
     "task_coordinates",
     "home_pose",
     "residual_at_home_m",
+    "assembled",
+    "q_home",
+    "closed_at_zero",
+    "notes",
     "actuation_condition_at_home",
     "problems",
 }

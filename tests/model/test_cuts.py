@@ -234,7 +234,8 @@ def test_pinocchio_and_casadi_agree(near_identity):
     text = spatial_urdf(seed=5)
     robot = RobotModel(parse_robot_description(text))
     if near_identity:
-        pin.framesForwardKinematics(robot.model, robot.data, robot.q_home)
+        q0 = np.zeros(robot.n_tree)  # (the random tree is open at 0; assembly moves q_home)
+        pin.framesForwardKinematics(robot.model, robot.data, q0)
         f1, f2 = robot.loop_frame_ids[2]
         M1, M2 = robot.data.oMf[f1], robot.data.oMf[f2]
         lp = robot.description.loops[2]
@@ -244,7 +245,7 @@ def test_pinocchio_and_casadi_agree(near_identity):
         old = text.split('<loop_joint name="cut_C6_A6"')[1].split("<link2 ")[1].split("/>")[0]
         text = text.replace(old, f'link="A6" xyz="{_f(*T2[:3, 3])}" rpy="{_f(*rpy)}"')
         robot = RobotModel(parse_robot_description(text))
-        assert np.max(np.abs(robot.loop_closure_rows(robot.q_home)[-6:])) < 1e-14
+        assert np.max(np.abs(robot.loop_closure_rows(q0)[-6:])) < 1e-14
         q = np.random.default_rng(1).uniform(-1e-3, 1e-3, robot.n_tree)
         assert np.linalg.norm(robot.loop_closure_rows(q)[-3:]) < 1e-2
     else:

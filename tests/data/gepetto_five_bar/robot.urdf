@@ -1,0 +1,134 @@
+<?xml version="1.0"?>
+<!-- A five-bar linkage in the x-z plane, written in the layout of a CAD export for toolbox-parallel-robots:
+     the open tree in URDF (all links hanging straight down at q = 0, so the loop is open there),
+     the loop closure and the motors in robot.yaml beside it. Mesh files are referenced but not shipped. -->
+<robot name="gepetto_five_bar">
+<link name="built">
+  <visual>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <geometry><mesh filename="package://gepetto_five_bar/meshes/built.stl"/></geometry>
+  </visual>
+  <collision>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <geometry><mesh filename="package://gepetto_five_bar/meshes/built.stl"/></geometry>
+  </collision>
+  <inertial>
+    <origin xyz="0 0 0.02" rpy="0 0 0"/>
+    <mass value="2.0"/>
+    <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/>
+  </inertial>
+</link>
+<link name="rod1">
+  <visual>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <geometry><mesh filename="package://gepetto_five_bar/meshes/rod.stl"/></geometry>
+  </visual>
+  <collision>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <geometry><mesh filename="package://gepetto_five_bar/meshes/rod.stl"/></geometry>
+  </collision>
+  <inertial>
+    <origin xyz="0 0 -0.1" rpy="0 0 0"/>
+    <mass value="0.3"/>
+    <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="1e-05"/>
+  </inertial>
+</link>
+<link name="rod1_2">
+  <visual>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <geometry><mesh filename="package://gepetto_five_bar/meshes/rod.stl"/></geometry>
+  </visual>
+  <collision>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <geometry><mesh filename="package://gepetto_five_bar/meshes/rod.stl"/></geometry>
+  </collision>
+  <inertial>
+    <origin xyz="0 0 -0.125" rpy="0 0 0"/>
+    <mass value="0.25"/>
+    <inertia ixx="0.0013020833333333333" ixy="0" ixz="0" iyy="0.0013020833333333333" iyz="0" izz="1e-05"/>
+  </inertial>
+</link>
+<joint name="mot1" type="revolute">
+  <origin xyz="-0.1 0 0" rpy="0 0 0"/>
+  <parent link="built"/>
+  <child link="rod1"/>
+  <axis xyz="0 1 0"/>
+  <limit effort="5" velocity="20"/>
+  <joint_properties friction="0.0"/>
+</joint>
+<joint name="free1" type="revolute">
+  <origin xyz="0 0 -0.2" rpy="0 0 0"/>
+  <parent link="rod1"/>
+  <child link="rod1_2"/>
+  <axis xyz="0 1 0"/>
+  <limit effort="5" velocity="20"/>
+  <joint_properties friction="0.0"/>
+</joint>
+<link name="closedloop1_A">
+</link>
+<joint name="closedloop1_A_frame" type="fixed">
+  <origin xyz="0 0 -0.25" rpy="0 0 0"/>
+  <parent link="rod1_2"/>
+  <child link="closedloop1_A"/>
+</joint>
+<link name="rod2">
+  <visual>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <geometry><mesh filename="package://gepetto_five_bar/meshes/rod.stl"/></geometry>
+  </visual>
+  <collision>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <geometry><mesh filename="package://gepetto_five_bar/meshes/rod.stl"/></geometry>
+  </collision>
+  <inertial>
+    <origin xyz="0 0 -0.1" rpy="0 0 0"/>
+    <mass value="0.3"/>
+    <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="1e-05"/>
+  </inertial>
+</link>
+<link name="rod2_2">
+  <visual>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <geometry><mesh filename="package://gepetto_five_bar/meshes/rod.stl"/></geometry>
+  </visual>
+  <collision>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <geometry><mesh filename="package://gepetto_five_bar/meshes/rod.stl"/></geometry>
+  </collision>
+  <inertial>
+    <origin xyz="0 0 -0.125" rpy="0 0 0"/>
+    <mass value="0.25"/>
+    <inertia ixx="0.0013020833333333333" ixy="0" ixz="0" iyy="0.0013020833333333333" iyz="0" izz="1e-05"/>
+  </inertial>
+</link>
+<joint name="mot2" type="revolute">
+  <origin xyz="0.1 0 0" rpy="0 0 0"/>
+  <parent link="built"/>
+  <child link="rod2"/>
+  <axis xyz="0 1 0"/>
+  <limit effort="5" velocity="20"/>
+  <joint_properties friction="0.0"/>
+</joint>
+<joint name="free2" type="revolute">
+  <origin xyz="0 0 -0.2" rpy="0 0 0"/>
+  <parent link="rod2"/>
+  <child link="rod2_2"/>
+  <axis xyz="0 1 0"/>
+  <limit effort="5" velocity="20"/>
+  <joint_properties friction="0.0"/>
+</joint>
+<link name="closedloop1_B">
+</link>
+<joint name="closedloop1_B_frame" type="fixed">
+  <origin xyz="0 0 -0.25" rpy="0 0 0"/>
+  <parent link="rod2_2"/>
+  <child link="closedloop1_B"/>
+</joint>
+<link name="effector">
+</link>
+<joint name="effector_frame" type="fixed">
+  <origin xyz="0 0 -0.25" rpy="0 0 0"/>
+  <parent link="rod1_2"/>
+  <child link="effector"/>
+</joint>
+</robot>
