@@ -13,6 +13,7 @@ import importlib
 import os
 import pkgutil
 import sys
+import warnings
 from collections.abc import Sequence
 from types import ModuleType
 
@@ -68,7 +69,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help()
         return 2
     try:
-        return int(args._run(args))
+        with warnings.catch_warnings():
+            warnings.showwarning = _show_warning
+            return int(args._run(args))
     except CcrobotError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return exc.exit_code
@@ -88,6 +91,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 3
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:  # noqa: ANN001
+    """Warnings (e.g. a robot file's missing mesh) as one ``warning:`` line on stderr."""
+    print(f"warning: {message}", file=sys.stderr if file is None else file)
 
 
 def _os_error_line(exc: OSError) -> str:

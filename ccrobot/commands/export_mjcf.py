@@ -13,7 +13,8 @@ _INTEGRATORS = ("Euler", "RK4", "implicit", "implicitfast")
 
 def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
-        "robot", help="shipped robot name (planar_4rrr, planar_3rrr, five_bar) or a URDF path"
+        "robot",
+        help="shipped robot name or a robot file (.urdf, .urdf + sidecar .yaml, .xml/.mjcf)",
     )
     parser.add_argument("--out", help="output file (default: print to stdout)")
     parser.add_argument(
@@ -40,7 +41,9 @@ def run(args: argparse.Namespace) -> int:
         raise ConfigError(f"--timestep {args.timestep}: must be a finite number > 0 [s]")
     if args.integrator not in _INTEGRATORS:
         raise ConfigError(f"--integrator {args.integrator!r}: valid are {', '.join(_INTEGRATORS)}")
-    robot = load_robot(args.robot)
+    from ccrobot.model.convert import rebased
+
+    robot = rebased(load_robot(args.robot))  # MuJoCo's qpos0 = 0 must be closed
     if args.out:
         _check_output_file(Path(args.out))
     text = export_mjcf(

@@ -60,6 +60,8 @@ from ccrobot.experiments.runner import (
     SINGULARITY_WARNING_CONDITION,
     RunResult,
     compute_metrics,
+    energy_drift,
+    kinetic_energy,
     metric_params,
     provenance,
     run_scenario,
@@ -528,10 +530,11 @@ def run_scenario_compiled(
             file=sys.stderr,
         )
     energy = None
-    if cfg["controller.type"] == "none" and err is None and prep.energy0 > 0:
-        st = plant.get_state()
-        plant.set_state(dataclasses.replace(st, q=q_end, v=v_end, t=float(S.get(s, "t")[0])))
-        energy = abs(plant.energy() - prep.energy0) / prep.energy0
+    if cfg["controller.type"] == "none" and err is None:
+        st0 = plant.get_state()
+        t0_kinetic = kinetic_energy(plant.robot, st0.q, st0.v)
+        plant.set_state(dataclasses.replace(st0, q=q_end, v=v_end, t=float(S.get(s, "t")[0])))
+        energy = energy_drift(plant.robot, logd, prep.energy0, plant.energy(), t0_kinetic, plant)
     unconverged = int(S.get(s, "unconverged")[0])
     proj = float(S.get(s, "max_proj_res")[0])
     if err is None and (unconverged or proj > NEWTON_TOLERANCE):

@@ -16,8 +16,11 @@ Metrics (window ``[t0, t1]`` = ``[metrics.eval_start, metrics.eval_end or durati
   (true contact force against ``F_d``; null without force control);
 * ``max_constraint_residual_m`` (plant loop mismatch over the whole run),
   ``max_torque_Nm`` (applied, after saturation), ``saturation_events``;
-* ``energy_drift_rel`` = ``|E(T) − E(0)| / E(0)`` for the passive scenario
-  (controller ``none``), else null;
+* ``energy_drift_rel`` = ``|E(T) − E(0)| / max_t T(t)`` for the passive
+  scenario (controller ``none``), else null: the energy change over the peak
+  kinetic energy of the robot, so the gravity potential's reference point does
+  not matter (:func:`energy_drift`; ``max_t`` over the logged samples, or the
+  initial and final states when the run keeps no log);
 * ``wall_time_s``, ``realtime_factor`` = simulated / wall time, ``diverged``.
 """
 
@@ -32,11 +35,13 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ccrobot.errors import (
     CcrobotError,
@@ -62,6 +67,9 @@ from ccrobot.laws.metrics import (
     initial_accumulators,
 )
 from ccrobot.laws.xp import NUMPY
+from ccrobot.model.robot import RobotModel
+
+FloatArray = NDArray[np.float64]
 
 #: Version of the log.npz layout (2: ``tau`` replaced by ``tau_applied``, what the plant integrates).
 LOG_FORMAT_VERSION = 2
@@ -213,6 +221,7 @@ def run_scenario(
     sig_rows: dict[str, list] = {}
     log_lambda = bool(cfg["log.constraint_forces"])
     e0 = plant.energy()
+    t0_kinetic = kinetic_energy(plant.robot, plant.q, plant.v)
     err: str | None = None
     bar = None
     if progress:
@@ -310,7 +319,9 @@ def run_scenario(
             "saturation_events": int(plant.saturation_events),
             "max_actuation_condition": max_cond,
             "singularity_warnings": sing_warnings,
-            "energy_drift_rel": (abs(plant.energy() - e0) / e0 if e0 > 0 else None)
+            "energy_drift_rel": energy_drift(
+                plant.robot, logd, e0, plant.energy(), t0_kinetic, plant
+            )
             if cfg["controller.type"] == "none" and err is None
             else None,
             "wall_time_s": wall,
@@ -353,6 +364,33 @@ def metric_params(
     )
     fd_axis = float(fd[force_axes[0]]) if force_axes else 0.0
     return MetricParams.for_task(robot.task_coordinates, force_axes, np.array(window), fd_axis)
+
+
+def kinetic_energy(robot: RobotModel, q: FloatArray, v: FloatArray) -> float:
+    """``½ q̇ᵀ M(q) q̇`` of the robot's tree [J]."""
+    return 0.5 * float(v @ robot.mass_matrix(q) @ v)
+
+
+def energy_drift(
+    robot: RobotModel,
+    log: Mapping[str, Any],
+    e0: float,
+    e_end: float,
+    t0_kinetic: float,
+    plant: Any,
+) -> float | None:
+    """``|E(T) − E(0)| / max_t T(t)``; ``None`` when the robot never moves.
+
+    ``T(t)`` is evaluated on the logged ``q`` and ``ẋ`` (``q̇ = S ẋ``) and at the
+    start and the end of the run (``plant`` holds the final state).
+    """
+    peak = max(t0_kinetic, kinetic_energy(robot, plant.q, plant.v))
+    q_log, xd_log = log.get("q"), log.get("xdot")
+    if q_log is not None and xd_log is not None:
+        for q, xd in zip(np.asarray(q_log), np.asarray(xd_log), strict=True):
+            v = robot.velocity_map_tree_from_task(q) @ xd
+            peak = max(peak, kinetic_energy(robot, q, v))
+    return abs(e_end - e0) / peak if peak > 0 else None
 
 
 def compute_metrics(

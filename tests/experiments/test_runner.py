@@ -231,6 +231,32 @@ def test_passive_scenario_conserves_energy():
     assert res.metrics["max_torque_Nm"] == 0.0
 
 
+def test_energy_drift_is_relative_to_the_peak_kinetic_energy():
+    """energy_drift_rel = |E(T) − E(0)| / max_t T(t), T recomputed here with pin.computeKineticEnergy."""
+    import pinocchio as pin
+
+    from ccrobot.experiments.build import robots_for
+
+    cfg = load_scenario("passive", {"duration": 0.2, "plant.friction": True})
+    res = run_scenario(cfg)
+    robot = robots_for(cfg)
+    peak = 0.0
+    for q, xd in zip(res.log["q"], res.log["xdot"], strict=True):
+        v = robot.velocity_map_tree_from_task(q) @ xd
+        peak = max(peak, float(pin.computeKineticEnergy(robot.model, robot.data, q, v)))
+    # with friction the energy falls; the metric is that loss over the peak kinetic energy.
+    # E(0), E(T) from a second, hand-stepped plant of the same scenario.
+    from ccrobot.experiments.runner import setup_run
+
+    st = setup_run(cfg, check=False)
+    e0 = st.plant.energy()
+    for _ in range(st.n_ticks):
+        st.plant.step(np.zeros(robot.n_act), st.period)
+    e1 = st.plant.energy()
+    assert peak > 0 and e1 < e0
+    assert res.metrics["energy_drift_rel"] == pytest.approx(abs(e1 - e0) / peak, rel=1e-9)
+
+
 def test_run_result_metrics_only_mode():
     res = run_scenario(load_scenario("pd", {"duration": 0.01}), log=False)
     assert res.log == {} and not res.diverged and res.metrics["simulated_s"] == pytest.approx(0.01)

@@ -109,8 +109,9 @@ def test_gepetto_assembly_is_a_closed_local_minimum():
 
     names = list(robot.joint_names)
     ang = {n: q[i] for i, n in enumerate(names)}
-    t1 = tip(-0.1, ang["mot1"], ang["free1"])
-    t2 = tip(0.1, ang["mot2"], ang["free2"])
+    # joint zeros of the file: mot ±0.3 rad, free ∓0.9 rad about y
+    t1 = tip(-0.1, ang["mot1"] + 0.3, ang["free1"] - 0.9)
+    t2 = tip(0.1, ang["mot2"] - 0.3, ang["free2"] + 0.9)
     assert np.max(np.abs(t1 - t2)) <= 1e-9
     assert np.max(np.abs(robot.task_pose(q) - t1)) <= 1e-9  # the task frame is leg 1's tip
     assert _kkt_residual(robot) <= 1e-9

@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!-- A five-bar linkage in the x-z plane, written in the layout of a CAD export for toolbox-parallel-robots:
-     the open tree in URDF (all links hanging straight down at q = 0, so the loop is open there),
+     the open tree in URDF (at q = 0 the proximal links lean out by 0.3 rad and the distal links in by 0.6 rad, and the tips miss each other by 3.6 cm),
      the loop closure and the motors in robot.yaml beside it. Mesh files are referenced but not shipped. -->
 <robot name="gepetto_five_bar">
 <link name="built">
@@ -49,7 +49,7 @@
   </inertial>
 </link>
 <joint name="mot1" type="revolute">
-  <origin xyz="-0.1 0 0" rpy="0 0 0"/>
+  <origin xyz="-0.1 0 0" rpy="0 0.3 0"/>
   <parent link="built"/>
   <child link="rod1"/>
   <axis xyz="0 1 0"/>
@@ -57,7 +57,7 @@
   <joint_properties friction="0.0"/>
 </joint>
 <joint name="free1" type="revolute">
-  <origin xyz="0 0 -0.2" rpy="0 0 0"/>
+  <origin xyz="0 0 -0.2" rpy="0 -0.9 0"/>
   <parent link="rod1"/>
   <child link="rod1_2"/>
   <axis xyz="0 1 0"/>
@@ -102,7 +102,7 @@
   </inertial>
 </link>
 <joint name="mot2" type="revolute">
-  <origin xyz="0.1 0 0" rpy="0 0 0"/>
+  <origin xyz="0.1 0 0" rpy="0 -0.3 0"/>
   <parent link="built"/>
   <child link="rod2"/>
   <axis xyz="0 1 0"/>
@@ -110,7 +110,7 @@
   <joint_properties friction="0.0"/>
 </joint>
 <joint name="free2" type="revolute">
-  <origin xyz="0 0 -0.2" rpy="0 0 0"/>
+  <origin xyz="0 0 -0.2" rpy="0 0.9 0"/>
   <parent link="rod2"/>
   <child link="rod2_2"/>
   <axis xyz="0 1 0"/>
