@@ -70,7 +70,7 @@ from ccrobot.laws.actuation import applied_torque, clip_to_limit
 from ccrobot.laws.integrator import rk4_step
 from ccrobot.laws.metrics import ACCUMULATORS, MetricParams, accumulate, actuation_condition
 from ccrobot.laws.params import runtime_values
-from ccrobot.laws.tracker import velocity_map
+from ccrobot.laws.tracker import has_idle, velocity_map
 from ccrobot.laws.xp import casadi_namespace
 from ccrobot.model.robot import RobotModel
 from ccrobot.symbolic.codegen import CompileResult, FastCall, compile_function_info
@@ -264,7 +264,9 @@ class Engine:
         p = self.plant.p
         Pd = self.P.sx(p)
         _, _, A = self.plant.terms.kinematics(sym.q)
-        S = velocity_map(xp, A, sym.n_tree, sym.n_c, sym.n_task)
+        idle = has_idle(sym.n_tree, sym.n_c, sym.n_task)
+        M = self.plant.terms.mass_matrix(sym.q) if idle else None
+        S = velocity_map(xp, A, sym.n_tree, sym.n_c, sym.n_task, M)
         J = xp.take(S, [int(i) for i in robot.actuated_index])
         coords = robot.task_coordinates
         yaw = coords.index("yaw") if "yaw" in coords else -1

@@ -37,6 +37,7 @@ class CheckReport:
     n_loops: int | None = None
     n_constraints: int | None = None
     mobility: int | None = None
+    n_idle: int | None = None
     n_actuated: int | None = None
     redundancy: int | None = None
     task_coordinates: list[str] | None = None
@@ -69,7 +70,8 @@ class CheckReport:
             f"robot {self.name}",
             f"  tree DOF            {self.n_tree_dof}",
             f"  loops               {self.n_loops} (independent constraints {self.n_constraints})",
-            f"  mobility            {self.mobility}",
+            f"  mobility            {self.mobility}"
+            + (f" ({self.n_idle} idle DOFs)" if self.n_idle else ""),
             f"  actuated            {self.n_actuated} (redundancy {self.redundancy})",
             f"  task coordinates    {' '.join(self.task_coordinates or [])}",
             f"  home pose           {np.round(self.home_pose, 6).tolist() if self.home_pose else None}",
@@ -121,7 +123,9 @@ def check_model(robot: RobotModel) -> CheckReport:
         rank = 0
     rep.n_constraints = rank
     rep.mobility = robot.n_tree - rank
-    rep.redundancy = robot.n_act - rep.mobility
+    rep.n_idle = robot.n_idle
+    effective = rep.mobility - robot.n_idle  # the DOFs an actuator or the task sees
+    rep.redundancy = robot.n_act - effective
     res = robot.constraint_residual(q0)
     rep.residual_at_home_m = res
     if res > HOME_RESIDUAL_TOL:
@@ -132,12 +136,13 @@ def check_model(robot: RobotModel) -> CheckReport:
         problems.append(
             f"mobility {rep.mobility} <= 0: the loops lock the mechanism (too many loop closures for the tree)"
         )
-    elif rep.mobility != robot.n_task:
+    elif effective != robot.n_task:
+        idle = f" minus {robot.n_idle} idle DOFs" if robot.n_idle else ""
         problems.append(
-            f"mobility {rep.mobility} differs from the {robot.n_task} task coordinates {list(robot.task_coordinates)}"
+            f"mobility {rep.mobility}{idle} differs from the {robot.n_task} task coordinates {list(robot.task_coordinates)}"
         )
-    if robot.n_act < max(rep.mobility, 0):
-        problems.append(f"under-actuated: {robot.n_act} actuators for mobility {rep.mobility}")
+    if robot.n_act < max(effective, 0):
+        problems.append(f"under-actuated: {robot.n_act} actuators for mobility {effective}")
     cond = math.inf
     if not problems:
         try:

@@ -244,6 +244,8 @@ class RobotModel:
         #: Independent closure rows at home (the reduced constraint's size).
         self.n_constraint_rows = self.closure.n_rows
         self._square = self.n_constraint_rows + self.n_task == self.n_tree
+        #: Idle DOFs at home: directions of null(J_c) that move neither an actuator nor the task frame.
+        self.n_idle = self._count_idle(Jc_full)
         # The common joint axis of a planar mechanism (None when the axes are not all parallel).
         axes = []
         for j in range(1, model.njoints):
@@ -290,6 +292,24 @@ class RobotModel:
                 f"roll/pitch/yaw rates are singular there (|cos(pitch)| < {RPY_SINGULAR_COS:g}); "
                 "rotate the task frame (<task rpy>)"
             )
+
+    def _count_idle(self, Jc: FloatArray) -> int:
+        """``dim null([B; J_t] N)`` with ``N`` a basis of null(J_c) (ranks at ``RANK_RTOL``)."""
+
+        def null_basis(J: FloatArray) -> FloatArray:
+            if J.shape[0] == 0:
+                return np.eye(J.shape[1])
+            _, sv, Vt = np.linalg.svd(J)
+            r = int(np.sum(sv > RANK_RTOL * max(float(sv[0]), 1e-300)))
+            return Vt[r:].T
+
+        N = null_basis(Jc)
+        if N.shape[1] == 0:
+            return 0
+        _, Jt = self.closure.jacobians(self.model, self.data)
+        moved = np.vstack([self.B, Jt]) @ N
+        scale = max(float(np.max(np.abs(moved))), 1e-300)
+        return int(null_basis(moved / scale).shape[1])
 
     def _assembly_rows(self, q: FloatArray) -> tuple[FloatArray, FloatArray, float]:
         """``(c, ∂c/∂q, residual)`` of every closure row (before the reduction) at ``q``."""
@@ -495,11 +515,7 @@ class RobotModel:
         linear solve (hot loops: controllers track ``q(x)`` every tick).
         """
         q = self.inverse_kinematics(x, q_guess)
-        A = self._last_A
-        rhs = np.zeros((A.shape[0], self.n_task))
-        rhs[self.n_constraint_rows :] = np.eye(self.n_task)
-        S = np.linalg.solve(A, rhs) if self._square else np.linalg.lstsq(A, rhs, rcond=None)[0]
-        return q, S
+        return q, self._S_from_A(self._last_A, q)
 
     def is_reachable(self, x: ArrayLike) -> bool:
         """Whether :meth:`inverse_kinematics` finds a working-mode solution."""
@@ -546,17 +562,32 @@ class RobotModel:
         return q
 
     # ---------------------------------------------------------------- velocity maps
-    def _S_from_kin(self, k: _Kin) -> FloatArray:
-        A = k.A
-        rhs = np.zeros((self.n_tree if self._square else A.shape[0], self.n_task))
+    def _least_kinetic(self, A: FloatArray, q: FloatArray, B: FloatArray) -> FloatArray:
+        """``M⁻¹Aᵀ(AM⁻¹Aᵀ)⁻¹B``: the solution ``y`` of ``A y = B`` with least ``½ yᵀ M(q) y``."""
+        M = self._sym(pin.crba(self.model, self.data, q))
+        Y = np.linalg.solve(M, A.T)
+        return Y @ np.linalg.solve(A @ Y, B)
+
+    def _S_from_A(self, A: FloatArray, q: FloatArray) -> FloatArray:
+        """``S`` from ``A = [J_c; J_t]`` at ``q``: ``A⁻¹[0; I]``, or of least kinetic energy with idle DOFs."""
+        rhs = np.zeros((A.shape[0], self.n_task))
         rhs[self.n_constraint_rows :] = np.eye(self.n_task)
         if self._square:
             return np.linalg.solve(A, rhs)
-        return np.linalg.lstsq(A, rhs, rcond=None)[0]
+        if A.shape[0] < self.n_tree:  # idle DOFs
+            return self._least_kinetic(A, q, rhs)
+        return np.linalg.lstsq(A, rhs, rcond=None)[0]  # over-determined (an unusable model)
 
     def velocity_map_tree_from_task(self, q: ArrayLike) -> FloatArray:
-        """``S`` with ``q̇ = S ẋ``, shape (n_tree, n_task)."""
-        return self._S_from_kin(self._kin(self._check_q(q)))
+        """``S`` with ``q̇ = S ẋ``, shape (n_tree, n_task).
+
+        With idle DOFs (``check``'s ``n_idle``: directions of null(J_c) that move
+        neither an actuator nor the task frame) ``S`` is the map of least kinetic
+        energy, ``S = N(NᵀMN)⁻¹Tᵀ M̄`` with ``N`` a basis of null(J_c),
+        ``T = J_t N`` and ``M̄ = (T(NᵀMN)⁻¹Tᵀ)⁻¹`` (computed as ``M⁻¹Aᵀ(AM⁻¹Aᵀ)⁻¹[0; I]``).
+        """
+        q = self._check_q(q)
+        return self._S_from_A(self._kin(q).A, q)
 
     def jacobian_actuated_from_task(self, q: ArrayLike) -> FloatArray:
         """The augmented Jacobian ``J`` with ``q̇_a = J ẋ``, shape (n_act, n_task)."""
@@ -628,12 +659,18 @@ class RobotModel:
         q = self._check_q(q)
         xdot = self._check_task(xdot, "xdot")
         k = self._kin(q)
-        Ainv = np.linalg.inv(k.A) if self._square else np.linalg.pinv(k.A)
         nc = self.n_constraint_rows
-        S = Ainv[:, nc:]
-        v = S @ xdot
-        dc, dt = self._drift(q, v)
-        a0 = -(Ainv[:, :nc] @ dc + S @ dt)
+        if self._square or k.A.shape[0] > self.n_tree:
+            Ainv = np.linalg.inv(k.A) if self._square else np.linalg.pinv(k.A)
+            S = Ainv[:, nc:]
+            v = S @ xdot
+            dc, dt = self._drift(q, v)
+            a0 = -(Ainv[:, :nc] @ dc + S @ dt)
+        else:  # idle DOFs: least-kinetic-energy S and a₀ (h̄ does not depend on a₀'s idle part)
+            S = self._S_from_A(k.A, q)
+            v = S @ xdot
+            dc, dt = self._drift(q, v)
+            a0 = -self._least_kinetic(k.A, q, np.concatenate([dc, dt]))
         M = self._sym(pin.crba(self.model, self.data, q))
         h = pin.rnea(self.model, self.data, q, v, self._zero_v)
         Mbar = S.T @ M @ S

@@ -238,6 +238,7 @@ kv = 10.0
 """
 
 
+@pytest.mark.slow  # the idle-DOF five-bar (test_idle.py) runs the same path in the default suite
 def test_third_party_scenario_runs_on_both_engines():
     """FL-PD on the assembled Gepetto five-bar through a scenario's robot_options: engines agree ≤ 1e-9 m."""
     from ccrobot.experiments import compiler_available

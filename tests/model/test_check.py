@@ -32,6 +32,7 @@ KEYS = {
     "n_loops",
     "n_constraints",
     "mobility",
+    "n_idle",
     "n_actuated",
     "redundancy",
     "task_coordinates",
