@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 
 NAME = "export-mjcf"
-HELP = "Write the MJCF (MuJoCo) model of a robot: the tree, <connect> loop constraints, inertias, friction, motors."
+HELP = "Write the MJCF (MuJoCo) model of a robot: the tree, <connect>/<weld> loop constraints, inertias, friction, motors."
 
 _INTEGRATORS = ("Euler", "RK4", "implicit", "implicitfast")
 
@@ -51,8 +51,11 @@ def run(args: argparse.Namespace) -> int:
         integrator=args.integrator,
     )
     if args.out:
+        # a revolute cut of a spatial robot is two <connect>, a fixed cut a <weld>
+        n_connect, n_weld = text.count("<connect "), text.count("<weld ")
+        welds = f", {n_weld} weld constraints" if n_weld else ""
         print(
-            f"mjcf: {args.out} ({robot.name}: {robot.n_tree} joints, {robot.n_loops} connect constraints, {robot.n_act} motors)"
+            f"mjcf: {args.out} ({robot.name}: {robot.n_tree} joints, {n_connect} connect constraints{welds}, {robot.n_act} motors)"
         )
     else:
         print(text, end="")

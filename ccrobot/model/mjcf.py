@@ -4,9 +4,15 @@ The exported model is the same open tree :class:`~ccrobot.model.RobotModel`
 simulates — one body per Pinocchio joint (fixed links already merged), the
 joint placements, axes and inertias of ``robot.model`` — with:
 
-* every loop closure as an ``<equality><connect>`` between the two loop-joint
-  frames (anchor in the first side's body; MuJoCo places the second side's
-  anchor from the assembled configuration ``q = 0``). MuJoCo's equality
+* every loop closure as equality constraints between the two loop-joint
+  frames (anchors in the first side's body; MuJoCo places the second side's
+  anchors from the assembled configuration ``q = 0``): a spherical cut is one
+  ``<connect>`` (a ball joint); a revolute cut is one ``<connect>`` in a planar
+  robot (its axis rows are redundant there) and two ``<connect>`` at
+  ``±d`` along the cut axis in a spatial one (``d`` =
+  :data:`REVOLUTE_CONNECT_OFFSET` × the characteristic length: two ball joints
+  on the axis leave exactly the rotation about it free); a fixed cut is a
+  ``<weld>``. MuJoCo's equality
   constraints are *soft*; :data:`LOOP_SOLREF` and :data:`LOOP_SOLIMP` make them
   stiff (time constant 2 ms, impedance 0.9999), so constrained accelerations
   match the rigid model to ~1e-4 relative;
@@ -37,6 +43,9 @@ from ccrobot.model.robot import RobotModel
 LOOP_SOLREF = (0.002, 1.0)
 #: ``solimp`` of the loop constraints (d0, d_width, width, midpoint, power).
 LOOP_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
+#: Half distance between the two ``<connect>`` of a revolute cut in a spatial
+#: robot, as a fraction of ``robot.characteristic_length``.
+REVOLUTE_CONNECT_OFFSET = 0.5
 
 
 def _fmt(a: np.ndarray | list[float] | tuple[float, ...]) -> str:
@@ -147,6 +156,8 @@ def mjcf_string(
         for f1, _f2 in robot.loop_frame_ids:
             fr = model.frames[f1]
             a = np.asarray(fr.placement.translation)
+            if np.linalg.norm(a) <= 1e-9:  # a cut at the joint (the Delta's crosses): no link to draw
+                continue
             ET.SubElement(
                 bodies[fr.parentJoint],
                 "geom",
@@ -169,18 +180,43 @@ def mjcf_string(
     )
     if robot.loop_frame_ids:
         eq = ET.SubElement(root, "equality")
-        for k, (f1, f2) in enumerate(robot.loop_frame_ids):
+        d = REVOLUTE_CONNECT_OFFSET * robot.characteristic_length
+        solver = {"solref": _fmt(LOOP_SOLREF), "solimp": _fmt(LOOP_SOLIMP)}
+        for k, (lp, (f1, f2)) in enumerate(
+            zip(robot.description.loops, robot.loop_frame_ids, strict=True)
+        ):
             F1, F2 = model.frames[f1], model.frames[f2]
-            ET.SubElement(
-                eq,
-                "connect",
-                name=f"loop{k}_{robot.description.loops[k].name}",
-                body1=names[F1.parentJoint],
-                body2=names[F2.parentJoint],
-                anchor=_fmt(F1.placement.translation),
-                solref=_fmt(LOOP_SOLREF),
-                solimp=_fmt(LOOP_SOLIMP),
-            )
+            # a loop side on the fixed base (Pinocchio's universe) is on MuJoCo's world body
+            b1 = names.get(F1.parentJoint, "world")
+            b2 = names.get(F2.parentJoint, "world")
+            name = f"loop{k}_{lp.name}"
+            p1 = np.asarray(F1.placement.translation)
+            if lp.type == "fixed":
+                ET.SubElement(
+                    eq,
+                    "weld",
+                    name=name,
+                    body1=b1,
+                    body2=b2,
+                    anchor=_fmt(F2.placement.translation),
+                    **solver,
+                )
+            elif lp.type == "revolute" and robot.plane_normal is None:
+                a = np.asarray(F1.placement.rotation) @ lp.axis
+                for tag, s in (("a", 1.0), ("b", -1.0)):
+                    ET.SubElement(
+                        eq,
+                        "connect",
+                        name=f"{name}_{tag}",
+                        body1=b1,
+                        body2=b2,
+                        anchor=_fmt(p1 + s * d * a),
+                        **solver,
+                    )
+            else:
+                ET.SubElement(
+                    eq, "connect", name=name, body1=b1, body2=b2, anchor=_fmt(p1), **solver
+                )
     act = ET.SubElement(root, "actuator")
     for name, lim in zip(robot.actuated_joint_names, robot.effort_limit, strict=True):
         attrs = {"name": f"motor_{name}", "joint": name, "gear": "1"}
@@ -215,4 +251,11 @@ def mujoco_joint_order(robot: RobotModel) -> list[str]:
     return list(robot.joint_names)
 
 
-__all__ = ["LOOP_SOLIMP", "LOOP_SOLREF", "export_mjcf", "mjcf_string", "mujoco_joint_order"]
+__all__ = [
+    "LOOP_SOLIMP",
+    "LOOP_SOLREF",
+    "REVOLUTE_CONNECT_OFFSET",
+    "export_mjcf",
+    "mjcf_string",
+    "mujoco_joint_order",
+]

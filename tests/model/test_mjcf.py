@@ -14,6 +14,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
+import ccrobot
 from ccrobot.cli import main
 from ccrobot.model.mjcf import export_mjcf, mjcf_string
 
@@ -67,14 +68,17 @@ def _mujoco_task_acceleration(mujoco, m, q, v, tau):
     return lin, ang
 
 
-@pytest.mark.parametrize("name", ROBOTS)
-def test_mujoco_task_acceleration_matches_the_model(robots, name):
-    mujoco = pytest.importorskip("mujoco")
-    robot = robots[name]
+def _check_task_acceleration(mujoco, robot):
     m = mujoco.MjModel.from_xml_string(mjcf_string(robot, friction=False))
-    assert (m.nq, m.neq, m.nu) == (robot.n_tree, robot.n_loops, robot.n_act)
+    assert (m.nq, m.nu) == (robot.n_tree, robot.n_act)
     rng = np.random.default_rng(3)
     coords = robot.task_coordinates
+    n = robot.plane_normal
+    if n is not None:
+        e1 = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+        e1 = e1 - n * (e1 @ n)
+        e1 /= np.linalg.norm(e1)
+        e2 = np.cross(n, e1)
     for _ in range(5):
         x = robot.home_pose + rng.normal(scale=0.01, size=robot.n_task)
         q = robot.inverse_kinematics(x)
@@ -84,15 +88,34 @@ def test_mujoco_task_acceleration_matches_the_model(robots, name):
         Mbar, hbar = robot.task_dynamics(q, xdot)
         xdd = np.linalg.solve(Mbar, robot.jacobian_actuated_from_task(q).T @ tau - hbar)
         lin, ang = _mujoco_task_acceleration(mujoco, m, q, v, tau)
-        n = robot.plane_normal
-        e1 = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-        e1 = e1 - n * (e1 @ n)
-        e1 /= np.linalg.norm(e1)
-        e2 = np.cross(n, e1)
-        xdd_mj = np.array(
-            [e1 @ lin if c == "x" else e2 @ lin if c == "y" else n @ ang for c in coords]
-        )
+        if n is not None:
+            xdd_mj = np.array(
+                [e1 @ lin if c == "x" else e2 @ lin if c == "y" else n @ ang for c in coords]
+            )
+        else:  # the Delta's task is x y z
+            xdd_mj = np.array([lin["xyz".index(c)] for c in coords])
         assert np.linalg.norm(xdd_mj - xdd) <= 2e-3 * np.linalg.norm(xdd)
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_mujoco_task_acceleration_matches_the_model(robots, name):
+    mujoco = pytest.importorskip("mujoco")
+    robot = robots[name]
+    assert mujoco.MjModel.from_xml_string(mjcf_string(robot)).neq == robot.n_loops
+    _check_task_acceleration(mujoco, robot)
+
+
+def test_mujoco_spatial_robot_keeps_the_revolute_cut_axes():
+    """The Delta's revolute cuts are two <connect> each (one would free the cut's axis rows)."""
+    mujoco = pytest.importorskip("mujoco")
+    delta = ccrobot.load_robot("delta")
+    root = ET.fromstring(mjcf_string(delta))
+    assert len(list(root.iter("connect"))) == 2 * delta.n_loops
+    m = mujoco.MjModel.from_xml_string(mjcf_string(delta))
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)  # q = 0 is assembled: all 12 connect rows vanish
+    assert d.ne == 12 and np.max(np.abs(d.efc_pos[: d.ne])) < 1e-12
+    _check_task_acceleration(mujoco, delta)
 
 
 def test_export_mjcf_cli(tmp_path):
