@@ -101,6 +101,11 @@ class RobotModel:
     """
 
     def __init__(self, description: RobotDescription, *, mass_scale: float = 1.0):
+        if description.task is None:
+            raise UrdfError(
+                f"{description.path}: the file names no task frame; give one (load_robot(..., task=NAME, "
+                'coordinates="x y z"), ccrobot check PATH --task NAME --coordinates "x y z")'
+            )
         self.description = description
         self.name = description.name
         self.mass_scale = float(mass_scale)

@@ -20,6 +20,7 @@ import pytest
 
 import ccrobot
 from ccrobot.errors import UrdfError
+from ccrobot.model.loader import load_robot, resolve_robot_path
 from ccrobot.model.mjcf import mjcf_string
 from ccrobot.model.mjcf_import import parse_mjcf_description, read_mjcf_description
 from ccrobot.model.robot import RobotModel
@@ -473,3 +474,15 @@ def test_not_mjcf_raises(tmp_path):
         parse_mjcf_description("<robot/>")
     with pytest.raises(UrdfError, match="no such MJCF file"):
         read_mjcf_description(tmp_path / "none.xml")
+
+
+# -------------------------------------------------------------------- loader
+def test_load_robot_reads_mjcf_paths(tmp_path):
+    path = tmp_path / "fixture.xml"
+    path.write_text(FIXTURE)
+    assert resolve_robot_path("robot.xml").name == "robot.xml"
+    robot = load_robot(path)
+    assert robot.n_tree == 5 and robot.task_coordinates == ("x", "y", "z")
+    (tmp_path / "notask.mjcf").write_text(FIXTURE.replace('name="task"', 'name="tip"'))
+    with pytest.raises(UrdfError, match="names no task frame"):
+        load_robot(tmp_path / "notask.mjcf")
