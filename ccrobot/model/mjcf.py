@@ -156,7 +156,9 @@ def mjcf_string(
         for f1, _f2 in robot.loop_frame_ids:
             fr = model.frames[f1]
             a = np.asarray(fr.placement.translation)
-            if np.linalg.norm(a) <= 1e-9:  # a cut at the joint (the Delta's crosses): no link to draw
+            if (
+                np.linalg.norm(a) <= 1e-9
+            ):  # a cut at the joint (the Delta's crosses): no link to draw
                 continue
             ET.SubElement(
                 bodies[fr.parentJoint],
