@@ -11,7 +11,9 @@ notes. Semantics follow MuJoCo's XML reference:
   ``euler`` (sequence ``<compiler eulerseq>``, lower case intrinsic, upper
   case extrinsic), ``xyaxes``, ``zaxis``; angles in degrees unless
   ``<compiler angle="radian">`` (MuJoCo's default is degree). ``<frame>``
-  meta-elements compose. Geoms and sites may use ``fromto``.
+  meta-elements compose. Geoms and sites may use ``fromto`` (centre between
+  the points, z along the segment: towards the *first* point, as MuJoCo's
+  compiler does).
 * **Defaults.** ``<default>`` classes (nested, inheriting) for ``joint``,
   ``geom``, ``site``, the equality and the actuator elements; the active class
   is the element's ``class``, else the nearest ``childclass`` of an enclosing
@@ -42,10 +44,10 @@ notes. Semantics follow MuJoCo's XML reference:
 * **Loops** (``<equality>``). ``<connect body1 body2 anchor>``: anchor in
   body1, and the body2 point where the anchor sits at ``qpos0`` → a
   ``spherical`` cut (3 rows); ``<connect site1 site2>``: the two sites' origins.
-  ``<weld body1 body2 [anchor] [relpose]>``: body1's point ``relpose[:3]`` and
-  orientation ``relpose[3:]`` relative to body2's anchor frame (from ``qpos0``
-  when the quaternion is zero) → a ``fixed`` cut (6 rows); the site form
-  aligns the two site frames; ``torquescale="0"`` makes it a connect. A
+  ``<weld body1 body2 [anchor] [relpose]>``: body1's point ``relpose[:3]``
+  (body1 frame) on body2's ``anchor`` (body2 frame), body2 turned by
+  ``relpose[3:]`` relative to body1; both from ``qpos0`` when that quaternion
+  is zero → a ``fixed`` cut (6 rows); the site form aligns the two site frames; ``torquescale="0"`` makes it a connect. A
   hinge written as two connects on its axis becomes two spherical cuts: the
   row reduction at home (:mod:`ccrobot.model.closure`) keeps the 5
   independent rows. A body2 left out is the world. Loops may be open at
@@ -60,8 +62,8 @@ notes. Semantics follow MuJoCo's XML reference:
   (``frames[name] = (link, placement)``). A site named ``task`` gives a
   default :class:`TaskSpec` (coordinates ``x y z``; callers override them).
 * **World.** The URDF root is a link ``world``; each top-level body hangs from
-  it (MuJoCo welds a joint-less top-level body to the world; Pinocchio's own
-  MJCF parser drops all but the first top-level body, this reader does not).
+  it (MuJoCo welds a joint-less top-level body to the world; Pinocchio 4.1's
+  own MJCF parser keeps only the first top-level body, this reader keeps all).
 * **Notes, not errors.** A mesh file that does not exist and is only drawn
   (``mesh X not found; drawn as primitives``), gravity other than
   (0, 0, −9.81) (ccrobot takes gravity from the scenario's
@@ -209,50 +211,45 @@ def _fmt(vals: FloatArray | list[float] | tuple[float, ...]) -> str:
 
 
 # --------------------------------------------------------------- geom inertia
-def _primitive_inertia(kind: str, size: FloatArray, density: float, mass: float | None):
-    """``(mass, principal moments)`` of a solid primitive about its centre, in the geom frame.
+def _primitive_inertia(
+    kind: str, size: FloatArray, density: float, mass: float | None
+) -> tuple[float, FloatArray]:
+    """``(mass [kg], principal moments [kg m²])`` of a solid primitive about its centre, geom axes.
 
-    ``size`` is MuJoCo's (radii and half-lengths [m]). With ``mass`` given the
-    density follows from the volume. Capsule: a cylinder of length
-    ``L = 2 size[1]`` plus two hemispheres, each with its centroid ``3r/8``
-    from its flat face, about which its transverse moment is
-    ``(2/5 − 9/64) m_h r²``; the parallel-axis shift to the capsule centre is
-    ``L/2 + 3r/8``, so both together add ``m_s (2r²/5 + L²/4 + 3Lr/8)``.
+    ``size`` is MuJoCo's (radii and half-lengths [m]); with ``mass`` given the
+    density follows from the volume. The moments are ``m k`` with ``k`` from
+    the shape alone. Capsule: a cylinder of length ``L = 2 size[1]`` (mass
+    fraction ``f_c``) plus two hemispheres (``f_s``), each with its centroid
+    ``3r/8`` from its flat face and its own transverse moment
+    ``(2/5 − 9/64) r²`` per unit mass there; shifted by ``L/2 + 3r/8`` to the
+    capsule centre they add ``f_s (2r²/5 + L²/4 + 3Lr/8)``.
     """
     if kind == "sphere":
         r = size[0]
-        vol = 4.0 / 3.0 * math.pi * r**3
-        moments = lambda m: np.full(3, 0.4 * m * r * r)  # noqa: E731
-    elif kind == "box":
+        vol, k = 4.0 / 3.0 * math.pi * r**3, np.full(3, 0.4 * r * r)
+    elif kind in ("box", "ellipsoid"):
         a, b, c = size[:3]
-        vol = 8.0 * a * b * c
-        moments = lambda m: m / 3.0 * np.array([b * b + c * c, a * a + c * c, a * a + b * b])  # noqa: E731
-    elif kind == "ellipsoid":
-        a, b, c = size[:3]
-        vol = 4.0 / 3.0 * math.pi * a * b * c
-        moments = lambda m: m / 5.0 * np.array([b * b + c * c, a * a + c * c, a * a + b * b])  # noqa: E731
+        box = kind == "box"
+        vol = 8.0 * a * b * c if box else 4.0 / 3.0 * math.pi * a * b * c
+        k = np.array([b * b + c * c, a * a + c * c, a * a + b * b]) / (3.0 if box else 5.0)
     elif kind == "cylinder":
         r, L = size[0], 2.0 * size[1]
         vol = math.pi * r * r * L
-        moments = lambda m: np.array(  # noqa: E731
-            [m * (3 * r * r + L * L) / 12.0, m * (3 * r * r + L * L) / 12.0, m * r * r / 2.0]
-        )
+        k = np.array([(3 * r * r + L * L) / 12.0, (3 * r * r + L * L) / 12.0, r * r / 2.0])
     elif kind == "capsule":
         r, L = size[0], 2.0 * size[1]
         v_cyl, v_sph = math.pi * r * r * L, 4.0 / 3.0 * math.pi * r**3
         vol = v_cyl + v_sph
-
-        def moments(m: float) -> FloatArray:
-            m_c, m_s = m * v_cyl / vol, m * v_sph / vol
-            axial = m_c * r * r / 2.0 + 0.4 * m_s * r * r
-            transverse = m_c * (r * r / 4.0 + L * L / 12.0) + m_s * (
-                0.4 * r * r + L * L / 4.0 + 3.0 * L * r / 8.0
-            )
-            return np.array([transverse, transverse, axial])
+        f_c, f_s = v_cyl / vol, v_sph / vol
+        axial = f_c * r * r / 2.0 + f_s * 0.4 * r * r
+        transverse = f_c * (r * r / 4.0 + L * L / 12.0) + f_s * (
+            0.4 * r * r + L * L / 4.0 + 3.0 * L * r / 8.0
+        )
+        k = np.array([transverse, transverse, axial])
     else:  # pragma: no cover - callers pass primitives only
         raise ValueError(kind)
     m = density * vol if mass is None else mass
-    return m, moments(m)
+    return m, m * k
 
 
 # ------------------------------------------------------------------ documents
@@ -442,10 +439,13 @@ class _Reader:
         key: str,
         n: int | tuple[int, int],
         default: list[float] | None = None,
-    ) -> FloatArray | None:
+    ) -> FloatArray:
+        """Attribute ``key`` as ``n`` numbers; ``default`` when absent (None: required)."""
         text = attrs.get(key)
         if text is None:
-            return None if default is None else np.array(default, dtype=float)
+            if default is None:
+                raise self.doc.error(elem, f"needs {key}")
+            return np.array(default, dtype=float)
         v = _floats(self.doc, elem, key, text, n)
         if default is not None and v.size < len(default):  # MuJoCo pads short vectors
             v = np.concatenate([v, np.array(default[v.size :], dtype=float)])
@@ -863,7 +863,7 @@ class _Reader:
     ) -> tuple[float, FloatArray, FloatArray] | None:
         """``(mass, centre, inertia about the centre in body axes)`` of a counted geom (None: massless)."""
         mesh = a.get("mesh")
-        mass = self._num(e, a, "mass", math.nan, lo=0.0) if "mass" in a else None
+        mass = self._num(e, a, "mass", 0.0, lo=0.0) if "mass" in a else None
         density = self._num(e, a, "density", DEFAULT_DENSITY, lo=0.0)
         if mass == 0.0 or (mass is None and density == 0.0) or kind == "plane":
             return None
