@@ -323,7 +323,9 @@ def _inertia(mass: float, com, ixx: float, iyy: float, izz: float) -> str:
 
 
 def delta(
+    name="delta",
     *,
+    legs=3,
     base_radius=0.20,
     platform_radius=0.05,
     arm=0.20,
@@ -335,29 +337,38 @@ def delta(
     m_platform=0.30,
     effort=10.0,
 ) -> str:
-    """A 3-leg Delta (Clavel) as its exact 3-RUU equivalent, assembled at ``q = 0``.
+    """A Delta (Clavel) with ``legs`` legs as its exact n-RUU equivalent, assembled at ``q = 0``.
 
-    Per leg ``k`` (motor at angle ``120° k`` on the base circle, axis ``t`` tangent):
-    motor R(t) → upper arm → U(t, w) at the elbow → forearm → U(w, t) at the
-    platform, ``w = f × t`` (``f`` the forearm direction). The actuated, first elbow
-    and platform-side axes are parallel (``t``), the two inner ones parallel
+    Per leg ``k`` (motor at angle ``360°/legs · k`` on the base circle, axis ``t``
+    tangent): motor R(t) → upper arm → U(t, w) at the elbow → forearm → U(w, t) at
+    the platform, ``w = f × t`` (``f`` the forearm direction). The actuated, first
+    elbow and platform-side axes are parallel (``t``), the two inner ones parallel
     (``w``): the forearm parallelogram's kinematics, so the platform only
-    translates. Leg 1 carries the platform in the tree; legs 2 and 3 end at their
-    platform-side U cross and close on the platform with a revolute cut about
-    ``t`` (5 rows each: 13 tree joints, 10 constraints, mobility 3).
+    translates. Leg 1 carries the platform in the tree; legs 2 to ``legs`` end at
+    their platform-side U cross and close on the platform with a revolute cut
+    about ``t`` (5 rows each). Three legs (``delta``): 13 tree joints, 10
+    constraints, mobility 3. Four legs at 90° (``delta_redundant``): 17 tree
+    joints, 15 closure rows of rank 14 (each leg forbids one platform rotation,
+    and three legs already forbid all three: one row of the fourth leg's cut is
+    dependent everywhere and is dropped at build time), mobility 3, one
+    redundant motor.
 
     Home: arms 30° below the horizontal, forearms in the legs' radial planes.
     Sizes of a small pick-and-place Delta (base radius 0.2 m, arm 0.2 m,
     forearm 0.5 m, platform radius 0.05 m); carbon-tube arms 0.25 kg, forearm
     pairs 0.1 kg, platform with gripper 0.3 kg; 10 N m geared motors.
     """
+    if legs < 3:
+        raise ValueError(
+            f"legs={legs}: a Delta needs at least 3 legs to stop the platform rotating"
+        )
     c, s = math.cos(math.radians(arm_angle_deg)), math.sin(math.radians(arm_angle_deg))
     z = np.array([0.0, 0.0, 1.0])
     radial = base_radius + arm * c - platform_radius
     h = arm * s + math.sqrt(forearm**2 - radial**2)  # platform centre depth below the base
     center = np.array([0.0, 0.0, -h])
     out = [
-        '<?xml version="1.0"?>\n<robot name="delta">\n',
+        f'<?xml version="1.0"?>\n<robot name="{name}">\n',
         '  <material name="grey"><color rgba="0.5 0.5 0.55 1"/></material>\n'
         '  <material name="blue"><color rgba="0.2 0.4 0.8 1"/></material>\n'
         '  <material name="orange"><color rgba="0.9 0.5 0.1 1"/></material>\n',
@@ -369,8 +380,8 @@ def delta(
     joints, loops = [], []
     world = {}
     lim = f'<limit lower="{_f(-math.pi)}" upper="{_f(math.pi)}" effort="{{e}}" velocity="50"/>'
-    for k in range(3):
-        phi = 2 * math.pi * k / 3
+    for k in range(legs):
+        phi = 2 * math.pi * k / legs
         er = np.array([math.cos(phi), math.sin(phi), 0.0])
         t = np.array([-math.sin(phi), math.cos(phi), 0.0])
         P = base_radius * er
@@ -432,7 +443,7 @@ def delta(
                 f'    <dynamics damping="{_f(visc)}" friction="{_f(coul)}"/>\n  </joint>\n'
             )
     # The platform frame: at leg 1's platform-side joint, world-aligned; leg 1's last
-    # joint (axis t1) carries it; legs 2 and 3 close on it with revolute cuts about t.
+    # joint (axis t1) carries it; the other legs close on it with revolute cuts about t.
     T1, t1 = world["leg1"]
     T_platform = _frame(np.eye(3), T1[:3, 3])
     ip = m_platform * 0.06**2
@@ -449,7 +460,7 @@ def delta(
         f'    {_origin(np.linalg.inv(T1) @ T_platform)}\n    <axis xyz="{_f(*t1)}"/>\n    {lim.format(e="0.0")}\n'
         '    <dynamics damping="0.0" friction="0.002"/>\n  </joint>\n'
     )
-    for k in (2, 3):
+    for k in range(2, legs + 1):
         Tk, _ = world[f"leg{k}"]
         T2 = np.linalg.inv(T_platform) @ Tk  # frame 2 = frame 1 at home
         loops.append(
@@ -459,7 +470,7 @@ def delta(
             '    <axis xyz="0 1 0"/>\n    <dynamics damping="0.0" friction="0.002"/>\n  </loop_joint>\n'
         )
     out += joints + loops
-    out.extend(_transmission(f"leg{k}_motor") for k in (1, 2, 3))
+    out.extend(_transmission(f"leg{k}_motor") for k in range(1, legs + 1))
     out.append(
         f'  <task link="platform" coordinates="x y z" xyz="{_f(*com)}" rpy="0 0 0" home="{_f(*center)}"/>\n</robot>\n'
     )
@@ -489,6 +500,7 @@ def main(argv: list[str] | None = None) -> int:
     (out / "planar_3rrr.urdf").write_text(parallel_rrr("planar_3rrr", piv3, [120, 240, 0], home))
     (out / "five_bar.urdf").write_text(five_bar())
     (out / "delta.urdf").write_text(delta())
+    (out / "delta_redundant.urdf").write_text(delta("delta_redundant", legs=4))
     print(f"wrote URDFs to {out}")
     return 0
 

@@ -25,6 +25,12 @@ EXPECTED_SHIPPED = {
     "five_bar": dict(
         n_tree_dof=4, n_loops=1, n_constraints=2, mobility=2, n_actuated=2, redundancy=0
     ),
+    "delta": dict(
+        n_tree_dof=13, n_loops=2, n_constraints=10, mobility=3, n_actuated=3, redundancy=0
+    ),
+    "delta_redundant": dict(
+        n_tree_dof=17, n_loops=3, n_constraints=14, mobility=3, n_actuated=4, redundancy=1
+    ),
 }
 KEYS = {
     "name",
