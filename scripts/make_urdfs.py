@@ -477,6 +477,150 @@ def delta(
     return "".join(out)
 
 
+#: Rods of the parallel ankles: name -> (attachment point on the foot in the foot
+#: frame [m], crank direction at home along x: -1 backward, +1 forward).
+ANKLE_RODS = {
+    "left": ((-0.06, 0.05, -0.02), -1),
+    "right": ((-0.06, -0.05, -0.02), -1),
+}
+#: The redundant ankle adds a third rod in front of the ankle on the foot's midline.
+ANKLE_REDUNDANT_RODS = {**ANKLE_RODS, "front": ((0.06, 0.0, -0.02), 1)}
+
+
+def ankle(
+    name="ankle",
+    rods=ANKLE_RODS,
+    *,
+    crank=0.06,
+    rod=0.30,
+    m_foot=1.0,
+    foot_com=(0.04, 0.0, -0.05),
+    foot_box=(0.22, 0.10, 0.06),
+    m_ankle_cross=0.05,
+    m_crank=0.12,
+    i_motor=2e-3,
+    m_rod=0.06,
+    m_rod_cross=0.01,
+    effort=40.0,
+) -> str:
+    """A humanoid parallel ankle: a foot on a universal joint driven by cranks and U–S rods.
+
+    The shank (root link, world frame, origin at the ankle centre, z up) carries
+    the foot through ``ankle_pitch`` (axis y) then ``ankle_roll`` (axis x), so the
+    foot's world rotation is ``R = Ry(pitch) Rx(roll)`` and its URDF rpy is
+    exactly ``(roll, pitch, 0)`` (task ``roll pitch``). Each rod ``k`` runs from
+    a crank on the shank to the foot: ``{k}_crank`` (actuated, axis y, pivot
+    ``C_k``) → crank of length ``crank`` → universal joint ``{k}_rod_pitch``
+    (axis y) then ``{k}_rod_roll`` (axis x) at the crank end → rod of length
+    ``rod`` (along −z of its frame) → spherical cut ``{k}_rod_foot`` on the foot
+    at ``f_k`` (3 rows). The universal joint at the top stops the rod spinning
+    about its own axis (an S–S rod would, and its mass matrix would be
+    singular). Per rod 3 tree joints and 3 closure rows: two rods give 8 tree
+    joints, 6 constraints, mobility 2; three rods (``ankle_redundant``) 11, 9, 2,
+    one redundant motor.
+
+    Home (``q = 0``, every joint frame world-aligned): foot level, cranks
+    horizontal (``crank`` along ``∓x`` from the pivot), rods vertical, so the
+    crank-to-rod transmission angle is 90° and the pivots sit at
+    ``C_k = f_k − crank·u_k + rod·z``: 0.28 m above the ankle, ±0.05 m left and
+    right of it. Actuation condition at home 1.2 (the roll lever 0.05 m against
+    the pitch lever 0.06 m).
+
+    Sizes and masses of a ~1.6 m humanoid's ankle: rods 0.30 m (0.06 kg
+    aluminium tubes with rod ends, ``I = m L²/12`` across, 1e-6 kg m² about the
+    axis), cranks 0.06 m (0.12 kg; ``i_motor`` = 2e-3 kg m² about the crank axis
+    lumps the crank and the gearbox output with the rotor's reflected inertia),
+    U-joint crosses 0.01 kg, ankle cross 0.05 kg, foot 1 kg with its centre of
+    mass 0.04 m ahead of and 0.05 m below the ankle (a 0.22 × 0.10 × 0.06 m box).
+    Motors: 40 N m peak torque, Coulomb 0.05 N m and viscous 0.01 N m s/rad;
+    passive tree joints Coulomb 0.002 N m (spherical cuts carry no friction
+    model).
+    """
+    z = np.array([0.0, 0.0, 1.0])
+    lim = f'<limit lower="{_f(-math.pi)}" upper="{_f(math.pi)}" effort="{{e}}" velocity="30"/>'
+
+    def joint(
+        jn: str, parent: str, child: str, xyz, axis: str, eff: float, visc: float, coul: float
+    ) -> str:
+        return (
+            f'  <joint name="{jn}" type="revolute">\n    <parent link="{parent}"/><child link="{child}"/>\n'
+            f'    <origin xyz="{_f(*xyz)}" rpy="0 0 0"/>\n    <axis xyz="{axis}"/>\n'
+            f"    {lim.format(e=_f(eff))}\n"
+            f'    <dynamics damping="{_f(visc)}" friction="{_f(coul)}"/>\n  </joint>\n'
+        )
+
+    fx, fy, fz = foot_box
+    ic = m_foot / 12.0
+    out = [
+        f'<?xml version="1.0"?>\n<robot name="{name}">\n',
+        '  <material name="grey"><color rgba="0.5 0.5 0.55 1"/></material>\n'
+        '  <material name="blue"><color rgba="0.2 0.4 0.8 1"/></material>\n'
+        '  <material name="orange"><color rgba="0.9 0.5 0.1 1"/></material>\n',
+        _link(
+            "shank",
+            f'    <visual><origin xyz="0 0 {_f(rod / 2 + 0.02)}" rpy="0 0 0"/><geometry><cylinder radius="0.025" length="{_f(rod + 0.04)}"/></geometry><material name="grey"/></visual>\n',
+        ),
+        _link("ankle_cross", _inertia(m_ankle_cross, (0, 0, 0), 1e-5, 1e-5, 1e-5)),
+        _link(
+            "foot",
+            _inertia(
+                m_foot, foot_com, ic * (fy**2 + fz**2), ic * (fx**2 + fz**2), ic * (fx**2 + fy**2)
+            )
+            + f'    <visual><origin xyz="{_f(*foot_com)}" rpy="0 0 0"/><geometry><box size="{_f(*foot_box)}"/></geometry><material name="grey"/></visual>\n',
+        ),
+    ]
+    joints = [
+        joint("ankle_pitch", "shank", "ankle_cross", (0, 0, 0), "0 1 0", 0.0, 0.0, 0.002),
+        joint("ankle_roll", "ankle_cross", "foot", (0, 0, 0), "1 0 0", 0.0, 0.0, 0.002),
+    ]
+    loops = []
+    i_rod = m_rod * rod**2 / 12
+    for n, (f, side) in rods.items():
+        f = np.asarray(f, dtype=float)
+        u = np.array([float(side), 0.0, 0.0])
+        C = f - crank * u + rod * z
+        out.append(
+            _link(
+                f"{n}_crank",
+                _inertia(m_crank, crank * u / 2, 1e-5, i_motor, i_motor)
+                + f'    <visual><origin xyz="{_f(*(crank * u / 2))}" rpy="0 0 0"/><geometry><box size="{_f(crank, 0.015, 0.015)}"/></geometry><material name="blue"/></visual>\n',
+            )
+        )
+        out.append(_link(f"{n}_rod_cross", _inertia(m_rod_cross, (0, 0, 0), 1e-6, 1e-6, 1e-6)))
+        out.append(
+            _link(
+                f"{n}_rod",
+                _inertia(m_rod, (0, 0, -rod / 2), i_rod, i_rod, 1e-6)
+                + f'    <visual><origin xyz="{_f(0, 0, -rod / 2)}" rpy="0 0 0"/><geometry><cylinder radius="0.005" length="{_f(rod)}"/></geometry><material name="orange"/></visual>\n',
+            )
+        )
+        joints += [
+            joint(f"{n}_crank", "shank", f"{n}_crank", C, "0 1 0", effort, 0.01, 0.05),
+            joint(
+                f"{n}_rod_pitch",
+                f"{n}_crank",
+                f"{n}_rod_cross",
+                crank * u,
+                "0 1 0",
+                0.0,
+                0.0,
+                0.002,
+            ),
+            joint(
+                f"{n}_rod_roll", f"{n}_rod_cross", f"{n}_rod", (0, 0, 0), "1 0 0", 0.0, 0.0, 0.002
+            ),
+        ]
+        loops.append(
+            f'  <loop_joint name="{n}_rod_foot" type="spherical">\n'
+            f'    <link1 link="{n}_rod" xyz="{_f(0, 0, -rod)}" rpy="0 0 0"/>\n'
+            f'    <link2 link="foot" xyz="{_f(*f)}" rpy="0 0 0"/>\n  </loop_joint>\n'
+        )
+    out += joints + loops
+    out.extend(_transmission(f"{n}_crank") for n in rods)
+    out.append('  <task link="foot" coordinates="roll pitch" home="0 0"/>\n</robot>\n')
+    return "".join(out)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default=str(Path(__file__).resolve().parents[1] / "urdf"))
@@ -501,6 +645,8 @@ def main(argv: list[str] | None = None) -> int:
     (out / "five_bar.urdf").write_text(five_bar())
     (out / "delta.urdf").write_text(delta())
     (out / "delta_redundant.urdf").write_text(delta("delta_redundant", legs=4))
+    (out / "ankle.urdf").write_text(ankle())
+    (out / "ankle_redundant.urdf").write_text(ankle("ankle_redundant", ANKLE_REDUNDANT_RODS))
     print(f"wrote URDFs to {out}")
     return 0
 

@@ -31,6 +31,10 @@ EXPECTED_SHIPPED = {
     "delta_redundant": dict(
         n_tree_dof=17, n_loops=3, n_constraints=14, mobility=3, n_actuated=4, redundancy=1
     ),
+    "ankle": dict(n_tree_dof=8, n_loops=2, n_constraints=6, mobility=2, n_actuated=2, redundancy=0),
+    "ankle_redundant": dict(
+        n_tree_dof=11, n_loops=3, n_constraints=9, mobility=2, n_actuated=3, redundancy=1
+    ),
 }
 KEYS = {
     "name",
