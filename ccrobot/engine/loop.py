@@ -68,7 +68,13 @@ from ccrobot.errors import ConfigError
 from ccrobot.laws import plant as plant_law
 from ccrobot.laws.actuation import applied_torque, clip_to_limit
 from ccrobot.laws.integrator import rk4_step
-from ccrobot.laws.metrics import ACCUMULATORS, MetricParams, accumulate, actuation_condition
+from ccrobot.laws.metrics import (
+    ACCUMULATORS,
+    MetricParams,
+    accumulate,
+    actuation_condition,
+    angle_axes,
+)
 from ccrobot.laws.params import runtime_values
 from ccrobot.laws.tracker import velocity_map
 from ccrobot.laws.xp import casadi_namespace
@@ -266,9 +272,7 @@ class Engine:
         _, _, A = self.plant.terms.kinematics(sym.q)
         S = velocity_map(xp, A, sym.n_tree, sym.n_c, sym.n_task)
         J = xp.take(S, [int(i) for i in robot.actuated_index])
-        coords = robot.task_coordinates
-        yaw = coords.index("yaw") if "yaw" in coords else -1
-        cond = actuation_condition(xp, J, yaw, Pd["char_length"])
+        cond = actuation_condition(xp, J, angle_axes(robot.task_coordinates), Pd["char_length"])
         return ca.Function(
             "actuation_condition", [sym.q, p], [cond], ["q", "p"], ["cond"], {"cse": True}
         )

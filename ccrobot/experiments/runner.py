@@ -8,10 +8,12 @@ hold) over ``T`` in the plant. Row ``k`` of the log is the state at
 Metrics (window ``[t0, t1]`` = ``[metrics.eval_start, metrics.eval_end or duration]``;
 ``t0`` falls back to 0 when the run is shorter than ``t0``):
 
-* ``rms_position_error_m`` = RMS over the window of ``‖(x, y) − (x_c, y_c)‖``
-  (``x_c = x_d`` without an impedance filter); ``max_position_error_m`` its max;
-  ``rms_position_error_desired_m`` the same against ``x_d``;
-* ``rms_orientation_error_rad`` = RMS of ``ψ − ψ_c`` (null without yaw);
+* ``rms_position_error_m`` = RMS over the window of ``‖p − p_c‖`` over the position
+  coordinates present (``x y`` planar, ``x y z`` spatial; ``x_c = x_d`` without an
+  impedance filter); ``max_position_error_m`` its max;
+  ``rms_position_error_desired_m`` the same against ``x_d`` (null without positions);
+* ``rms_orientation_error_rad`` = RMS of ``‖a − a_c‖`` over the angle coordinates
+  present (``ψ − ψ_c`` planar, ``(roll, pitch)`` on the ankles; null without angles);
 * ``rms_force_error_N``, ``mean_force_N`` on the first force-controlled axis
   (true contact force against ``F_d``; null without force control);
 * ``max_constraint_residual_m`` (plant loop mismatch over the whole run),
@@ -57,6 +59,7 @@ from ccrobot.laws.metrics import (
     MetricParams,
     accumulate,
     actuation_condition,
+    angle_axes,
     evaluation_window,
     finish,
     initial_accumulators,
@@ -221,8 +224,7 @@ def run_scenario(
         bar = tqdm(
             total=n_ticks, desc=cfg.name, unit="tick", mininterval=0.5, file=sys.stderr, leave=False
         )
-    coords = robot.task_coordinates
-    yaw_axis = coords.index("yaw") if "yaw" in coords else -1
+    ang_cols = angle_axes(robot.task_coordinates)
     t_wall = time.perf_counter()
     k = 0
     max_res = 0.0
@@ -271,7 +273,7 @@ def run_scenario(
                     actuation_condition(
                         NUMPY,
                         plant.robot.jacobian_actuated_from_task(plant.q),
-                        yaw_axis,
+                        ang_cols,
                         plant.robot.characteristic_length,
                     )
                 )

@@ -7,9 +7,10 @@ sums; :func:`finish` turns them into the metrics of ``metrics.json``:
 * ``rms_position_error_m`` = RMS of ``‖p − p_c‖`` over the position axes present
   (``x y z``; ``x y`` on a planar robot) and
   ``max_position_error_m`` its maximum; ``rms_position_error_desired_m``
-  against ``x_d``;
-* ``rms_orientation_error_rad`` = RMS of ``ψ − ψ_c`` (and ``…_desired_rad``
-  against ``ψ_d``), null without a yaw coordinate;
+  against ``x_d``; null without a position coordinate (an ankle's ``roll pitch``);
+* ``rms_orientation_error_rad`` = RMS of ``‖a − a_c‖`` over the angle axes present
+  (``roll pitch yaw``; ``ψ − ψ_c`` on a planar robot; and ``…_desired_rad``
+  against ``a_d``), null without an angle coordinate;
 * ``rms_force_error_N`` and ``mean_force_N`` on the first force-controlled
   axis (true contact force against ``F_d``), null without one.
 
@@ -17,8 +18,9 @@ The numpy runner feeds its log rows through :func:`accumulate`; the compiled
 engine traces it into its tick and keeps the sums in its state.
 
 :func:`actuation_condition` is the condition number of the actuation map
-``J`` (yaw column divided by a characteristic length) from the closed-form
-eigenvalues of ``JᵀJ`` (1 to 3 task coordinates).
+``J`` (angle columns divided by a characteristic length, as
+``RobotModel.singularity_measure``) from the closed-form eigenvalues of
+``JᵀJ`` (1 to 3 task coordinates).
 """
 
 from __future__ import annotations
@@ -29,6 +31,10 @@ from dataclasses import dataclass
 from typing import Any
 
 from ccrobot.laws.params import runtime, structural
+
+#: Task coordinates that are positions [m] and angles [rad].
+POSITION_COORDINATES = ("x", "y", "z")
+ANGLE_COORDINATES = ("roll", "pitch", "yaw")
 
 #: Accumulator names (the engine's state slots are ``m_<name>``).
 ACCUMULATORS = ("n", "ep2", "epmax", "ed2", "ey2", "eyd2", "ef2", "f")
@@ -51,30 +57,36 @@ class MetricParams:
     Attributes:
         window: ``[t0, t1]`` [s].
         fd: Desired force on the first force axis [N] (0 without one).
-        position_axes: Task indices of ``x``, ``y``.
-        yaw_axis: Task index of ``yaw`` (-1: none).
+        position_axes: Task indices of the position coordinates ``x y z`` present.
+        angle_axes: Task indices of the angle coordinates ``roll pitch yaw`` present.
         force_axis: First force-controlled task axis (-1: none).
     """
 
     window: Any = runtime()
     fd: Any = runtime()
     position_axes: tuple[int, ...] = structural()
-    yaw_axis: int = structural(default=-1)
+    angle_axes: tuple[int, ...] = structural(default=())
     force_axis: int = structural(default=-1)
 
     @staticmethod
     def for_task(
         coordinates: Sequence[str], force_axes: Sequence[int], window: Any, fd: float
     ) -> MetricParams:
-        """The axes from the task coordinates (position ``x y z``, ``yaw``) and the first force axis."""
+        """The axes from the task coordinates (positions ``x y z``, angles ``roll pitch yaw``)
+        and the first force axis."""
         coords = list(coordinates)
         return MetricParams(
             window=window,
             fd=fd,
-            position_axes=tuple(i for i, c in enumerate(coords) if c in ("x", "y", "z")),
-            yaw_axis=coords.index("yaw") if "yaw" in coords else -1,
+            position_axes=tuple(i for i, c in enumerate(coords) if c in POSITION_COORDINATES),
+            angle_axes=angle_axes(coords),
             force_axis=force_axes[0] if force_axes else -1,
         )
+
+
+def angle_axes(coordinates: Sequence[str]) -> tuple[int, ...]:
+    """Task indices of the angle coordinates (``roll pitch yaw``) among ``coordinates``."""
+    return tuple(i for i, c in enumerate(coordinates) if c in ANGLE_COORDINATES)
 
 
 def evaluation_window(
@@ -108,19 +120,25 @@ def accumulate(
         counted, xp.logical_and(t >= p.window[0] - 1e-12, t <= p.window[1] + 1e-12)
     )
     pos = list(p.position_axes)
-    ep = xp.norm(xp.take(x, pos) - xp.take(xc, pos))
-    ed = xp.norm(xp.take(x, pos) - xp.take(xd, pos))
-    if p.yaw_axis >= 0:
-        ey, eyd = x[p.yaw_axis] - xc[p.yaw_axis], x[p.yaw_axis] - xd[p.yaw_axis]
+    if pos:
+        ep = xp.norm(xp.take(x, pos) - xp.take(xc, pos))
+        ed = xp.norm(xp.take(x, pos) - xp.take(xd, pos))
     else:
-        ey = eyd = 0.0
+        ep = ed = 0.0
+    ang = list(p.angle_axes)
+    if ang:
+        # squared norms summed directly: one angle (yaw) gives exactly (ψ − ψ_c)²
+        ey2 = xp.sumsq(xp.take(x, ang) - xp.take(xc, ang))
+        eyd2 = xp.sumsq(xp.take(x, ang) - xp.take(xd, ang))
+    else:
+        ey2 = eyd2 = 0.0
     fval = F[p.force_axis] if p.force_axis >= 0 else 0.0
     terms = {
         "n": 1.0,
         "ep2": ep**2,
         "ed2": ed**2,
-        "ey2": ey**2,
-        "eyd2": eyd**2,
+        "ey2": ey2,
+        "eyd2": eyd2,
         "ef2": (fval - p.fd) ** 2,
         "f": fval,
     }
@@ -134,12 +152,15 @@ def finish(p: MetricParams, acc: dict[str, float]) -> dict[str, float | None]:
     m = float(acc["n"])
     if m <= 0:
         return dict.fromkeys(METRIC_KEYS)
-    out: dict[str, float | None] = {
-        "rms_position_error_m": math.sqrt(float(acc["ep2"]) / m),
-        "max_position_error_m": float(acc["epmax"]),
-        "rms_position_error_desired_m": math.sqrt(float(acc["ed2"]) / m),
-    }
-    if p.yaw_axis >= 0:
+    out: dict[str, float | None] = {}
+    if p.position_axes:
+        out["rms_position_error_m"] = math.sqrt(float(acc["ep2"]) / m)
+        out["max_position_error_m"] = float(acc["epmax"])
+        out["rms_position_error_desired_m"] = math.sqrt(float(acc["ed2"]) / m)
+    else:
+        out["rms_position_error_m"] = out["max_position_error_m"] = None
+        out["rms_position_error_desired_m"] = None
+    if p.angle_axes:
         out["rms_orientation_error_rad"] = math.sqrt(float(acc["ey2"]) / m)
         out["rms_orientation_error_desired_rad"] = math.sqrt(float(acc["eyd2"]) / m)
     else:
@@ -160,8 +181,12 @@ def _det2(a: Any, b: Any, c: Any, d: Any) -> Any:
     return a * d - b * c
 
 
-def actuation_condition(xp: Any, J: Any, yaw_index: int, char_length: Any) -> Any:
-    """``σ_max/σ_min`` of ``J`` (n_act, n_task ≤ 3) with the yaw column divided by ``char_length``.
+def actuation_condition(xp: Any, J: Any, angle_columns: Sequence[int], char_length: Any) -> Any:
+    """``σ_max/σ_min`` of ``J`` (n_act, n_task ≤ 3) with the angle columns divided by ``char_length``.
+
+    ``angle_columns``: the task indices of the angle coordinates (:func:`angle_axes`),
+    whose columns [rad/rad] are divided by the characteristic length [m] so every
+    column is in rad/m (the yaw column of a planar robot; roll and pitch of an ankle).
 
     From the eigenvalues of ``G = JᵀJ``: the largest (and, for 3 coordinates, the
     middle one) in closed form, the smallest as ``det G / (λ_max λ_mid)`` with
@@ -172,8 +197,8 @@ def actuation_condition(xp: Any, J: Any, yaw_index: int, char_length: Any) -> An
     """
     n_act, nt = J.shape
     cols = [J[:, i] for i in range(nt)]
-    if yaw_index >= 0:
-        cols[yaw_index] = cols[yaw_index] / char_length
+    for i in angle_columns:
+        cols[i] = cols[i] / char_length
     Js = xp.hstack(cols)
     G = xp.mm(xp.tr(Js), Js)
     if nt == 1:
@@ -226,11 +251,14 @@ def actuation_condition(xp: Any, J: Any, yaw_index: int, char_length: Any) -> An
 
 __all__ = [
     "ACCUMULATORS",
+    "ANGLE_COORDINATES",
     "METRIC_KEYS",
+    "POSITION_COORDINATES",
     "SINGULAR_EIGENVALUE_RTOL",
     "MetricParams",
     "accumulate",
     "actuation_condition",
+    "angle_axes",
     "evaluation_window",
     "finish",
     "initial_accumulators",
