@@ -234,6 +234,19 @@ def test_flpd_tracks_a_small_3d_path(delta):
     assert m["rms_orientation_error_rad"] is None
 
 
+def test_flpd_tracks_with_four_legs():
+    """delta_redundant_pd (the delta_pd ellipse, torques split by minimum norm) over 0.3 s
+    (measured 2.7 mm RMS over [1, 3] s)."""
+    from ccrobot.experiments import run
+
+    cfg = ccrobot.load_scenario("delta_redundant_pd", {"duration": 0.3, "metrics.eval_start": 0.1})
+    m = run(cfg, engine="numpy").metrics
+    assert not m["diverged"]
+    assert m["rms_position_error_m"] < 5e-3
+    assert m["max_constraint_residual_m"] <= 1e-9
+    assert m["rms_orientation_error_rad"] is None
+
+
 @pytest.mark.slow
 def test_engines_agree_on_the_delta():
     from ccrobot.experiments import run
