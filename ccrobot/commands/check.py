@@ -11,7 +11,8 @@ HELP = "Check that a robot (shipped name or URDF path) gives a usable closed-cha
 
 def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
-        "robot", help="shipped robot name (planar_4rrr, planar_3rrr, five_bar) or a .urdf path"
+        "robot",
+        help="shipped robot name (planar_4rrr, planar_3rrr, five_bar, delta, delta_redundant, ankle, ankle_redundant; ccrobot list) or a .urdf path",
     )
     parser.add_argument("--json", action="store_true", help="print exactly one JSON object")
 

@@ -13,7 +13,8 @@ _INTEGRATORS = ("Euler", "RK4", "implicit", "implicitfast")
 
 def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
-        "robot", help="shipped robot name (planar_4rrr, planar_3rrr, five_bar) or a URDF path"
+        "robot",
+        help="shipped robot name (planar_4rrr, planar_3rrr, five_bar, delta, delta_redundant, ankle, ankle_redundant; ccrobot list) or a URDF path",
     )
     parser.add_argument("--out", help="output file (default: print to stdout)")
     parser.add_argument(

@@ -41,7 +41,10 @@ def resolve_robot_path(name_or_path: str | Path) -> Path:
 
 
 def load_robot(name_or_path: str | Path = "planar_4rrr") -> RobotModel:
-    """Load a shipped robot by name (``planar_4rrr``, ``planar_3rrr``, ``five_bar``) or a URDF path.
+    """Load a shipped robot by name or a URDF path.
+
+    Shipped (:func:`available_robots`): ``planar_4rrr`` (default), ``planar_3rrr``,
+    ``five_bar``, ``delta``, ``delta_redundant``, ``ankle``, ``ankle_redundant``.
 
     Raises:
         UrdfError: no model can be built (missing/invalid file or element).
