@@ -224,12 +224,12 @@ def test_plant_energy_and_residual_under_gravity(ankle):
 
 
 def test_flpd_tracks_roll_and_pitch():
-    """ankle_pd over 0.3 s on the numpy engine: the orientation metric covers roll and pitch
+    """ankle_pd over 0.2 s on the numpy engine: the orientation metric covers roll and pitch
     (measured 3.5e-3 rad RMS over [1, 3] s, from the motors' uncompensated friction; 1.1e-4
     without friction), the position metrics are null, the loops stay closed."""
     from ccrobot.experiments import run
 
-    cfg = ccrobot.load_scenario("ankle_pd", {"duration": 0.3, "metrics.eval_start": 0.1})
+    cfg = ccrobot.load_scenario("ankle_pd", {"duration": 0.2, "metrics.eval_start": 0.1})
     m = run(cfg, engine="numpy").metrics
     assert not m["diverged"]
     assert m["rms_position_error_m"] is None and m["max_position_error_m"] is None

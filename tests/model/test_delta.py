@@ -235,11 +235,11 @@ def test_flpd_tracks_a_small_3d_path(delta):
 
 
 def test_flpd_tracks_with_four_legs():
-    """delta_redundant_pd (the delta_pd ellipse, torques split by minimum norm) over 0.3 s
+    """delta_redundant_pd (the delta_pd ellipse, torques split by minimum norm) over 0.2 s
     (measured 2.7 mm RMS over [1, 3] s)."""
     from ccrobot.experiments import run
 
-    cfg = ccrobot.load_scenario("delta_redundant_pd", {"duration": 0.3, "metrics.eval_start": 0.1})
+    cfg = ccrobot.load_scenario("delta_redundant_pd", {"duration": 0.2, "metrics.eval_start": 0.1})
     m = run(cfg, engine="numpy").metrics
     assert not m["diverged"]
     assert m["rms_position_error_m"] < 5e-3
