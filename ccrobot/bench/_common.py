@@ -25,19 +25,28 @@ def cpu_best(fn: Callable[[], Any], number: int, repeat: int) -> float:
     return best / number
 
 
-def paper_plant_config(duration: float = 1.0, friction: bool = True, env: bool = True) -> Any:
+def paper_plant_config(
+    duration: float = 1.0, friction: bool = True, env: bool = True, robot: str = "planar_4rrr"
+) -> Any:
+    """The benchmark plant's scenario: ``robot`` at rest at home, no controller (the 4RRR: the
+    paper's environment (44) attached when ``env``; other robots: free space)."""
     from ccrobot.experiments.config import load_scenario
     from ccrobot.model.loader import load_robot
 
-    home = [float(v) for v in load_robot("planar_4rrr").home_pose]
+    r = load_robot(robot)
+    home = [float(v) for v in r.home_pose]
     over: dict[str, Any] = {
         "duration": duration,
         "plant.friction": friction,
         "controller.type": "none",
         "trajectory.kind": "constant",
         "trajectory.center": home,
-        "robot": "planar_4rrr",
+        "trajectory.amplitude": [0.0] * r.n_task,
+        "trajectory.frequency_hz": [0.0] * r.n_task,
+        "trajectory.phase": [0.0] * r.n_task,
+        "robot": robot,
     }
+    env = env and robot == "planar_4rrr"
     if env:
         over.update(
             {

@@ -32,7 +32,9 @@ from ccrobot.sim.plant import DEFAULT_DT, Plant
 GOAL_US_PER_SIM_MS = 60.0
 
 
-def bench_plant(n_ms: int = 1000, robot: str = "planar_4rrr") -> dict[str, float | int | str]:
+def bench_plant(
+    n_ms: int = 1000, robot: str = "planar_4rrr", env: bool = True
+) -> dict[str, float | int | str]:
     """CPU µs per simulated ms of :class:`Plant` at the default ``dt``.
 
     Runs ``n_ms`` control ticks of 1 ms (``step`` with smooth sinusoidal
@@ -52,7 +54,8 @@ def bench_plant(n_ms: int = 1000, robot: str = "planar_4rrr") -> dict[str, float
     if not isinstance(n_ms, int) or n_ms < 10:
         raise ConfigError(f"n_ms must be an integer >= 10, got {n_ms!r}")
     model = load_robot(robot)
-    plant = Plant(model, environment=MassSpringDamper.paper(), friction=True, dt=DEFAULT_DT)
+    environment = MassSpringDamper.paper() if env else None
+    plant = Plant(model, environment=environment, friction=True, dt=DEFAULT_DT)
     tick = 1e-3
     k = np.arange(model.n_act)
     taus = [0.5 * np.sin(2 * np.pi * (1.0 + 0.3 * k) * i * tick + k) for i in range(n_ms)]
@@ -84,7 +87,8 @@ def bench_plant(n_ms: int = 1000, robot: str = "planar_4rrr") -> dict[str, float
     sub_per_ms = max(1, math.ceil(tick / plant.substep - 1e-9))
     return {
         "robot": robot,
-        "environment": "MassSpringDamper.paper() attached, friction on",
+        "environment": ("MassSpringDamper.paper() attached" if env else "free space")
+        + ", friction on",
         "dt": plant.dt,
         "substep": plant.substep,
         "n_ms": n_ms,
@@ -132,9 +136,11 @@ class CompiledPlant:
         return self.fc.args[0][: self.n].copy()
 
 
-def bench_compiled_plant(n_ms: int = 1000, repeat: int = 5) -> dict[str, Any]:
-    """µs per simulated ms of the compiled plant (paper environment, friction), one call per ms."""
-    cfg = paper_plant_config(1.0)
+def bench_compiled_plant(
+    n_ms: int = 1000, repeat: int = 5, robot: str = "planar_4rrr"
+) -> dict[str, Any]:
+    """µs per simulated ms of the compiled plant (friction; the 4RRR in the paper environment), one call per ms."""
+    cfg = paper_plant_config(1.0, robot=robot)
     cp = CompiledPlant(cfg)
     taus = open_loop_torques(n_ms, cp.prep.robot.n_act)
     fc = cp.fc
@@ -194,13 +200,16 @@ def bench_pinocchio_constraint_dynamics(number: int = 2000, repeat: int = 5) -> 
     }
 
 
-def mujoco_model(timestep: float, friction: bool, integrator: str = "RK4") -> tuple[Any, Any, Any]:
-    """``(MjModel, MjData, RobotModel)`` of the 4RRR from its MJCF export (:mod:`ccrobot.model.mjcf`)."""
+def mujoco_model(
+    timestep: float, friction: bool, integrator: str = "RK4", robot: str = "planar_4rrr"
+) -> tuple[Any, Any, Any]:
+    """``(MjModel, MjData, RobotModel)`` of a robot from its MJCF export (:mod:`ccrobot.model.mjcf`)."""
     import mujoco
 
+    from ccrobot.model.convert import rebased
     from ccrobot.model.mjcf import mjcf_string
 
-    r = load_robot("planar_4rrr")
+    r = rebased(load_robot(robot))  # MuJoCo's qpos = 0 closed
     m = mujoco.MjModel.from_xml_string(
         mjcf_string(r, friction=friction, timestep=timestep, integrator=integrator)
     )
@@ -208,12 +217,16 @@ def mujoco_model(timestep: float, friction: bool, integrator: str = "RK4") -> tu
 
 
 def bench_mujoco(
-    n_ms: int = 1000, repeat: int = 5, timestep: float = 1e-3, integrator: str = "RK4"
+    n_ms: int = 1000,
+    repeat: int = 5,
+    timestep: float = 1e-3,
+    integrator: str = "RK4",
+    robot: str = "planar_4rrr",
 ) -> dict[str, Any]:
     """µs per simulated ms of MuJoCo ``mj_step`` on the exported MJCF (friction on)."""
     import mujoco
 
-    m, d, r = mujoco_model(timestep, True, integrator)
+    m, d, r = mujoco_model(timestep, True, integrator, robot)
     q0 = r.q_home
     taus = open_loop_torques(n_ms, r.n_act)
     nsub = max(1, round(1e-3 / timestep))

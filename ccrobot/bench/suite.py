@@ -39,6 +39,66 @@ TARGETS = {
 }
 
 
+def bench_robot(robot: str, quick: bool = False) -> dict[str, Any]:
+    """The plant figures for one robot: compiled vs the numpy plant and MuJoCo on its exported MJCF.
+
+    Free space, friction on, the open-loop torques of :func:`~ccrobot.bench._common.open_loop_torques`;
+    ratios are against peers measured in the same run.
+    """
+    ok, why = compiler_available()
+    if not ok:
+        raise ConfigError(f"ccrobot bench needs a C compiler ({why})")
+    n_ms = 200 if quick else 1000
+    rep = 3 if quick else 5
+    t0 = time.perf_counter()
+    plant: dict[str, Any] = {"compiled": bench_compiled_plant(n_ms, rep, robot=robot)}
+    npb = bench_plant(max(50, n_ms // 4) if quick else max(200, n_ms // 2), robot=robot, env=False)
+    plant["numpy"] = {
+        "us_per_sim_ms": npb["us_per_sim_ms"],
+        "us_per_evaluation": npb["us_per_evaluation"],
+    }
+    notices: list[str] = []
+    try:
+        import mujoco  # noqa: F401
+
+        plant["mujoco"] = bench_mujoco(n_ms, rep, robot=robot)
+    except ImportError:
+        notices.append(
+            "mujoco not installed: MuJoCo figures skipped (pip install 'ccrobot[bench]')"
+        )
+        plant["mujoco"] = None
+    c = plant["compiled"]["us_per_sim_ms"]
+    plant["ratios"] = {"compiled_vs_numpy": plant["numpy"]["us_per_sim_ms"] / c}
+    if plant["mujoco"]:
+        plant["ratios"]["compiled_vs_mujoco"] = plant["mujoco"]["us_per_sim_ms"] / c
+    return {
+        "robot": robot,
+        "quick": quick,
+        "cpu_count": os.cpu_count(),
+        "plant": plant,
+        "notices": notices,
+        "bench_wall_s": time.perf_counter() - t0,
+    }
+
+
+def format_robot_report(r: dict[str, Any]) -> str:
+    """The text report of :func:`bench_robot`."""
+    p = r["plant"]
+    lines = [
+        f"ccrobot bench --robot {r['robot']} (free space, friction on, 1 ms ticks; CPU time, best of repeats)",
+        f"  compiled plant      {_f(p['compiled']['us_per_sim_ms'], ' us/sim-ms')}",
+        f"  numpy plant         {_f(p['numpy']['us_per_sim_ms'], ' us/sim-ms')}",
+        f"  MuJoCo (RK4, 1 ms)  {_f(p['mujoco']['us_per_sim_ms'], ' us/sim-ms') if p['mujoco'] else 'n/a'}",
+        f"  compiled vs numpy   {_f(p['ratios']['compiled_vs_numpy'], 'x')} faster",
+    ]
+    if "compiled_vs_mujoco" in p["ratios"]:
+        lines.append(
+            f"  compiled vs MuJoCo  {_f(p['ratios']['compiled_vs_mujoco'], 'x')} (> 1: compiled faster)"
+        )
+    lines += [f"  notice: {n}" for n in r["notices"]]
+    return "\n".join(lines) + "\n"
+
+
 def run_bench(quick: bool = False, *, sweep: bool = True) -> dict[str, Any]:
     """Every figure of the module docstring in one dictionary (``quick``: shorter runs)."""
     ok, why = compiler_available()

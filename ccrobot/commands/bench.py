@@ -1,4 +1,4 @@
-"""``ccrobot bench [--json] [--quick] [--no-sweep]``: compiled engine vs numpy/Pinocchio and MuJoCo."""
+"""``ccrobot bench [--json] [--quick] [--no-sweep] [--robot NAME]``: compiled engine vs numpy/Pinocchio and MuJoCo."""
 
 from __future__ import annotations
 
@@ -19,15 +19,26 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--no-sweep", action="store_true", help="skip the multi-process sweep throughput"
     )
+    parser.add_argument(
+        "--robot",
+        help="only the plant figures of this robot (shipped name or robot file): compiled vs numpy "
+        "and MuJoCo on its exported MJCF",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
     from ccrobot.bench import format_report, run_bench
+    from ccrobot.bench.suite import bench_robot, format_robot_report
     from ccrobot.experiments.runner import _clean
 
-    res = run_bench(quick=args.quick, sweep=not args.no_sweep)
+    if args.robot:
+        res = bench_robot(args.robot, quick=args.quick)
+        report = format_robot_report
+    else:
+        res = run_bench(quick=args.quick, sweep=not args.no_sweep)
+        report = format_report
     if args.json:
         print(json.dumps(_clean(res)))
     else:
-        print(format_report(res), end="")
+        print(report(res), end="")
     return 0

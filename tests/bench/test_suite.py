@@ -82,3 +82,19 @@ def test_bench_script_is_a_thin_wrapper():
     with pytest.raises(SystemExit) as exc, contextlib.redirect_stdout(io.StringIO()):
         mod.main(["--help"])
     assert exc.value.code == 0
+
+
+def test_bench_robot_five_bar_runs_compiled_numpy_and_mujoco(capsys):
+    """``ccrobot bench --robot five_bar --quick --json``: the three plants on one robot, all closed."""
+    pytest.importorskip("mujoco")
+    from ccrobot.bench.plant import mujoco_model
+
+    assert main(["bench", "--robot", "five_bar", "--quick", "--json"]) == 0
+    r = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    p = r["plant"]
+    assert r["robot"] == "five_bar"
+    assert p["compiled"]["final_constraint_residual_m"] <= 1e-9
+    assert p["compiled"]["us_per_sim_ms"] > 0 and p["mujoco"]["us_per_sim_ms"] > 0
+    assert p["ratios"]["compiled_vs_mujoco"] > 0 and p["ratios"]["compiled_vs_numpy"] > 0
+    m, d, robot = mujoco_model(1e-3, True, robot="five_bar")
+    assert m.nq == robot.n_tree and m.nu == robot.n_act
