@@ -54,6 +54,10 @@ DIVERGENCE_RESIDUAL = 1e-6
 #: Joint speed that counts as divergence [rad/s] (20x the shipped URDF limits).
 MAX_JOINT_SPEED = 1e3
 
+#: Smallest ratio of the pivots of ``J_c M'⁻¹ J_cᵀ`` (LDLᵀ / Cholesky², checked every
+#: evaluation): below it the reduced closure rows have lost rank (a singular values' ratio ~1e-6).
+CONSTRAINT_PIVOT_RATIO = 1e-12
+
 #: Failure codes of one sub-step (``0`` = fine).
 FAIL_NONFINITE = 1.0
 FAIL_RESIDUAL = 2.0
@@ -65,7 +69,11 @@ FAIL_MESSAGES = {
     1: ("SimulationDiverged", "non-finite state"),
     2: ("SimulationDiverged", f"loop residual above {DIVERGENCE_RESIDUAL:g} m after projection"),
     3: ("SimulationDiverged", f"joint speed exceeds {MAX_JOINT_SPEED:g} rad/s"),
-    4: ("SimulationDiverged", "singular KKT matrix: the loop constraints lost rank"),
+    4: (
+        "SimulationDiverged",
+        "singular KKT matrix: the loop constraints lost rank (pivots of J_c M⁻¹ J_cᵀ more than "
+        f"{1 / CONSTRAINT_PIVOT_RATIO:.0e} apart: a constraint singularity)",
+    ),
     5: (
         "SingularConfiguration",
         "the active actuators cannot produce an arbitrary task wrench here",
@@ -143,7 +151,11 @@ def kkt_factor(xp: Any, Mp: Any, Jc: Any) -> KKT:
         return KKT(Mf, None, None, None, ok)
     YJ = xp.solve_factored(Mf, xp.tr(Jc))
     Cf, okc = xp.factor_spd(xp.mm(Jc, YJ))
-    return KKT(Mf, Jc, YJ, Cf, xp.logical_and(ok, okc))
+    # the reduced closure rows must stay independent: a pivot of C = J_c M'⁻¹ J_cᵀ that falls
+    # CONSTRAINT_PIVOT_RATIO below the largest is a rank change (the run stops, FAIL_KKT)
+    D = xp.pivots(Cf, xp.rows(Jc))
+    well = xp.vmin(D) > CONSTRAINT_PIVOT_RATIO * xp.vmax(D)
+    return KKT(Mf, Jc, YJ, Cf, xp.logical_and(xp.logical_and(ok, okc), well))
 
 
 def kkt_solve(xp: Any, k: KKT, r: Any, drift: Any) -> tuple[Any, Any]:
@@ -281,6 +293,7 @@ def failure_code(
 
 __all__ = [
     "DIVERGENCE_RESIDUAL",
+    "CONSTRAINT_PIVOT_RATIO",
     "FAIL_ACTUATION",
     "FAIL_KKT",
     "FAIL_MESSAGES",

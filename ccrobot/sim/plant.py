@@ -426,7 +426,7 @@ class Plant:
         st = plant_law.stage(NUMPY, self._terms_now(t), self.params, t, q, v)
         if not st.ok:
             raise SimulationDiverged(
-                f"singular KKT matrix at t={t:.6g} s: the loop constraints lost rank",
+                f"at t={t:.6g} s: {plant_law.FAIL_MESSAGES[4][1]}",
                 t=t,
                 state=self.get_state(),
             )

@@ -331,3 +331,29 @@ def test_failure_code_nan_speed_among_finite():
     num = failure_law(NUMPY, NoParams(), *args)
     assert float(num[0]) == FAIL_SPEED
     assert_agree(num, sx_evaluate(failure_law, NoParams(), args))
+
+
+def test_kkt_factor_flags_a_rank_change_of_the_closure_rows():
+    """Two closure rows 1e-8 apart in direction (pivot ratio ~1e-16 < 1e-12) fail; 1e-3 apart pass.
+
+    Both namespaces: numpy's Cholesky and the SX LDLᵀ give the same verdict.
+    """
+    import casadi as ca
+
+    from ccrobot.laws import NUMPY, casadi_namespace
+    from ccrobot.laws.plant import CONSTRAINT_PIVOT_RATIO, kkt_factor
+
+    rng = np.random.default_rng(0)
+    B = rng.standard_normal((5, 5))
+    M = B @ B.T + 5 * np.eye(5)
+    row = rng.standard_normal(5)
+    other = rng.standard_normal(5)
+    xp_sx = casadi_namespace()
+    for eps, expected in ((1e-3, True), (1e-8, False)):
+        Jc = np.vstack([row, row + eps * other, rng.standard_normal(5)])
+        assert bool(kkt_factor(NUMPY, M, Jc).ok) is expected, eps
+        Ms, Js = ca.SX.sym("M", 5, 5), ca.SX.sym("J", 3, 5)
+        ok = kkt_factor(xp_sx, Ms, Js).ok
+        f = ca.Function("ok", [Ms, Js], [ok])
+        assert bool(float(f(M, Jc))) is expected, eps
+    assert CONSTRAINT_PIVOT_RATIO == 1e-12
