@@ -186,7 +186,10 @@ _BASE_SCHEMA: dict[str, Key] = {
     ),
     "redundancy.preload": Key(0.0, "float", "internal preload along the null space [N m]"),
     "log.constraint_forces": Key(
-        False, "bool", "log the loop-closure constraint forces (2 in-plane components per loop) [N]"
+        False,
+        "bool",
+        "log the loop-closure multipliers, one per kept closure row [N, N m] "
+        "(log constraint_force, labels constraint_force_labels, units constraint_force_units)",
     ),
     "metrics.eval_start": Key(2.0, "float", "evaluation window start [s]", lo=0.0),
     "metrics.eval_end": Key(0.0, "float", "evaluation window end [s]; 0 = end of run", lo=0.0),

@@ -307,6 +307,10 @@ def run_scenario(
             bar.close()
     wall = time.perf_counter() - t_wall
     logd = _finish_log(rows, sig_rows, fd) if log else {}
+    if log and log_lambda:
+        labels, units = plant.constraint_force_labels()
+        logd["constraint_force_labels"] = np.array(labels)
+        logd["constraint_force_units"] = np.array(units)
     t_end = k * T
     metrics = compute_metrics(cfg, robot, logd, force_axes, fd) if log else {}
     metrics.update(

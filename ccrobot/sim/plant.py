@@ -633,18 +633,26 @@ class Plant:
         return self._effective_torque(self._check_tau(tau_a))[0]
 
     def constraint_forces(self, tau_a: ArrayLike | None = None) -> FloatArray:
-        """Loop-closure forces at the current state, shape (n_loops, 2) [N].
+        """Loop-closure multipliers at the current state, one per kept closure row, shape (n_c,).
 
-        Row ``k`` is the in-plane force (world plane basis) that cut joint ``k``
-        exerts on its ``link1`` side; the ``link2`` side feels the opposite.
-        They are the KKT multipliers: the tree feels ``J_cᵀ f``. ``tau_a`` is
-        the commanded torque (faults and saturation applied as in
-        :meth:`step`); default the torque held by the last step.
+        Entry ``i`` belongs to row ``robot.closure.row_labels[i]`` (``"loop[k]"``);
+        its unit is N for a position row and N m for an angular row
+        (``robot.closure.row_units``: m → N, rad → N m). A position row's
+        multiplier is the world-axis force that the cut exerts on its ``link1``
+        side (the ``link2`` side feels the opposite); they are the KKT
+        multipliers, the tree feels ``J_cᵀ f``. ``tau_a`` is the commanded
+        torque (faults and saturation applied as in :meth:`step`); default the
+        torque held by the last step.
         """
         tau = self._tau if tau_a is None else self._effective_torque(self._check_tau(tau_a))[0]
         st = self._current_stage()
         _, mu = plant_law.acceleration(NUMPY, self.params, st, tau, self.n_tree)
-        return (-mu[: self._nc]).reshape(self.n_loops, 2)
+        return -mu[: self._nc]
+
+    def constraint_force_labels(self) -> tuple[tuple[str, ...], tuple[str, ...]]:
+        """``(labels, units)`` of :meth:`constraint_forces`: ``"loop[k]"`` and ``"N"``/``"N m"``."""
+        units = tuple("N" if u == "m" else "N m" for u in self.robot.closure.row_units)
+        return self.robot.closure.row_labels, units
 
     def tree_acceleration(self, tau_a: ArrayLike) -> FloatArray:
         """Instantaneous tree acceleration ``q̈`` for ``tau_a`` (saturated, not counted), shape (n_tree,)."""

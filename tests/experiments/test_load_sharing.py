@@ -58,4 +58,6 @@ def test_constraint_forces_are_logged(runs):
     qp = runs[("bounded_qp", True)]
     lam = qp.log["constraint_force"]
     assert lam.shape == (len(qp.log["t"]), 6) and np.all(np.isfinite(lam))
+    assert list(qp.log["constraint_force_units"]) == ["N"] * 6
+    assert len(qp.log["constraint_force_labels"]) == 6
     assert np.max(np.abs(lam)) > 0.1  # the loops carry load while the platform accelerates

@@ -85,7 +85,11 @@ def test_constraint_forces_match_pinocchio_multipliers(robot4):
     plant.reset(x, np.array([0.1, -0.05, 0.2]))
     tau = np.array([0.4, -0.3, 0.2, 0.1])
     f = plant.constraint_forces(tau)
-    assert f.shape == (3, 2)
+    labels, units = plant.constraint_force_labels()
+    assert f.shape == (6,) and units == ("N",) * 6
+    # planar: the two kept rows of each revolute cut are its in-plane position rows
+    assert labels == tuple(f"{lp.name}[{i}]" for lp in robot4.description.loops for i in (0, 1))
+    f = f.reshape(3, 2)
     model, data = robot4.model, robot4.model.createData()
     cms = robot4.constraint_models
     cds = pin.StdVec_RigidConstraintData()
