@@ -1,4 +1,4 @@
-"""``ccrobot reproduce [--out DIR] [--quick] [--workers N] [--scheduler ADDRESS] [--force]``."""
+"""``ccrobot reproduce [--out DIR] [--quick] [--only PATTERNS] [--workers N] [--scheduler ADDRESS] [--force]``."""
 
 from __future__ import annotations
 
@@ -39,6 +39,12 @@ def configure(parser: argparse.ArgumentParser) -> None:
         metavar="NAME",
         help="numpy or compiled (default: compiled when a C compiler is available)",
     )
+    parser.add_argument(
+        "--only",
+        metavar="PATTERNS",
+        help="run only the runs whose name or group matches one of these comma-separated shell "
+        "patterns (e.g. 'fig3_*,comparison'); the report marks the others as not run",
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -46,11 +52,14 @@ def run(args: argparse.Namespace) -> int:
     import sys
 
     from ccrobot.experiments import default_engine
+    from ccrobot.report import paper_run_set
     from ccrobot.report.reproduce import reproduce
+    from ccrobot.report.runset import select_runs
     from ccrobot.report.tasks import check_engine
 
     engine = args.engine or default_engine()
     check_engine(engine)  # before anything is written
+    specs = select_runs(paper_run_set(args.quick), args.only) if args.only else None
     s = reproduce(
         args.out,
         quick=args.quick,
@@ -59,6 +68,7 @@ def run(args: argparse.Namespace) -> int:
         force=args.force,
         progress=not args.quiet,
         engine=engine,
+        specs=specs,
     )
     print(
         f"reproduce: {s.out}  ({s.n_runs} runs: {s.written} computed, {s.resumed} resumed"

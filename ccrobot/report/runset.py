@@ -53,7 +53,7 @@ from __future__ import annotations
 import functools
 import itertools
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -517,3 +517,28 @@ def estimated_cost(spec: RunSpec, cfg: ScenarioConfig) -> float:
     factor = 1.2 if cfg["controller.type"] == "nn" else 1.0
     ticks = float(cfg["control.rate_hz"]) / 1000.0  # control ticks per simulated ms
     return float(cfg["duration"]) * factor * ticks * max(1.0, spec.substeps)
+
+
+def select_runs(specs: Sequence[RunSpec], patterns: str) -> list[RunSpec]:
+    """The runs whose name or group matches one of the comma-separated shell ``patterns``.
+
+    Raises:
+        ConfigError: a pattern matches no run (the groups are listed).
+    """
+    import fnmatch
+
+    pats = [p.strip() for p in patterns.split(",") if p.strip()]
+    if not pats:
+        raise ConfigError("--only: give at least one run-name or group pattern")
+    keep: set[str] = set()
+    for p in pats:
+        hit = {
+            s.name
+            for s in specs
+            if fnmatch.fnmatchcase(s.name, p) or fnmatch.fnmatchcase(s.group, p)
+        }
+        if not hit:
+            groups = ", ".join(sorted({s.group for s in specs}))
+            raise ConfigError(f"--only {p!r} matches no run of this set; groups: {groups}")
+        keep |= hit
+    return [s for s in specs if s.name in keep]

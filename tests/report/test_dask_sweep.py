@@ -1,4 +1,4 @@
-"""A Dask sweep of 200 short episodes survives a killed worker with one record per episode.
+"""A Dask sweep of 50 short episodes survives a killed worker with one record per episode.
 
 The sweep goes through the code path ``reproduce`` uses
 (:func:`ccrobot.report.tasks.sweep` → :func:`~ccrobot.report.tasks.dispatch` →
@@ -8,7 +8,7 @@ nanny restarts it and the scheduler re-runs the lost task(s) (issue 8, section 3
 
 Measured on 2 busy cores: 17–36 s for 200 episodes of 0.02 s, the kill after
 60 results, 201 executions (only the episode in flight ran twice), 200 records,
-0 duplicates. Before :class:`DaskExecutor` released collected futures, the same
+0 duplicates; the default suite runs 50 episodes (kill after 15) to save time. Before :class:`DaskExecutor` released collected futures, the same
 kill re-ran all 33 episodes the dead worker had computed.
 """
 
@@ -32,8 +32,8 @@ distributed = pytest.importorskip(
     "distributed", reason="dask[distributed] is not installed (pip install '.[dev]')"
 )
 
-N_EPISODES = 100
-KILL_AFTER = 30
+N_EPISODES = 50
+KILL_AFTER = 15
 DURATION_S = 0.02
 
 

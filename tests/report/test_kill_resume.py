@@ -1,6 +1,7 @@
 """Nothing lost: SIGKILL ``ccrobot reproduce`` mid-way, then resume (issue 8, section 3).
 
-``reproduce --quick --workers 2`` runs in its own process group (session). The
+``reproduce --quick --only robustness,fig2_pd --workers 2`` (22 runs) runs in its own
+process group (session). The
 tests kill it after some runs are recorded and check that
 
 * no process of the group survives (the workers die with their parent);
@@ -36,13 +37,17 @@ from ccrobot.cli import main
 from ccrobot.experiments import compiler_available
 from ccrobot.experiments.runner import load_run
 from ccrobot.report import paper_run_set
+from ccrobot.report.runset import select_runs
 from ccrobot.report.manifest import MANIFEST_NAME, RESULT_STATUSES, Manifest, sha256_file
 
 pytestmark = pytest.mark.skipif(
     not sys.platform.startswith("linux"), reason="needs /proc and PR_SET_PDEATHSIG (Linux)"
 )
 
-QUICK = paper_run_set(quick=True)
+#: The subset of the quick set these tests run (``reproduce --only``): 22 runs, enough for a
+#: kill mid-way, without recomputing the whole quick set twice.
+ONLY = "robustness,fig2_pd"
+QUICK = select_runs(paper_run_set(quick=True), ONLY)
 HASHES = {s.name: s.config().config_hash() for s in QUICK}
 REPO = Path(ccrobot.__file__).resolve().parents[1]
 MARKER_VAR = "CCROBOT_KILL_TEST_MARKER"
@@ -77,7 +82,17 @@ def _start(out: Path, logs: Path) -> tuple[subprocess.Popen, str]:
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join(p for p in (str(REPO), env.get("PYTHONPATH")) if p)
     env[MARKER_VAR] = marker  # inherited by every descendant, whatever its session
-    cmd = [sys.executable, "-m", "ccrobot.cli", "reproduce", "--quick", "--out", str(out)]
+    cmd = [
+        sys.executable,
+        "-m",
+        "ccrobot.cli",
+        "reproduce",
+        "--quick",
+        "--only",
+        ONLY,
+        "--out",
+        str(out),
+    ]
     cmd += ["--workers", "2", "--engine", ENGINE, "--quiet"]
     with open(logs / "stdout.txt", "wb") as so, open(logs / "stderr.txt", "wb") as se:
         proc = subprocess.Popen(
@@ -244,7 +259,17 @@ def test_sigkill_group_then_resume_computes_only_the_rest(tmp_path):
 
     t0 = time.perf_counter()
     rc, stdout, stderr = _cli(
-        "reproduce", "--quick", "--out", str(out), "--workers", "2", "--engine", ENGINE, "--quiet"
+        "reproduce",
+        "--quick",
+        "--only",
+        ONLY,
+        "--out",
+        str(out),
+        "--workers",
+        "2",
+        "--engine",
+        ENGINE,
+        "--quiet",
     )
     resume_s = time.perf_counter() - t0
     assert rc == 0, stderr

@@ -414,3 +414,18 @@ def test_own_workspace_map(robot4):
     assert 0.0 < summary["reachable_fraction"] < 1.0
     assert summary["min_condition_number"] >= 1.0
     assert fig.axes
+
+
+def test_only_selects_runs_by_name_or_group(tmp_path, capsys):
+    from ccrobot.report import paper_run_set
+    from ccrobot.report.runset import select_runs
+
+    quick = paper_run_set(quick=True)
+    picked = select_runs(quick, "fig2_pd, kp_sweep_*,faults")
+    names = [s.name for s in picked]
+    assert names[0] == "fig2_pd" and {s.group for s in picked} == {"fig2", "kp_sweep", "faults"}
+    assert len(names) == 1 + 3 + 4 and names == [s.name for s in quick if s.name in names]
+    # a pattern that matches nothing: exit 2 before anything is written, groups listed
+    assert main(["reproduce", "--quick", "--only", "fig9_*", "--out", str(tmp_path / "r")]) == 2
+    err = capsys.readouterr().err
+    assert "matches no run" in err and "robustness" in err and not (tmp_path / "r").exists()

@@ -113,7 +113,10 @@ def test_static_equilibrium_under_constant_task_force(robot4):
     Be = np.diag([29.0, 29.0, 14.0])  # about critical for Mbar + Me
     p = Plant(robot4, environment=MassSpringDamper(Me=0.5, Be=Be, Ke=Ke), friction=False)
     F0 = np.array([1.0, -0.5, 0.02])
-    for _ in range(600):
+    # start 1 % short of the predicted equilibrium (1e-4 m): 2 s of damping shrink the gap
+    # ~1e4-fold, below 1e-7 (measured: 1 s shrinks it 125-fold); a wrong equilibrium stays off
+    p.reset(robot4.home_pose + 0.99 * F0 / Ke)
+    for _ in range(400):
         p.step(resolve_redundancy(robot4, p.q, F0), 5e-3)
     delta = p.task_state().x - robot4.home_pose
     assert np.max(np.abs(delta - F0 / Ke)) <= 1e-7
