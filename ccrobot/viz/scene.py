@@ -139,12 +139,14 @@ def read_visuals(robot: RobotModel) -> tuple[VisualShape, ...]:
     Raises:
         UrdfError: yourdfpy cannot parse the robot's URDF.
     """
+    import io
+
     import yourdfpy
 
     path = Path(robot.description.path)
     try:
         urdf = yourdfpy.URDF.load(
-            str(path),
+            io.BytesIO(robot.description.xml.encode("utf-8")),  # any format's URDF of the tree
             load_meshes=False,
             build_scene_graph=False,
             build_collision_scene_graph=False,
@@ -156,6 +158,7 @@ def read_visuals(robot: RobotModel) -> tuple[VisualShape, ...]:
         ) from None
     named = {m.name: m for m in urdf.robot.materials if m.name}
     shapes: list[VisualShape] = []
+    missing: set[str] = set()
     for link in urdf.robot.links:
         for k, vis in enumerate(link.visuals):
             origin = np.array(vis.origin, dtype=float) if vis.origin is not None else np.eye(4)
@@ -199,18 +202,77 @@ def read_visuals(robot: RobotModel) -> tuple[VisualShape, ...]:
                     if scale is None
                     else tuple(float(v) for v in np.broadcast_to(scale, (3,)))
                 )
-                shapes.append(
-                    VisualShape(
-                        link.name,
-                        name,
-                        "mesh",
-                        s,
-                        origin,
-                        rgba,
-                        mesh_file=_mesh_path(g.mesh.filename, path.parent),
+                mesh_file = _mesh_path(g.mesh.filename, path.parent)
+                if mesh_file.is_file() or mesh_file.suffix.lower() not in _MESH_SUFFIXES:
+                    shapes.append(
+                        VisualShape(link.name, name, "mesh", s, origin, rgba, mesh_file=mesh_file)
                     )
-                )
-    return tuple(shapes)
+                else:
+                    missing.add(link.name)
+    # primitives where geometry is missing: links whose meshes are absent, or every link
+    # of a model that has no drawable visual at all
+    drawn = {sh.link for sh in shapes}
+    bare = (missing - drawn) if drawn else {lk.name for lk in urdf.robot.links}
+    return tuple(shapes) + _sticks(robot, urdf, bare)
+
+
+#: Mesh formats the viewer draws.
+_MESH_SUFFIXES = (".stl", ".obj", ".dae")
+#: Radius of the primitive sticks drawn for links without geometry [m].
+STICK_RADIUS = 0.006
+
+
+def _stick(link: str, name: str, p: FloatArray) -> VisualShape | None:
+    """A cylinder from the link origin to ``p`` (link frame), or ``None`` for a point."""
+    length = float(np.linalg.norm(p))
+    if length < 1e-6:
+        return None
+    z = p / length
+    a = np.cross([0.0, 0.0, 1.0], z)
+    if np.linalg.norm(a) < 1e-12:
+        R = np.eye(3) if z[2] > 0 else np.diag([1.0, -1.0, -1.0])
+    else:
+        R = pin.exp3(a / np.linalg.norm(a) * math.acos(float(np.clip(z[2], -1.0, 1.0))))
+    T = np.eye(4)
+    T[:3, :3] = R
+    T[:3, 3] = 0.5 * p
+    return VisualShape(link, name, "cylinder", (STICK_RADIUS, length), T, (0.55, 0.6, 0.7, 1.0))
+
+
+def _sticks(robot: RobotModel, urdf: Any, bare: set[str]) -> tuple[VisualShape, ...]:
+    """Primitives for links without drawable geometry (no visual, or its mesh file is missing).
+
+    Each such link gets a sphere at its origin and a stick to every child
+    joint and loop-joint side it carries, so third-party models whose meshes
+    are absent still show their skeleton.
+    """
+    out: list[VisualShape] = []
+    ends: dict[str, list[FloatArray]] = {lk: [] for lk in bare}
+    for j in urdf.robot.joints:
+        if j.parent in ends and j.origin is not None:
+            ends[j.parent].append(np.asarray(j.origin, dtype=float)[:3, 3])
+    for lp in robot.description.loops:
+        for lk, T in ((lp.link1, lp.origin1), (lp.link2, lp.origin2)):
+            if lk in ends:
+                ends[lk].append(np.asarray(T, dtype=float)[:3, 3])
+    for lk, pts in ends.items():
+        if not pts:
+            continue  # a frame-only link (tool, cut side): nothing to draw
+        out.append(
+            VisualShape(
+                lk,
+                "stick_origin",
+                "sphere",
+                (1.6 * STICK_RADIUS,),
+                np.eye(4),
+                (0.4, 0.45, 0.55, 1.0),
+            )
+        )
+        for k, p in enumerate(pts):
+            st = _stick(lk, f"stick_{k}", p)
+            if st is not None:
+                out.append(st)
+    return tuple(out)
 
 
 def _hex(rgba: Sequence[float]) -> int:
