@@ -24,6 +24,11 @@ def configure(parser: argparse.ArgumentParser) -> None:
         help="random instances per convention (default: 200)",
     )
     parser.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
+    parser.add_argument(
+        "--robot",
+        help="take J_h and M from this robot's own model at random closed configurations "
+        "(shipped name or robot file; default: random matrices, n = 3)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -33,7 +38,12 @@ def run(args: argparse.Namespace) -> int:
     # casadi is heavy: import only when the command runs.
     from ccrobot.symbolic.section2 import verify_section2
 
-    report = verify_section2(n_instances=args.instances, seed=args.seed)
+    robot = None
+    if args.robot:
+        from ccrobot.model.loader import load_robot
+
+        robot = load_robot(args.robot)
+    report = verify_section2(n_instances=args.instances, seed=args.seed, robot=robot)
     if args.json:
         print(json.dumps(report.to_json_dict()))
     else:

@@ -37,8 +37,8 @@ from ccrobot.cli import main
 from ccrobot.experiments import compiler_available
 from ccrobot.experiments.runner import load_run
 from ccrobot.report import paper_run_set
-from ccrobot.report.runset import select_runs
 from ccrobot.report.manifest import MANIFEST_NAME, RESULT_STATUSES, Manifest, sha256_file
+from ccrobot.report.runset import select_runs
 
 pytestmark = pytest.mark.skipif(
     not sys.platform.startswith("linux"), reason="needs /proc and PR_SET_PDEATHSIG (Linux)"

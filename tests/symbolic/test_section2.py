@@ -451,3 +451,45 @@ def test_script_writes_markdown(tmp_path):
     out = tmp_path / "s2.md"
     assert mod.main(["--out", str(out), "--instances", "5"]) == 0
     assert out.read_text(encoding="utf-8").startswith("# Paper Section 2")
+
+
+@pytest.mark.parametrize("name", ["ankle", "delta"])
+def test_derive_on_a_robots_own_model_gives_the_same_verdicts(name):
+    """``derive --robot``: J_h, M from the robot at random closed states; same verdicts as random matrices.
+
+    Independent check of an instance at home: ``(J_h M⁻¹ J_hᵀ)⁻¹`` is the robot's task
+    inertia ``M̄`` in the scaled units (angles × L, masses / mean eigenvalue), 1e-10 relative.
+    """
+    from ccrobot.model import load_robot
+    from ccrobot.symbolic.section2 import verify_section2
+    from ccrobot.symbolic.section2.instances import robot_instances
+
+    robot = load_robot(name)
+    rep = verify_section2(n_instances=15, seed=3, robot=robot)
+    ref = verify_section2(n_instances=15, seed=3)
+    assert rep.robot == name and rep.to_json_dict()["robot"] == name
+    for conv in ("paper", "reaction"):
+        for eq in ("12", "14", "15", "17", "18", "20", "21"):
+            a, b = rep.verdict(eq, conv), ref.verdict(eq, conv)
+            assert a.holds_as_printed is b.holds_as_printed, (conv, eq)
+            assert a.corrected_max_residual <= 1e-10
+    assert rep.pd_law_16.stable_as_printed is ref.pd_law_16.stable_as_printed
+
+    class AtHome:  # the same robot, every random pose drawn at home
+        def __init__(self, r):
+            self._r = r
+
+        def __getattr__(self, k):
+            return getattr(self._r, k)
+
+        def inverse_kinematics(self, x):
+            return self._r.q_home
+
+    inst = robot_instances(AtHome(robot), 1, 1)[0]
+    L = robot.characteristic_length
+    D = np.diag([L if c in ("roll", "pitch", "yaw") else 1.0 for c in robot.task_coordinates])
+    Mbar, _ = robot.task_dynamics(robot.q_home, np.zeros(robot.n_task))
+    Ms = np.linalg.inv(D) @ Mbar @ np.linalg.inv(D)
+    Ms /= np.mean(np.linalg.eigvalsh(Ms))
+    got = np.linalg.inv(inst["Jh"] @ np.linalg.solve(inst["M"], inst["Jh"].T))
+    assert np.max(np.abs(got - Ms)) <= 1e-10 * np.max(np.abs(Ms))

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
-from ccrobot.errors import ConfigError, ModelProblem
+from ccrobot.errors import ConfigError, ModelProblem, UnreachablePose
 from ccrobot.symbolic.section2.symbols import VECTOR_NAMES
 from ccrobot.types import FloatArray
 
@@ -86,5 +88,80 @@ def random_instances(
                 inst[name] = rng.standard_normal(n)
         inst["X_dot"] = jh @ inst["q_dot"]
         inst["delta_dot"] = np.linalg.solve(ji, inst["X_dot"])
+        out.append(inst)
+    return out
+
+
+def robot_instances(
+    robot: Any, n_instances: int, seed: int, *, max_condition: float = 1e3
+) -> list[dict[str, FloatArray]]:
+    """Instances whose robot part comes from ``robot`` at random closed configurations.
+
+    At a task pose drawn around home (±20 % of the characteristic length on
+    position axes, ±0.15 rad on angle axes), with ``S`` the velocity map,
+    the robot coordinates are ``n_task`` of its actuated joints, ``q_s = P q``
+    (the first set whose ``P S`` is well conditioned): ``J_h = (P S)⁻¹``
+    (``Ẋ = J_h q̇_s``) and ``M = J_hᵀ M̄ J_h`` (the same kinetic energy as
+    ``½ Ẋᵀ M̄ Ẋ``), in units where that inertia is O(1) (angles as arc lengths at
+    the characteristic length, masses in units of the mean eigenvalue of the
+    scaled ``M̄`` at home). The environment (``J_i``, ``M_e``, ``B_e``, ``K_e``),
+    the gains and the vectors are drawn as in :func:`random_instances`.
+
+    Raises:
+        ModelProblem: no well-conditioned set of actuated coordinates, or too
+            few reachable poses.
+    """
+    import itertools
+
+    n = robot.n_task
+    base = random_instances(n_instances, seed, n=n, max_condition=max_condition)
+    rng = np.random.default_rng([seed, 7])
+    span = np.array(
+        [
+            0.15 if c in ("roll", "pitch", "yaw") else 0.2 * robot.characteristic_length
+            for c in robot.task_coordinates
+        ]
+    )
+    # units in which the robot's task inertia is O(1), like the random environment's: angle
+    # axes measured as arc length at the characteristic length L, masses in units of the mean
+    # eigenvalue of the scaled M̄ at home (the identities (12)-(21) are invariant under both)
+    L = robot.characteristic_length
+    D = np.diag([L if c in ("roll", "pitch", "yaw") else 1.0 for c in robot.task_coordinates])
+    M_home, _ = robot.task_dynamics(robot.q_home, np.zeros(n))
+    Di = np.linalg.inv(D)
+    mass_unit = float(np.mean(np.linalg.eigvalsh(Di @ M_home @ Di)))
+    out: list[dict[str, FloatArray]] = []
+    attempts = 0
+    while len(out) < n_instances:
+        attempts += 1
+        if attempts > 20 * n_instances:
+            raise ModelProblem(
+                f"{robot.name}: only {len(out)} of {n_instances} usable random poses around home"
+            )
+        x = robot.home_pose + rng.uniform(-1.0, 1.0, n) * span
+        try:
+            q = robot.inverse_kinematics(x)
+        except UnreachablePose:  # draw another
+            continue
+        S = robot.velocity_map_tree_from_task(q)
+        Jh = None
+        for cols in itertools.combinations(range(robot.n_act), n):
+            JS = S[robot.actuated_index[list(cols)]]
+            if np.linalg.cond(JS) < max_condition:
+                Jh = np.linalg.inv(JS)
+                break
+        if Jh is None:
+            continue
+        Mbar, _ = robot.task_dynamics(q, np.zeros(n))
+        inst = dict(base[len(out)])
+        m = Jh.T @ Mbar @ Jh / mass_unit  # the joint-space inertia of q_s
+        Jh = D @ Jh  # angles as arc lengths at the characteristic length
+        a = Jh @ np.linalg.solve(m, Jh.T)
+        b = inst["Ji"] @ np.linalg.inv(inst["Me"])
+        if max(np.linalg.cond(b - a), np.linalg.cond(b + a)) > max_condition:
+            continue
+        inst.update(Jh=Jh, M=0.5 * (m + m.T))
+        inst["X_dot"] = Jh @ inst["q_dot"]
+        inst["delta_dot"] = np.linalg.solve(inst["Ji"], inst["X_dot"])
         out.append(inst)
     return out

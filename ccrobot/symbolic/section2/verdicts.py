@@ -114,6 +114,7 @@ class Section2Report:
         seed: Seed of :func:`random_instances`.
         verdicts: One :class:`EquationVerdict` per (convention, equation).
         pd_law_16: Stability verdict of (16).
+        robot: The robot whose ``J_h`` and ``M`` the instances use (``None``: random).
     """
 
     n_instances: int
@@ -121,6 +122,7 @@ class Section2Report:
     verdicts: tuple[EquationVerdict, ...]
     pd_law_16: PdLawVerdict
     omega_notes: tuple[str, ...] = field(default=_OMEGA_NOTES)
+    robot: str | None = None
 
     def verdict(self, equation: str, convention: str) -> EquationVerdict:
         """The verdict on ``equation`` under ``convention``."""
@@ -140,12 +142,18 @@ class Section2Report:
                 for conv in CONVENTIONS
             },
             "pd_law_16": self.pd_law_16.to_json_dict(),
+            "robot": self.robot,
         }
 
     def to_text(self) -> str:
         """Human-readable table of verdicts, with Ω and Δ spelled out."""
         lines = [
-            f"Paper Section 2, eqs. (12)-(21): {self.n_instances} random instances (seed {self.seed}),",
+            f"Paper Section 2, eqs. (12)-(21): {self.n_instances} random instances (seed {self.seed})"
+            + (
+                f" with J_h and M of robot {self.robot!r} at random closed configurations,"
+                if self.robot
+                else ","
+            ),
             f"relative residual ||lhs - rhs|| / max(||lhs||, ||rhs||); holds if <= {HOLD_TOLERANCE:g}.",
             "",
         ]

@@ -3,12 +3,18 @@
 from __future__ import annotations
 
 import functools
+from typing import Any
 
 import casadi as ca
 import numpy as np
 
 from ccrobot.symbolic.section2.equations import EQUATIONS, equation_sides, equation_text
-from ccrobot.symbolic.section2.instances import random_instances, random_spd, relative_residual
+from ccrobot.symbolic.section2.instances import (
+    random_instances,
+    random_spd,
+    relative_residual,
+    robot_instances,
+)
 from ccrobot.symbolic.section2.symbols import CONVENTIONS, symbols_of
 from ccrobot.symbolic.section2.true_dynamics import solve_true_dynamics
 from ccrobot.symbolic.section2.verdicts import (
@@ -90,7 +96,7 @@ def _pd_verdict(n_instances: int, seed: int, n: int) -> PdLawVerdict:
     )
 
 
-def verify_section2(n_instances: int = 200, seed: int = 0) -> Section2Report:
+def verify_section2(n_instances: int = 200, seed: int = 0, robot: Any = None) -> Section2Report:
     """Check (12), (14), (15), (17), (18), (20), (21) against the true dynamics.
 
     For each convention and each of ``n_instances`` random instances
@@ -101,12 +107,20 @@ def verify_section2(n_instances: int = 200, seed: int = 0) -> Section2Report:
     its free-motion closed loop (:func:`pd_closed_loop_function`) with SPD
     gains.
 
+    ``robot``: a :class:`~ccrobot.model.RobotModel` whose own ``J_h`` and ``M``
+    (at random closed configurations, :func:`robot_instances`) replace the
+    random ones; ``n`` is its number of task coordinates.
+
     Raises:
         ConfigError: ``n_instances < 1``.
         ModelProblem: A corrected form fails its tolerance (a derivation bug).
     """
-    n = 3
-    instances = random_instances(n_instances, seed, n=n)
+    if robot is None:
+        n = 3
+        instances = random_instances(n_instances, seed, n=n)
+    else:  # the robot part from the robot's own model at random closed states
+        n = robot.n_task
+        instances = robot_instances(robot, n_instances, seed)
     verdicts: list[EquationVerdict] = []
     for conv in CONVENTIONS:
         fun = _check_function(conv, n)
@@ -141,4 +155,5 @@ def verify_section2(n_instances: int = 200, seed: int = 0) -> Section2Report:
         seed=seed,
         verdicts=tuple(verdicts),
         pd_law_16=_pd_verdict(n_instances, seed, n),
+        robot=None if robot is None else robot.name,
     )
