@@ -194,6 +194,58 @@ def check_trajectory(
     Raises:
         ConfigError: naming the time and what fails.
     """
+    key = _trajectory_check_key(cfg, robot, trajectory, n_samples, max_condition)
+    hit = _CHECKED.get(key)
+    if hit is not None:
+        return dict(hit)
+    out = _check_trajectory(cfg, robot, trajectory, n_samples, max_condition)
+    if len(_CHECKED) >= 256:
+        _CHECKED.clear()
+    _CHECKED[key] = dict(out)
+    return out
+
+
+#: Verdicts of :func:`check_trajectory` already computed in this process (the quick
+#: reproduction's 21 robustness runs share one trajectory): key → result.
+_CHECKED: dict[tuple, dict[str, float]] = {}
+
+
+def _trajectory_check_key(
+    cfg: ScenarioConfig, robot: RobotModel, trajectory: SineTrajectory, n: int, cond: float
+) -> tuple:
+    """Everything the check depends on: the nominal model, the trajectory, the horizon."""
+    d = robot.description
+    traj = tuple(
+        tuple(float(v) for v in a)
+        for a in (
+            trajectory.center,
+            trajectory.amplitude,
+            trajectory.frequency_hz,
+            trajectory.phase,
+        )
+    )
+    task = d.task
+    return (
+        d.path,
+        hash(d.xml),
+        None if task is None else (task.link, task.coordinates, task.home, task.origin.tobytes()),
+        d.actuated,
+        robot.mass_scale,
+        traj,
+        float(trajectory.ramp_s),
+        float(cfg["duration"]),
+        n,
+        cond,
+    )
+
+
+def _check_trajectory(
+    cfg: ScenarioConfig,
+    robot: RobotModel,
+    trajectory: SineTrajectory,
+    n_samples: int,
+    max_condition: float,
+) -> dict[str, float]:
     from ccrobot.errors import UnreachablePose
 
     f = trajectory.frequency_hz[trajectory.frequency_hz > 0]

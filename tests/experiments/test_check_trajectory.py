@@ -33,3 +33,11 @@ def test_excess_torque_is_found(robot4):
     # the paper's amplitude at 8 Hz needs ~64x the 1 Hz accelerations
     with pytest.raises(ConfigError, match=r"above the effort limits"):
         _check(robot4, {"trajectory.frequency_hz": 8.0})
+
+
+def test_verdicts_are_memoized_per_trajectory_and_horizon(robot4):
+    """The same check twice returns the same numbers; a longer horizon of it is checked anew."""
+    short = _check(robot4, {**SLOW_WIDE, "duration": 0.02})
+    assert _check(robot4, {**SLOW_WIDE, "duration": 0.02}) == short
+    with pytest.raises(ConfigError, match="not reachable"):
+        _check(robot4, SLOW_WIDE)  # not served from the short run's entry
