@@ -12,11 +12,11 @@ import pytest
 from ccrobot.experiments import load_scenario, run
 
 
-def _run(method: str, aware: bool, log_lambda: bool = False):
+def _run(method: str, aware: bool, log_lambda: bool = False, duration: float = 1.5):
     cfg = load_scenario(
         "nn_position",
         {
-            "duration": 1.5,
+            "duration": duration,
             "metrics.eval_start": 0.5,
             "faults.actuators": [2],
             "faults.kind": "limit",
@@ -36,8 +36,15 @@ def runs():
     return {
         ("min_norm", False): _run("min_norm", False),
         ("min_norm", True): _run("min_norm", True),
-        ("bounded_qp", True): _run("bounded_qp", True, log_lambda=True),
+        ("bounded_qp", True): _run("bounded_qp", True),
     }
+
+
+@pytest.fixture(scope="module")
+def logged():
+    """0.3 s of the QP run with the loop multipliers logged (numpy engine: the compiled one
+    does not log them)."""
+    return _run("bounded_qp", True, log_lambda=True, duration=0.3)
 
 
 def test_load_sharing_beats_min_norm_under_a_weak_actuator(runs):
@@ -54,8 +61,8 @@ def test_load_sharing_beats_min_norm_under_a_weak_actuator(runs):
     assert tau2.max() <= 1.0 + 1e-9 and tau2.max() > 0.5
 
 
-def test_constraint_forces_are_logged(runs):
-    qp = runs[("bounded_qp", True)]
+def test_constraint_forces_are_logged(logged):
+    qp = logged
     lam = qp.log["constraint_force"]
     assert lam.shape == (len(qp.log["t"]), 6) and np.all(np.isfinite(lam))
     assert list(qp.log["constraint_force_units"]) == ["N"] * 6

@@ -24,8 +24,9 @@ import umsgpack
 import ccrobot
 from ccrobot.cli import main as cli_main
 from ccrobot.errors import CcrobotError, ConfigError, OutputError
+from ccrobot.experiments import run
 from ccrobot.experiments.config import load_scenario
-from ccrobot.experiments.runner import load_run, run_scenario, write_run
+from ccrobot.experiments.runner import load_run, write_run
 from ccrobot.viz import animate as va
 from ccrobot.viz import scene as vs
 
@@ -44,7 +45,7 @@ def runs(tmp_path_factory) -> dict[str, Path]:
     base = tmp_path_factory.mktemp("viz_runs")
     out = {}
     for name in ("nn_force", "free_to_contact"):
-        res = run_scenario(load_scenario(name, {"duration": 1.0}))
+        res = run(load_scenario(name, {"duration": 1.0}))  # default engine (compiled if possible)
         out[name] = write_run(res, base / name)
     return out
 

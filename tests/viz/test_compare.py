@@ -8,8 +8,9 @@ from pathlib import Path
 import pytest
 
 from ccrobot.errors import CcrobotError, OutputError
+from ccrobot.experiments import run
 from ccrobot.experiments.config import load_scenario
-from ccrobot.experiments.runner import load_run, run_scenario, write_run
+from ccrobot.experiments.runner import load_run, write_run
 from ccrobot.viz.compare import (
     FORCE_PNG,
     MARKDOWN_NAME,
@@ -35,7 +36,7 @@ def two_runs(tmp_path_factory) -> list[Path]:
     """1 s runs of the FL-PD and the NN position scenarios."""
     base = tmp_path_factory.mktemp("compare_runs")
     return [
-        write_run(run_scenario(load_scenario(n, {"duration": 1.0})), base / n)
+        write_run(run(load_scenario(n, {"duration": 1.0})), base / n)  # default engine
         for n in ("pd", "nn_position")
     ]
 
