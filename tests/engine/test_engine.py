@@ -87,8 +87,23 @@ def _agree(name: str, duration: float) -> None:
     assert dev["q"] < 1e-10, dev["q"]  # measured over 3 s: 1e-16 .. 4e-12 (nn_force)
 
 
+#: Spatial scenarios checked in the default suite (one per robot family; each spatial engine
+#: costs ~20 s of C compilation): the others run in the slow 3 s acceptance test below.
+DEFAULT_SPATIAL = {"delta_pd", "ankle_pd"}
+
+
+def _default_suite_params() -> list:
+    planar = ("planar_4rrr", "planar_3rrr", "five_bar")
+    out = []
+    for name in scenario_names():
+        spatial = load_scenario(name)["robot"] not in planar
+        slow = spatial and name not in DEFAULT_SPATIAL
+        out.append(pytest.param(name, marks=pytest.mark.slow) if slow else name)
+    return out
+
+
 @needs_cc
-@pytest.mark.parametrize("name", scenario_names())
+@pytest.mark.parametrize("name", _default_suite_params())
 def test_every_shipped_scenario_agrees(name):
     """Over 0.5 s (the 3 s acceptance run is the slow variant below): positions within 1e-9 m."""
     _agree(name, 0.5)

@@ -405,7 +405,7 @@ def test_fixed_point_vn_tracks_force_in_true_dynamics(convention):
 
 def test_json_schema(report):
     d = report.to_json_dict()
-    assert set(d) == {"conventions", "pd_law_16"}
+    assert set(d) == {"conventions", "pd_law_16", "robot"} and d["robot"] is None
     assert set(d["conventions"]) == {"paper", "reaction"}
     for rows in d["conventions"].values():
         assert [r["equation"] for r in rows] == list(s2.EQUATIONS)
@@ -428,7 +428,7 @@ def test_cli_json_is_one_object(capsys):
     out = capsys.readouterr().out
     obj, end = json.JSONDecoder().raw_decode(out)
     assert out[end:].strip() == ""
-    assert set(obj) == {"conventions", "pd_law_16"}
+    assert set(obj) == {"conventions", "pd_law_16", "robot"}
     assert [r["equation"] for r in obj["conventions"]["reaction"]] == list(s2.EQUATIONS)
     for conv in s2.CONVENTIONS:
         for r in obj["conventions"][conv]:
