@@ -21,9 +21,9 @@ from ccrobot.control.flpd import FLPDConfig, FLPDController
 from ccrobot.control.nn import NNConfig
 from ccrobot.control.nn_impedance import NNImpedanceConfig, NNImpedanceController
 from ccrobot.control.redundancy import resolve_redundancy
+from ccrobot.experiments import run
 from ccrobot.experiments.build import controller_from_config, robots_for
 from ccrobot.experiments.config import load_scenario
-from ccrobot.experiments.runner import run_scenario
 from ccrobot.experiments.trajectory import SineTrajectory, trajectory_from_config
 from ccrobot.symbolic.flpd import flpd_function, flpd_numeric
 from ccrobot.types import Measurement
@@ -177,7 +177,7 @@ def _perfect_model_run(rate_hz: float):
             "plant.dt": 1.0 / rate_hz,
         },
     )
-    return run_scenario(cfg)
+    return run(cfg)  # the default engine (compiled where a compiler exists: same laws, ≤ 1e-9 m)
 
 
 @pytest.fixture(scope="module")

@@ -326,9 +326,10 @@ def test_force_mode_sensitivity_to_a_wrong_stiffness_estimate(gain, me, ke_hat):
     """
     kd, ke = 500.0, 10.0
     filt = ImpedanceFilter(ImpedanceConfig(force_error_gain=gain), DT, 3)
-    F, _ = _contact_loop(filt, ke_true=ke, ke_hat=ke_hat, steps=30000, me=me)
+    # 8 s: the slowest case (g = 1.8) is within 1e-13 after 6 s (measured; 2.7e-7 after 3 s)
+    F, _ = _contact_loop(filt, ke_true=ke, ke_hat=ke_hat, steps=8000, me=me)
     expected = (kd * ke / ke_hat + gain * ke) / (kd + gain * ke)
-    assert F[1] == pytest.approx(expected, rel=1e-8)
+    assert F[1] == pytest.approx(expected, rel=1e-10)
     # g = 50 halves the force error of the paper's pure reference generation (g = 0)
     if gain == 50.0:
         assert abs(expected - 1.0) == pytest.approx(0.5 * abs(ke / ke_hat - 1.0))
