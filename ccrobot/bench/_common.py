@@ -69,4 +69,18 @@ def open_loop_torques(n_ms: int, n_act: int, scale: float = 0.5) -> np.ndarray:
     )
 
 
-__all__ = ["cpu_best", "open_loop_torques", "paper_plant_config"]
+def robot_torques(robot: Any, n_ms: int, scale: float = 0.5) -> np.ndarray:
+    """:func:`open_loop_torques` on top of the torque that holds ``robot`` still at home.
+
+    The holding torque balances gravity there (minimum-norm split of the task-space
+    ``h̄(q_home, 0)``; zero for a planar robot in the horizontal plane), so a
+    spatial robot does not fall to the edge of its workspace during the benchmark.
+    """
+    from ccrobot.control.redundancy import resolve_redundancy
+
+    _, hbar = robot.task_dynamics(robot.q_home, np.zeros(robot.n_task))
+    hold = resolve_redundancy(robot, robot.q_home, hbar)
+    return hold[None, :] + open_loop_torques(n_ms, robot.n_act, scale)
+
+
+__all__ = ["cpu_best", "open_loop_torques", "paper_plant_config", "robot_torques"]

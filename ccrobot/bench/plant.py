@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from ccrobot.bench._common import cpu_best, open_loop_torques, paper_plant_config
+from ccrobot.bench._common import cpu_best, paper_plant_config, robot_torques
 from ccrobot.errors import ConfigError
 from ccrobot.model.loader import load_robot
 from ccrobot.sim.environment import MassSpringDamper
@@ -57,8 +57,7 @@ def bench_plant(
     environment = MassSpringDamper.paper() if env else None
     plant = Plant(model, environment=environment, friction=True, dt=DEFAULT_DT)
     tick = 1e-3
-    k = np.arange(model.n_act)
-    taus = [0.5 * np.sin(2 * np.pi * (1.0 + 0.3 * k) * i * tick + k) for i in range(n_ms)]
+    taus = list(robot_torques(model, n_ms))
 
     for tau in taus[:10]:  # warm-up (allocations, caches)
         plant.step(tau, tick)
@@ -142,7 +141,7 @@ def bench_compiled_plant(
     """µs per simulated ms of the compiled plant (friction; the 4RRR in the paper environment), one call per ms."""
     cfg = paper_plant_config(1.0, robot=robot)
     cp = CompiledPlant(cfg)
-    taus = open_loop_torques(n_ms, cp.prep.robot.n_act)
+    taus = robot_torques(cp.prep.robot, n_ms)
     fc = cp.fc
     arg_tau, arg_y = fc.args[1], fc.args[0]
     y_out = fc.results[0]
@@ -228,7 +227,7 @@ def bench_mujoco(
 
     m, d, r = mujoco_model(timestep, True, integrator, robot)
     q0 = r.q_home
-    taus = open_loop_torques(n_ms, r.n_act)
+    taus = robot_torques(r, n_ms)
     nsub = max(1, round(1e-3 / timestep))
 
     def run() -> None:
