@@ -68,7 +68,7 @@ from ccrobot.errors import ConfigError
 from ccrobot.laws import plant as plant_law
 from ccrobot.laws.actuation import applied_torque, clip_to_limit
 from ccrobot.laws.integrator import rk4_step
-from ccrobot.laws.metrics import ACCUMULATORS, MetricParams, accumulate, actuation_condition
+from ccrobot.laws.metrics import MetricParams, accumulate, accumulator_names, actuation_condition
 from ccrobot.laws.params import runtime_values
 from ccrobot.laws.tracker import velocity_map
 from ccrobot.laws.xp import casadi_namespace
@@ -227,7 +227,7 @@ class Engine:
             "sing_t",
             "sing_c",
             "unconverged",
-            *(f"m_{a}" for a in ACCUMULATORS),
+            *(f"m_{a}" for a in accumulator_names(self.metric_template)),
         ):
             S.add(k, 1)
         self.S = S
@@ -266,9 +266,7 @@ class Engine:
         _, _, A = self.plant.terms.kinematics(sym.q)
         S = velocity_map(xp, A, sym.n_tree, sym.n_c, sym.n_task)
         J = xp.take(S, [int(i) for i in robot.actuated_index])
-        coords = robot.task_coordinates
-        yaw = coords.index("yaw") if "yaw" in coords else -1
-        cond = actuation_condition(xp, J, yaw, Pd["char_length"])
+        cond = actuation_condition(xp, J, self.metric_template.angle_axes, Pd["char_length"])
         return ca.Function(
             "actuation_condition", [sym.q, p], [cond], ["q", "p"], ["cond"], {"cse": True}
         )
@@ -371,7 +369,15 @@ class Engine:
         xp = casadi_namespace()
         mp = symbolic_params(self.metric_template, Pd, METRICS_PREFIX)
         acc_next = accumulate(
-            xp, mp, {a: Sd[f"m_{a}"] for a in ACCUMULATORS}, t, x, xc, xd, Cd["F_true"], logged
+            xp,
+            mp,
+            {a: Sd[f"m_{a}"] for a in accumulator_names(mp)},
+            t,
+            x,
+            xc,
+            xd,
+            Cd["F_true"],
+            logged,
         )
         nxt: dict[str, Any] = {}
         for key in S.slots:
@@ -405,7 +411,7 @@ class Engine:
         nxt["sing_c"] = ca.if_else(first, cond, Sd["sing_c"])
         acc("sing_n", SX(1), warn)
         acc("unconverged", ca.if_else(Cd["converged"] > 0.5, 0, 1), logged)
-        for a in ACCUMULATORS:
+        for a in accumulator_names(mp):
             nxt[f"m_{a}"] = acc_next[a]
         row = {
             "q": Sd["q"],

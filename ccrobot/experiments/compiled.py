@@ -68,7 +68,7 @@ from ccrobot.experiments.runner import (
 )
 from ccrobot.laws.distribution import DistributionParams
 from ccrobot.laws.environment import EnvironmentParams
-from ccrobot.laws.metrics import ACCUMULATORS, finish
+from ccrobot.laws.metrics import accumulator_names, finish
 from ccrobot.laws.params import runtime_values, structural_key
 from ccrobot.model.robot import RANK_RTOL, RobotModel
 from ccrobot.sim.plant import NEWTON_TOLERANCE
@@ -593,7 +593,7 @@ def _metrics_from_state(
         prep.fd,
         (prep.n_ticks - 1) * prep.period if prep.n_ticks else None,
     )
-    acc = {k: g(f"m_{k}") for k in ACCUMULATORS}
+    acc = {k: g(f"m_{k}") for k in accumulator_names(p)}
     return {"eval_window_s": [float(v) for v in p.window], **finish(p, acc)}
 
 

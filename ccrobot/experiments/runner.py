@@ -8,10 +8,13 @@ hold) over ``T`` in the plant. Row ``k`` of the log is the state at
 Metrics (window ``[t0, t1]`` = ``[metrics.eval_start, metrics.eval_end or duration]``;
 ``t0`` falls back to 0 when the run is shorter than ``t0``):
 
-* ``rms_position_error_m`` = RMS over the window of ``‖(x, y) − (x_c, y_c)‖``
-  (``x_c = x_d`` without an impedance filter); ``max_position_error_m`` its max;
-  ``rms_position_error_desired_m`` the same against ``x_d``;
-* ``rms_orientation_error_rad`` = RMS of ``ψ − ψ_c`` (null without yaw);
+* ``rms_position_error_m`` = RMS over the window of ``‖p − p_c‖`` over the
+  position axes present (``x y z``; ``x_c = x_d`` without an impedance filter);
+  ``max_position_error_m`` its max; ``rms_position_error_desired_m`` the same
+  against ``x_d``; null without a position axis;
+* ``rms_orientation_error_rad`` = RMS of ``‖θ − θ_c‖`` over the angle axes present
+  (``roll pitch yaw``; ``ψ − ψ_c`` on a planar robot; null without one);
+* ``rms_error_<axis>_<unit>`` per task coordinate (e.g. ``rms_error_z_m``);
 * ``rms_force_error_N``, ``mean_force_N`` on the first force-controlled axis
   (true contact force against ``F_d``; null without force control);
 * ``max_constraint_residual_m`` (plant loop mismatch over the whole run),
@@ -230,8 +233,7 @@ def run_scenario(
         bar = tqdm(
             total=n_ticks, desc=cfg.name, unit="tick", mininterval=0.5, file=sys.stderr, leave=False
         )
-    coords = robot.task_coordinates
-    yaw_axis = coords.index("yaw") if "yaw" in coords else -1
+    angle_axes = MetricParams.for_task(robot.task_coordinates, (), (0.0, 0.0), 0.0).angle_axes
     t_wall = time.perf_counter()
     k = 0
     max_res = 0.0
@@ -280,7 +282,7 @@ def run_scenario(
                     actuation_condition(
                         NUMPY,
                         plant.robot.jacobian_actuated_from_task(plant.q),
-                        yaw_axis,
+                        angle_axes,
                         plant.robot.characteristic_length,
                     )
                 )
@@ -399,7 +401,7 @@ def compute_metrics(
     """Tracking metrics over the evaluation window: the log rows through the metrics law."""
     t = log["t"]
     p = metric_params(cfg, robot, force_axes, fd, float(t[-1]) if t.size else None)
-    acc = initial_accumulators()
+    acc = initial_accumulators(p)
     x, xc, xd, F = log["x"], log["xc"], log["xd"], log["F"]
     for k in range(t.size):
         acc = accumulate(NUMPY, p, acc, float(t[k]), x[k], xc[k], xd[k], F[k], True)

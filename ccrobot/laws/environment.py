@@ -9,12 +9,13 @@ inertia exactly (``J_tᵀ M_e J_t``), this module gives the rest,
 .. math::
 
     F_r = s\\,(B_e \\dot x + K_e\\,\\delta) - f\\,n, \\qquad
-    \\delta = x - x_{rest}\\ (\\text{yaw wrapped to } [-\\pi, \\pi)),
+    \\delta = x - x_{rest}\\ (\\text{angles wrapped to } [-\\pi, \\pi)),
 
     f = \\max(0,\\ k d + b \\dot d)\\ \\text{if}\\ d = o - n\\cdot x > 0\\ \\text{else}\\ 0,
 
 with ``s = 1`` for an attached spring-damper (0 otherwise) and the wall's
-outward normal ``n`` embedded in task coordinates (zero without a wall, so
+outward normal ``n`` embedded in task coordinates (its entries on the
+position axes present, zero on the angle axes; zero without a wall, so
 ``d = o = 0`` and ``f = 0``). Validated configurations live in
 :mod:`ccrobot.sim.environment`.
 
@@ -74,7 +75,7 @@ class EnvironmentParams:
         wall_offset: ``o`` [m].
         wall: 1.0 with a wall (the reported environment pose is the contact pose).
         pose_default: Environment pose reported without a wall (rest pose or home).
-        yaw_index: Index of ``yaw`` in the task coordinates (-1: none).
+        angle_indices: Task indices of the angle coordinates (``roll pitch yaw``), wrapped in ``δ``.
     """
 
     Me: Any = runtime()
@@ -87,7 +88,7 @@ class EnvironmentParams:
     wall_offset: Any = runtime()
     wall: Any = runtime()
     pose_default: Any = runtime()
-    yaw_index: int = structural(default=-1)
+    angle_indices: tuple[int, ...] = structural(default=())
 
     def force(self, xp: Any, x: Any, xdot: Any) -> tuple[Any, Any]:
         """:func:`environment_force` (the :class:`EnvironmentLaw` method)."""
@@ -103,12 +104,13 @@ class EnvironmentParams:
 
 
 def deflection(xp: Any, p: EnvironmentParams, x: Any) -> Any:
-    """``δ = x − x_rest`` with the yaw entry wrapped."""
+    """``δ = x − x_rest`` with the angle entries wrapped to ``[−π, π)``."""
     d = x - p.rest
-    if p.yaw_index < 0:
+    if not p.angle_indices:
         return d
     parts = xp.elements(d)
-    parts[p.yaw_index] = wrap_angle(xp, parts[p.yaw_index])
+    for i in p.angle_indices:
+        parts[i] = wrap_angle(xp, parts[i])
     return xp.stack(parts)
 
 

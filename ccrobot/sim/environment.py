@@ -19,7 +19,7 @@ Environments
           \\qquad \\delta = x - x_{env},
 
 with ``x_env`` the environment's rest pose (default: the robot's home pose)
-and the yaw component of ``δ`` wrapped to ``[-π, π)``. *Attached* (the paper's
+and the angle components of ``δ`` (roll, pitch, yaw) wrapped to ``[-π, π)``. *Attached* (the paper's
 contact condition, eq. 7) means the contact point moves with the task frame,
 so ``δ̇ = ẋ``, ``δ̈ = ẍ`` and the environment mass adds to the robot's
 inertia exactly: the plant puts ``J_tᵀ M_e J_t`` into its mass matrix.
@@ -59,6 +59,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ccrobot.errors import ConfigError
 from ccrobot.laws.environment import EnvironmentLaw, EnvironmentParams
+from ccrobot.laws.metrics import ANGLE_COORDINATES
 from ccrobot.model.robot import RobotModel
 
 FloatArray = NDArray[np.float64]
@@ -160,8 +161,8 @@ def environment_law_params(robot: RobotModel, **values: object) -> EnvironmentPa
         pose_default=home,
     )
     vals.update(values)
-    yaw = robot.task_coordinates.index("yaw") if "yaw" in robot.task_coordinates else -1
-    return EnvironmentParams(**vals, yaw_index=yaw)  # type: ignore[arg-type]
+    angles = tuple(i for i, c in enumerate(robot.task_coordinates) if c in ANGLE_COORDINATES)
+    return EnvironmentParams(**vals, angle_indices=angles)  # type: ignore[arg-type]
 
 
 @dataclass(frozen=True)

@@ -37,7 +37,7 @@ def spd(rng, n, scale):
     return scale * (A @ A.T + 0.1 * np.eye(n))
 
 
-def spring_params(rng, n=3, yaw_index=2):
+def spring_params(rng, n=3, angles=(2,)):
     return EnvironmentParams(
         Me=spd(rng, n, 0.5),
         Be=spd(rng, n, 1.0),
@@ -49,7 +49,7 @@ def spring_params(rng, n=3, yaw_index=2):
         wall_offset=0.0,
         wall=0.0,
         pose_default=rng.normal(size=n),
-        yaw_index=yaw_index,
+        angle_indices=tuple(angles),
     )
 
 
@@ -57,24 +57,25 @@ def wall_params(normal, offset, k, b, n=3):
     z = np.zeros((n, n))
     nt = np.zeros(n)
     nt[:2] = np.asarray(normal) / np.linalg.norm(normal)
-    return EnvironmentParams(z, z, z, np.zeros(n), nt, k, b, offset, 1.0, np.zeros(n), 2)
+    return EnvironmentParams(z, z, z, np.zeros(n), nt, k, b, offset, 1.0, np.zeros(n), (2,))
 
 
 def py_wrap(a):
     return (a + math.pi) % (2 * math.pi) - math.pi
 
 
-@pytest.mark.parametrize("yaw_index", [2, -1])
-def test_spring_damper_against_formula_and_sx(yaw_index):
-    rng = np.random.default_rng(3 + yaw_index)
-    p = spring_params(rng, yaw_index=yaw_index)
+@pytest.mark.parametrize("angles", [(2,), (), (1, 2)])
+def test_spring_damper_against_formula_and_sx(angles):
+    """Planar (yaw), the Delta (no angle) and a task with two angles (e.g. an ankle's roll, pitch)."""
+    rng = np.random.default_rng(3 + len(angles))
+    p = spring_params(rng, angles=angles)
     for k in range(6):
         x = rng.normal(size=3)
-        x[2] += 4.0 * k  # yaw far from the rest yaw: the wrap matters
+        x[1:] += 4.0 * k  # angles far from the rest pose: the wrap matters
         xdot = rng.normal(size=3)
         d = x - p.rest
-        if yaw_index >= 0:
-            d[2] = py_wrap(d[2])
+        for i in angles:
+            d[i] = py_wrap(d[i])
         out = law(NUMPY, p, x, xdot)
         np.testing.assert_allclose(out[0], p.Be @ xdot + p.Ke @ d, rtol=0, atol=1e-13)
         assert out[1] == pytest.approx(float(xdot @ p.Be @ xdot), rel=1e-13)
@@ -165,3 +166,20 @@ def test_bound_sim_environments_agree(robot4):
             np.testing.assert_array_equal(p.Me, env.mass)
         else:
             np.testing.assert_array_equal(p.Me, np.zeros((3, 3)))
+
+
+def test_floor_under_a_spatial_task():
+    """A floor n = (0, 0, 1) in an x y z task: F = (0, 0, −f), contact pose on the floor, the SX law agrees."""
+    k, b, offset = 1500.0, 30.0, -0.49
+    z3 = np.zeros((3, 3))
+    p = EnvironmentParams(
+        z3, z3, z3, np.zeros(3), np.array([0.0, 0.0, 1.0]), k, b, offset, 1.0, np.zeros(3), ()
+    )
+    x, xdot = np.array([0.02, -0.01, offset - 0.004]), np.array([0.3, 0.1, -0.05])
+    F, P, V, pose, _ = out = law(NUMPY, p, x, xdot)
+    f = k * 0.004 + b * 0.05
+    np.testing.assert_allclose(F, [0.0, 0.0, -f], rtol=1e-13, atol=1e-15)
+    assert V == pytest.approx(0.5 * k * 0.004**2, rel=1e-12)
+    assert P == pytest.approx(b * 0.05**2, rel=1e-12)  # the damper's share only
+    np.testing.assert_allclose(pose, [x[0], x[1], offset], atol=1e-15)
+    assert_agree(out, sx_evaluate(law, p, [x, xdot]))
