@@ -33,6 +33,11 @@ def five_bar():
 
 
 @pytest.fixture(scope="session")
+def robot_delta():
+    return ccrobot.load_robot("delta")
+
+
+@pytest.fixture(scope="session")
 def robots(robot4, robot3, five_bar):
     return {"planar_4rrr": robot4, "planar_3rrr": robot3, "five_bar": five_bar}
 

@@ -30,6 +30,21 @@ def environment_from_config(cfg: ScenarioConfig, robot: RobotModel):
     return get_environment_type(cfg["environment.kind"]).build(cfg, robot)
 
 
+def wall_normal_world(cfg: ScenarioConfig, robot: RobotModel) -> np.ndarray:
+    """The unit wall normal of ``environment.wall_*`` in world axes ``(x, y, z)``, shape (3,).
+
+    The plant's normal (the key, or the robot's default: against gravity, or ``−y``
+    on a planar robot), zero along the world axes the task has no position
+    coordinate for.
+    """
+    from ccrobot.sim.builtin import wall_normal_from_config
+    from ccrobot.sim.environment import wall_normal_in_task
+
+    nt = wall_normal_in_task(wall_normal_from_config(cfg, robot), robot)
+    coords = robot.task_coordinates
+    return np.array([nt[coords.index(c)] if c in coords else 0.0 for c in ("x", "y", "z")])
+
+
 def plant_from_config(cfg: ScenarioConfig, robot: RobotModel):
     from ccrobot.sim import DisturbanceConfig, Plant, SensorConfig
 
@@ -253,5 +268,6 @@ __all__ = [
     "plant_from_config",
     "resolve_redundancy",
     "robots_for",
+    "wall_normal_world",
     "trajectory_from_config",
 ]

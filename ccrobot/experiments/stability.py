@@ -84,7 +84,7 @@ import scipy.linalg
 from ccrobot.control.registry import get_controller_type
 from ccrobot.errors import ConfigError
 from ccrobot.experiments.build import controller_from_config, robots_for, trajectory_from_config
-from ccrobot.experiments.config import ScenarioConfig, matrix, vector
+from ccrobot.experiments.config import ScenarioConfig, matrix
 from ccrobot.types import FloatArray
 
 __all__ = [
@@ -296,15 +296,14 @@ def _environment(
             matrix(cfg["environment.Ke"], n, "environment.Ke", "psd"),
         )
     if kind == "wall":
-        normal = vector(cfg["environment.wall_normal"], 2, "environment.wall_normal")
-        normal = normal / np.linalg.norm(normal)
+        from ccrobot.sim.builtin import wall_normal_from_config
+        from ccrobot.sim.environment import wall_normal_in_task
+
+        # the plant's normal in task coordinates (any position axes present; zero on angles)
+        nn_ = wall_normal_in_task(wall_normal_from_config(cfg, robot), robot)
         if contact is None:
-            p = robot.home_pose[[robot.task_coordinates.index(c) for c in ("x", "y")]]
-            contact = float(normal @ p) < float(cfg["environment.wall_offset"])
+            contact = float(nn_ @ robot.home_pose) < float(cfg["environment.wall_offset"])
         if contact:
-            nn_ = np.zeros(n)
-            for j, c in enumerate(("x", "y")):
-                nn_[robot.task_coordinates.index(c)] = normal[j]
             P = np.outer(nn_, nn_)
             return (
                 "wall",

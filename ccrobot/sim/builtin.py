@@ -14,7 +14,13 @@ import numpy as np
 from ccrobot.errors import ConfigError
 from ccrobot.keys import Key, matrix, vector
 from ccrobot.model.robot import RobotModel
-from ccrobot.sim.environment import MassSpringDamper, Wall
+from ccrobot.sim.environment import (
+    MassSpringDamper,
+    Wall,
+    default_wall_normal,
+    position_axes,
+    wall_normal_in_task,
+)
 from ccrobot.sim.registry import EnvironmentType, register_environment
 
 MASS_SPRING_DAMPER_KEYS: dict[str, Key] = {
@@ -35,9 +41,9 @@ MASS_SPRING_DAMPER_KEYS: dict[str, Key] = {
 
 WALL_KEYS: dict[str, Key] = {
     "environment.wall_normal": Key(
-        [0.0, -1.0],
+        [],
         "vector",
-        "wall normal in the (x, y) plane pointing into free space (normalised)",
+        "wall normal pointing into free space (normalised): one entry per position axis of the task (x y z present, in order) or 3 (world x, y, z); empty = against plant.gravity (a floor, (0, 0, 1) on the Delta), or (0, -1) for a robot moving in the horizontal plane",
     ),
     "environment.wall_offset": Key(
         -0.45, "float", "free space is normal·p >= offset [m] (default: wall at y = 0.45)"
@@ -61,13 +67,30 @@ def build_mass_spring_damper(cfg: Mapping[str, Any], robot: RobotModel) -> MassS
     )
 
 
+def wall_normal_from_config(cfg: Mapping[str, Any], robot: RobotModel) -> tuple[float, ...]:
+    """``environment.wall_normal`` as given (checked against the task), or the robot's default.
+
+    The default (empty list) is :func:`~ccrobot.sim.environment.default_wall_normal`
+    for ``plant.gravity``, on the task's position axes.
+    """
+    key = "environment.wall_normal"
+    value = cfg[key]
+    if value == []:
+        gravity = vector(cfg["plant.gravity"], 3, "plant.gravity")
+        nt = default_wall_normal(robot, gravity)
+        return tuple(float(nt[robot.task_coordinates.index(c)]) for c in position_axes(robot))
+    normal = np.atleast_1d(np.asarray(value, dtype=float))
+    wall_normal_in_task(normal, robot, key)  # the message names the key and the axes
+    return tuple(float(v) for v in normal)
+
+
 def build_wall(cfg: Mapping[str, Any], robot: RobotModel) -> Wall:
-    """A half-plane wall from ``environment.wall_*``."""
-    normal = vector(cfg["environment.wall_normal"], 2, "environment.wall_normal")
+    """A unilateral wall (floor) from ``environment.wall_*``."""
+    normal = wall_normal_from_config(cfg, robot)
     if np.linalg.norm(normal) < 1e-12:
-        raise ConfigError("environment.wall_normal must be a non-zero (x, y) vector")
+        raise ConfigError("environment.wall_normal must be a non-zero vector")
     return Wall(
-        normal=(float(normal[0]), float(normal[1])),
+        normal=normal,
         offset=float(cfg["environment.wall_offset"]),
         stiffness=float(cfg["environment.wall_stiffness"]),
         damping=float(cfg["environment.wall_damping"]),
@@ -83,6 +106,14 @@ register_environment(
         "attached mass-spring-damper, paper eq. (1)",
     )
 )
-register_environment(EnvironmentType("wall", build_wall, WALL_KEYS, "unilateral half-plane wall"))
+register_environment(
+    EnvironmentType("wall", build_wall, WALL_KEYS, "unilateral wall or floor (half-space)")
+)
 
-__all__ = ["MASS_SPRING_DAMPER_KEYS", "WALL_KEYS", "build_mass_spring_damper", "build_wall"]
+__all__ = [
+    "MASS_SPRING_DAMPER_KEYS",
+    "WALL_KEYS",
+    "build_mass_spring_damper",
+    "build_wall",
+    "wall_normal_from_config",
+]

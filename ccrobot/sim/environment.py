@@ -3,7 +3,8 @@
 Sign convention (used everywhere in ccrobot)
 --------------------------------------------
 ``F`` is the wrench the **end-effector exerts on the environment**, in task
-coordinates ``(f_x, f_y, m_ψ)`` [N, N, N m]. The robot feels ``-F``: its
+coordinates (``(f_x, f_y, m_ψ)`` [N, N, N m] on a planar robot, ``(f_x, f_y, f_z)``
+[N] on the Delta). The robot feels ``-F``: its
 tree dynamics carry the generalized force ``-J_tᵀ F`` (paper eq. 6 with the
 environment's reaction), so the task-space balance reads
 
@@ -28,9 +29,11 @@ A detached environment (``attached=False``) is inert: it rests at
 an environment pose in free space); free-space → contact transitions are
 modelled with :class:`Wall`.
 
-:class:`Wall` is a massless unilateral half-plane of the task (x, y) plane
-with unit outward normal ``n`` (pointing from the wall into free space) and
-surface ``n·p = offset``. With the penetration ``d = offset − n·p`` of the
+:class:`Wall` is a massless unilateral half-space bounded by a plane (a line
+for a task with two position axes), in the task's position axes (any of
+``x y z`` present), with unit outward normal ``n`` (pointing from the wall
+into free space) and surface ``n·p = offset``: a wall in front of a planar
+robot, a floor ``n = (0, 0, 1)`` under the Delta. With the penetration ``d = offset − n·p`` of the
 task point ``p`` (Kelvin–Voigt contact, clamped so the wall never pulls):
 
 .. math:: f = \\max(0,\\; k d + b \\dot d)\\ \\text{if}\\ d > 0\\ \\text{else}\\ 0,
@@ -59,7 +62,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ccrobot.errors import ConfigError
 from ccrobot.laws.environment import EnvironmentLaw, EnvironmentParams
-from ccrobot.laws.metrics import ANGLE_COORDINATES
+from ccrobot.laws.metrics import ANGLE_COORDINATES, POSITION_COORDINATES
 from ccrobot.model.robot import RobotModel
 
 FloatArray = NDArray[np.float64]
@@ -257,31 +260,123 @@ class BoundMassSpringDamper:
         return self.Ke.copy(), self.Be.copy()
 
 
+def position_axes(robot: RobotModel) -> tuple[str, ...]:
+    """The position coordinates of the robot's task (``x y z`` present, in task order)."""
+    return tuple(c for c in robot.task_coordinates if c in POSITION_COORDINATES)
+
+
+def wall_normal_in_task(
+    normal: ArrayLike, robot: RobotModel, name: str = "normal", normalize: bool = True
+) -> FloatArray:
+    """A wall normal as a unit vector in task coordinates, shape (n_task,).
+
+    ``normal`` has one entry per position axis present (in task order: ``(x, y)`` on
+    a planar robot, ``(x, y, z)`` on the Delta, ``(x, z)`` on a vertical five-bar) or
+    three entries in world axes ``(x, y, z)`` whose components along the position
+    axes the task lacks are zero. Angle axes get zero. ``normalize=False`` keeps
+    an already normalized ``normal`` bit for bit.
+
+    Raises:
+        ConfigError: no position axis, a wrong length, a component along an absent
+            axis, or a zero vector.
+    """
+    coords = robot.task_coordinates
+    present = position_axes(robot)
+    if not present:
+        raise ConfigError(
+            f"{name}: a wall needs a position coordinate (x, y or z); the task of "
+            f"{robot.name} is {' '.join(coords)}"
+        )
+    n = np.asarray(normal, dtype=float).ravel()
+    if n.shape == (len(present),):
+        world = dict(zip(present, n, strict=True))
+    elif n.shape == (3,):
+        world = dict(zip(POSITION_COORDINATES, n, strict=True))
+        absent = [c for c in POSITION_COORDINATES if c not in present and world[c] != 0.0]
+        if absent:
+            raise ConfigError(
+                f"{name} = {n.tolist()} has a component along {', '.join(absent)}, which the task "
+                f"({' '.join(coords)}) does not have; give it in the position axes "
+                f"({', '.join(present)}) or with zeros there"
+            )
+    else:
+        raise ConfigError(
+            f"{name} = {n.tolist()}: give {len(present)} entries (the position axes "
+            f"{', '.join(present)} of the task) or 3 (world x, y, z)"
+        )
+    if not all(math.isfinite(v) for v in world.values()):
+        raise ConfigError(f"{name} = {n.tolist()} must be finite")
+    nt = np.zeros(robot.n_task)
+    for c in present:
+        nt[coords.index(c)] = world[c]
+    norm = float(np.linalg.norm(nt))
+    if norm < 1e-12:
+        raise ConfigError(f"{name} = {n.tolist()} must be a non-zero vector")
+    return nt / norm if normalize else nt
+
+
+def default_wall_normal(robot: RobotModel, gravity: ArrayLike = (0.0, 0.0, -9.81)) -> FloatArray:
+    """The default wall normal in task coordinates: a floor against ``gravity``, or ``−y``.
+
+    ``−gravity`` (world "up") on the position axes present when gravity has a
+    component along them (the Delta: the floor normal ``(0, 0, 1)``); for a robot
+    whose position axes are all horizontal (the planar robots) the paper-setting
+    wall facing ``−y`` (``(0, −1)``: a wall ahead of the platform along ``+y``).
+
+    Raises:
+        ConfigError: the task has no position axis, or neither rule applies.
+    """
+    present = position_axes(robot)
+    up = -np.asarray(gravity, dtype=float)
+    world = dict(zip(POSITION_COORDINATES, up, strict=True))
+    along = np.array([world[c] for c in present]) if present else np.zeros(0)
+    if along.size and float(np.linalg.norm(along)) > 1e-9 * max(float(np.linalg.norm(up)), 1e-300):
+        return wall_normal_in_task(along, robot, "default wall normal (against gravity)")
+    if "y" in present:
+        return wall_normal_in_task([0.0 if c != "y" else -1.0 for c in present], robot)
+    raise ConfigError(
+        f"no default wall normal for the task {' '.join(robot.task_coordinates)} of {robot.name} "
+        "(gravity does not act along its position axes and it has no y); give environment.wall_normal"
+    )
+
+
 @dataclass(frozen=True)
 class Wall:
-    """A massless unilateral half-plane ``n·p ≥ offset`` of the task (x, y) plane.
+    """A massless unilateral half-space ``n·p ≥ offset`` of the task's position axes.
 
     Attributes:
-        normal: Outward normal (from the wall into free space), 2 entries
-            (x, y); normalized on construction.
+        normal: Outward normal (from the wall into free space): one entry per
+            position axis of the task (``(x, y)`` on a planar robot) or three in
+            world axes ``(x, y, z)`` (zero along the axes the task lacks);
+            normalized on construction and embedded at :meth:`bind`
+            (:func:`wall_normal_in_task`).
         offset: Position of the surface along ``normal`` [m].
         stiffness: Contact stiffness ``k`` [N/m], > 0.
         damping: Contact damping ``b`` [N s/m], >= 0.
     """
 
-    normal: tuple[float, float] = (0.0, -1.0)
+    normal: tuple[float, ...] = (0.0, -1.0)
     offset: float = 0.0
     stiffness: float = 1000.0
     damping: float = 0.0
 
     def __post_init__(self) -> None:
-        nrm = np.asarray(self.normal, dtype=float)
-        if nrm.shape != (2,) or not np.all(np.isfinite(nrm)) or np.linalg.norm(nrm) < 1e-12:
+        try:
+            nrm = np.asarray(self.normal, dtype=float)
+        except (TypeError, ValueError):
+            raise ConfigError(f"normal must be a vector of numbers, got {self.normal!r}") from None
+        if (
+            nrm.ndim != 1
+            or nrm.shape[0] not in (1, 2, 3)
+            or not np.all(np.isfinite(nrm))
+            or np.linalg.norm(nrm) < 1e-12
+        ):
             raise ConfigError(
-                f"normal must be a non-zero finite (x, y) vector, got {self.normal!r}"
+                f"normal must be a non-zero finite vector of 1 to 3 entries (the task's position "
+                f"axes, or world x, y, z), got {self.normal!r}"
             )
         nrm = nrm / np.linalg.norm(nrm)
-        object.__setattr__(self, "normal", (float(nrm[0]), float(nrm[1])))
+        object.__setattr__(self, "normal", tuple(float(v) for v in nrm))
         for name, lo_ok in (("offset", None), ("stiffness", "gt"), ("damping", "ge")):
             val = getattr(self, name)
             try:
@@ -297,7 +392,7 @@ class Wall:
             object.__setattr__(self, name, f)
 
     def bind(self, robot: RobotModel) -> BoundWall:
-        """Resolve against ``robot`` (needs task coordinates ``x`` and ``y``)."""
+        """Resolve against ``robot`` (needs a position coordinate: ``x``, ``y`` or ``z``)."""
         return BoundWall(self, robot)
 
 
@@ -307,15 +402,11 @@ class BoundWall:
     mass = None
 
     def __init__(self, cfg: Wall, robot: RobotModel):
-        coords = robot.task_coordinates
-        if "x" not in coords or "y" not in coords:
-            raise ConfigError(f"a Wall needs task coordinates x and y; the robot has {coords}")
         self.config = cfg
         self.n_task = robot.n_task
         self._robot = robot
         # Normal embedded in task coordinates: d = offset - nt·x, F = -f nt.
-        self.nt = np.zeros(self.n_task)
-        self.nt[coords.index("x")], self.nt[coords.index("y")] = cfg.normal
+        self.nt = wall_normal_in_task(cfg.normal, robot, normalize=False)
         self.k, self.b, self.offset = cfg.stiffness, cfg.damping, cfg.offset
         self.rest_pose = np.array(robot.home_pose, dtype=float)
 
@@ -339,6 +430,9 @@ Environment = MassSpringDamper | Wall
 
 __all__ = [
     "BoundEnvironment",
+    "default_wall_normal",
+    "position_axes",
+    "wall_normal_in_task",
     "environment_law_params",
     "BoundMassSpringDamper",
     "BoundWall",

@@ -493,14 +493,23 @@ class RunScene:
         return np.asarray(self.robot.home_pose, dtype=float)
 
     def wall_transform(self) -> tuple[FloatArray, tuple[float, float, float]]:
-        """Placement and size of the wall box: its face on ``n·p = offset``, behind it."""
-        n = np.asarray(self.run.config["environment.wall_normal"], dtype=float)[:2]
-        norm = float(np.linalg.norm(n))
-        if not norm > 0:
-            raise ConfigError(f"environment.wall_normal = {n.tolist()} has zero length")
-        n = n / norm
+        """Placement and size of the wall box: its face on ``n·p = offset``, behind it.
+
+        A wall with a vertical component in its normal (a floor under the Delta) is a
+        plate of the same size with its face on the surface; a vertical wall (the
+        planar robots') stands on the plane of motion.
+        """
+        from ccrobot.experiments.build import wall_normal_world
+
+        n3 = wall_normal_world(self.run.config, self.robot)
         offset = float(self.run.config["environment.wall_offset"])
-        home = np.asarray(self.robot.home_pose[:2], dtype=float)
+        if abs(float(n3[2])) > 1e-12:
+            return self._floor_transform(n3, offset)
+        n = n3[:2] / float(np.linalg.norm(n3[:2]))
+        coords = self.robot.task_coordinates
+        home = np.array(
+            [float(self.robot.home_pose[coords.index(c)]) if c in coords else 0.0 for c in "xy"]
+        )
         foot = home + (offset - n @ home) * n  # point of the surface nearest home
         thickness, height = 0.02, 0.04
         length = self.options.wall_length or 1.5 * self._extent()
@@ -510,6 +519,29 @@ class RunScene:
         T[:2, 3] = foot - 0.5 * thickness * n
         T[2, 3] = 0.5 * height - 0.01
         return T, (thickness, length, height)
+
+    def _floor_transform(
+        self, n: FloatArray, offset: float
+    ) -> tuple[FloatArray, tuple[float, float, float]]:
+        """A plate whose face lies on ``n·p = offset`` (``n`` in world axes, not horizontal)."""
+        coords = self.robot.task_coordinates
+        home = np.array(
+            [float(self.robot.home_pose[coords.index(c)]) if c in coords else 0.0 for c in "xyz"]
+        )
+        foot = home + (offset - n @ home) * n
+        # two unit vectors in the plate: world x made orthogonal to n, and n × that
+        u = np.array([1.0, 0.0, 0.0]) - n[0] * n
+        if np.linalg.norm(u) < 1e-9:
+            u = np.array([0.0, 1.0, 0.0]) - n[1] * n
+        u = u / np.linalg.norm(u)
+        thickness = 0.02
+        length = self.options.wall_length or 1.5 * self._extent()
+        T = np.eye(4)
+        T[:3, 0] = n
+        T[:3, 1] = u
+        T[:3, 2] = np.cross(n, u)
+        T[:3, 3] = foot - 0.5 * thickness * n
+        return T, (thickness, length, length)
 
     def draw(self, vis: Any) -> None:
         """Create every node under ``vis`` and pose it at the first sample."""

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 
 from ccrobot.control.redundancy import resolve_redundancy
 from ccrobot.errors import ConfigError
 from ccrobot.sim import MassSpringDamper, Plant, Wall
+from ccrobot.sim.environment import default_wall_normal, wall_normal_in_task
 
 TAU = np.array([0.3, -0.2, 0.5, 0.1])
 
@@ -52,6 +55,65 @@ def test_wall_validation():
     with pytest.raises(ConfigError, match="damping"):
         Wall(damping=-1.0)
     assert Wall(normal=(0.0, 3.0)).normal == (0.0, 1.0)
+    assert Wall(normal=(0.0, 0.0, 2.0)).normal == (0.0, 0.0, 1.0)
+    with pytest.raises(ConfigError, match="normal"):
+        Wall(normal=(1.0, 0.0, 0.0, 0.0))
+
+
+def _task(*coords):
+    """A stand-in robot with only a task (what the wall-normal functions read)."""
+    return SimpleNamespace(name="stub", task_coordinates=coords, n_task=len(coords))
+
+
+def test_wall_normal_over_the_position_axes_present(robot4, robot_delta):
+    """One entry per position axis present (task order), or world (x, y, z) with zeros on absent axes."""
+    np.testing.assert_array_equal(wall_normal_in_task([0.0, -2.0], robot4), [0.0, -1.0, 0.0])
+    np.testing.assert_array_equal(wall_normal_in_task([0.0, -2.0, 0.0], robot4), [0.0, -1.0, 0.0])
+    np.testing.assert_array_equal(wall_normal_in_task([0.0, 0.0, 5.0], robot_delta), [0, 0, 1])
+    s = 1.0 / np.sqrt(2.0)
+    np.testing.assert_allclose(wall_normal_in_task([1.0, 0.0, 1.0], robot_delta), [s, 0, s])
+    # a vertical five-bar (x z): its two entries are (x, z)
+    np.testing.assert_array_equal(wall_normal_in_task([0.0, 1.0], _task("x", "z")), [0.0, 1.0])
+    np.testing.assert_array_equal(wall_normal_in_task([0.0, 0.0, 1.0], _task("x", "z")), [0, 1])
+    np.testing.assert_array_equal(
+        wall_normal_in_task([0.0, 1.0], _task("x", "z", "pitch")), [0.0, 1.0, 0.0]
+    )
+    with pytest.raises(ConfigError, match="along z"):
+        wall_normal_in_task([0.0, 0.6, 0.8], robot4)
+    with pytest.raises(ConfigError, match="3 entries"):
+        wall_normal_in_task([0.0, 1.0], robot_delta)
+    with pytest.raises(ConfigError, match="non-zero"):
+        wall_normal_in_task([0.0, 0.0], robot4)
+    with pytest.raises(ConfigError, match="position coordinate"):
+        wall_normal_in_task([1.0, 0.0], _task("roll", "pitch"))
+
+
+def test_default_wall_normal_from_the_robot(robot4, robot_delta, five_bar):
+    """Against gravity (a floor) when gravity acts along a position axis, else the planar −y wall."""
+    np.testing.assert_array_equal(default_wall_normal(robot_delta), [0.0, 0.0, 1.0])
+    np.testing.assert_array_equal(default_wall_normal(robot4), [0.0, -1.0, 0.0])
+    np.testing.assert_array_equal(default_wall_normal(five_bar), [0.0, -1.0])
+    np.testing.assert_array_equal(default_wall_normal(_task("x", "z")), [0.0, 1.0])
+    # a planar robot under gravity along -x (its plane tilted): the floor faces +x
+    np.testing.assert_array_equal(default_wall_normal(robot4, (-9.81, 0.0, 0.0)), [1.0, 0, 0])
+    with pytest.raises(ConfigError, match="wall_normal"):
+        default_wall_normal(_task("x", "roll"))
+
+
+def test_floor_under_the_delta(robot_delta):
+    """A floor 5 mm above the home pose: F = (0, 0, −k d), contact pose on the floor, energy ½ k d²."""
+    home = robot_delta.home_pose
+    floor = Wall(normal=(0.0, 0.0, 1.0), offset=float(home[2]) + 0.005, stiffness=1500.0)
+    p = Plant(robot_delta, environment=floor, friction=False)
+    p.reset(home)
+    np.testing.assert_allclose(p.contact_force(), [0.0, 0.0, -7.5], rtol=1e-10, atol=1e-12)
+    m = p.measure()
+    np.testing.assert_allclose(m.x_env, [home[0], home[1], home[2] + 0.005], atol=1e-15)
+    free = Plant(robot_delta, friction=False)
+    free.reset(home)
+    assert p.energy() - free.energy() == pytest.approx(0.5 * 1500.0 * 0.005**2, rel=1e-9)
+    tau = np.array([0.2, -0.1, 0.3])
+    assert np.max(np.abs(_robot_side_residual(robot_delta, p, tau))) <= 1e-9
 
 
 # ---------------------------------------------------------------- mass-spring-damper
@@ -207,3 +269,21 @@ def test_wall_bounce_energy_bounded(robot4, damping):
         assert np.max(np.abs(energies - e0)) <= 1e-4 * e0
     else:
         assert led.environment > 0.05 * e0 and np.all(np.diff(energies) <= 1e-12 * e0)
+
+
+def test_wall_normal_key_defaults_to_the_robot(robot4, robot_delta):
+    """``environment.wall_normal = []``: the Delta's floor, the planar −y wall; a wrong length names the key."""
+    from ccrobot.experiments.build import environment_from_config, wall_normal_world
+    from ccrobot.experiments.config import load_scenario
+
+    floor = load_scenario("delta_pd", {"environment.kind": "wall", "environment.wall_offset": -0.6})
+    env = environment_from_config(floor, robot_delta).bind(robot_delta)
+    np.testing.assert_array_equal(env.nt, [0.0, 0.0, 1.0])
+    np.testing.assert_array_equal(wall_normal_world(floor, robot_delta), [0.0, 0.0, 1.0])
+    planar = load_scenario("pd", {"environment.kind": "wall"})
+    np.testing.assert_array_equal(environment_from_config(planar, robot4).normal, (0.0, -1.0))
+    shipped = load_scenario("free_to_contact")
+    np.testing.assert_array_equal(environment_from_config(shipped, robot4).normal, (0.0, -1.0))
+    bad = load_scenario("delta_pd", {"environment.kind": "wall", "environment.wall_normal": [0, 1]})
+    with pytest.raises(ConfigError, match="environment.wall_normal.*3 entries"):
+        environment_from_config(bad, robot_delta)
