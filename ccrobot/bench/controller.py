@@ -27,7 +27,7 @@ def bench_controller_tick(number: int = 2000, repeat: int = 5) -> dict[str, Any]
 
     cfg = load_scenario("nn_position", {"duration": 1.0})
     robot = robots_for(cfg)
-    traj = trajectory_from_config(cfg, robot.n_task)
+    traj = trajectory_from_config(cfg, robot)
     plant = plant_from_config(cfg, robot)
     ctrl = controller_from_config(cfg, robot, traj)
     x0, xd0, _ = traj(0.0)

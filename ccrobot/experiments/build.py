@@ -136,6 +136,20 @@ def redundancy_from_config(cfg: ScenarioConfig, robot: RobotModel):
     )
 
 
+def impedance_modes(cfg: ScenarioConfig, robot: RobotModel) -> list[str]:
+    """``impedance.mode`` per task axis: the list given (one entry per axis) or, empty, position everywhere."""
+    modes = list(cfg["impedance.mode"])
+    n = robot.n_task
+    if not modes:
+        return ["position"] * n
+    if len(modes) != n:
+        raise ConfigError(
+            f"impedance.mode = {modes} needs {n} entries (one per task axis {list(robot.task_coordinates)}) "
+            "or none (position on every axis)"
+        )
+    return modes
+
+
 def command_from_config(
     cfg: ScenarioConfig, robot: RobotModel, trajectory: SineTrajectory, dt: float
 ) -> CommandGenerator:
@@ -150,11 +164,7 @@ def command_from_config(
             Bd=matrix(cfg["impedance.Bd"], n, "impedance.Bd", "psd"),
             Kd=matrix(cfg["impedance.Kd"], n, "impedance.Kd", "pd"),
         )
-        modes = cfg["impedance.mode"]
-        if len(modes) != n:
-            raise ConfigError(
-                f"impedance.mode = {modes} needs {n} entries (one per task axis {list(robot.task_coordinates)})"
-            )
+        modes = impedance_modes(cfg, robot)
         force_axes = tuple(m == "force" for m in modes)
         fd = tuple(vector(cfg["impedance.Fd"], n, "impedance.Fd"))
         if any(force_axes):
@@ -265,6 +275,7 @@ __all__ = [
     "command_from_config",
     "controller_from_config",
     "environment_from_config",
+    "impedance_modes",
     "plant_from_config",
     "resolve_redundancy",
     "robots_for",

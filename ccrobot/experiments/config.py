@@ -139,10 +139,12 @@ _BASE_SCHEMA: dict[str, Key] = {
         choices=("sine", "constant"),
     ),
     "trajectory.center": Key(
-        [0.0, 0.4, PI / 2], "vector", "center pose (paper eqs. 41-43) [m, rad]"
+        [], "vector", "center pose (paper eqs. 41-43) [m, rad]; empty = the robot's home pose"
     ),
     "trajectory.amplitude": Key(
-        [0.1, 0.1, PI / 20], "vector", "amplitude per task coordinate [m, rad]"
+        [],
+        "vector",
+        "amplitude per task coordinate [m, rad]; empty = the paper's: 0.1 m on x y z, pi/20 rad on roll pitch yaw",
     ),
     "trajectory.frequency_hz": Key(1.0, "vector", "frequency per task coordinate [Hz]", lo=0.0),
     "trajectory.phase": Key(0.0, "vector", "phase per task coordinate [rad]"),
@@ -157,9 +159,9 @@ _BASE_SCHEMA: dict[str, Key] = {
     "impedance.Bd": Key(20.0, "matrix", "desired damping (eq. 45)", spd="psd"),
     "impedance.Kd": Key(500.0, "matrix", "desired stiffness (eq. 45)", spd="pd"),
     "impedance.mode": Key(
-        ["position", "position", "position"],
+        [],
         "strlist",
-        "per task axis: position (eq. 23) or force (eq. 24)",
+        "per task axis: position (eq. 23) or force (eq. 24); empty = position on every axis",
         choices=_MODES,
     ),
     "impedance.Fd": Key(0.0, "vector", "desired contact force on force axes [N, N m]"),
@@ -323,7 +325,7 @@ def _check_value(key: str, spec: Key, value: Any, where: str) -> Any:
         return value
     if k == "strlist":
         vals = [value] if isinstance(value, str) else value
-        if not isinstance(vals, list) or not vals or not all(isinstance(v, str) for v in vals):
+        if not isinstance(vals, list) or not all(isinstance(v, str) for v in vals):
             raise bad()
         if spec.choices and any(v not in spec.choices for v in vals):
             raise bad()

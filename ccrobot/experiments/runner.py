@@ -180,7 +180,7 @@ def setup_run(cfg: ScenarioConfig, *, check: bool = True, robot: Any = None) -> 
     """
     robot = robots_for(cfg) if robot is None else robot
     n = robot.n_task
-    traj = trajectory_from_config(cfg, n)
+    traj = trajectory_from_config(cfg, robot)
     if check:
         check_trajectory(cfg, robot, traj)
     plant = plant_from_config(cfg, robot)

@@ -343,7 +343,7 @@ def zero_weight_loop(
     robot = robots_for(cfg)
     n = robot.n_task
     T = cfg.control_period
-    traj = trajectory_from_config(cfg, n)
+    traj = trajectory_from_config(cfg, robot)
     ctrl = controller_from_config(cfg, robot, traj)
     s = float(cfg["plant.mass_scale"])
     plant_robot = robot if s == 1.0 else robot.with_mass_scale(s)

@@ -335,7 +335,7 @@ def _workspace(specs: list[RunSpec], R: Results, n_grid: int) -> list:
         o = R[name]
         if o is None:
             continue
-        tr = trajectory_from_config(o.config, robot.n_task)
+        tr = trajectory_from_config(o.config, robot)
         trajs[label] = np.array([tr(float(t))[0] for t in np.linspace(0.0, 1.0, 101)])
     pts = next(iter(trajs.values()), np.array([robot.home_pose]))
     worst = F.trajectory_condition(robot, pts)
@@ -362,11 +362,18 @@ def _workspace(specs: list[RunSpec], R: Results, n_grid: int) -> list:
     return [Fig("workspace", cap + note, F.png_bytes(fig))]
 
 
+def _n_task(cfg: Any) -> int:
+    """Task dimension of a run's robot."""
+    from ccrobot.model.loader import load_scenario_robot
+
+    return load_scenario_robot(cfg).n_task
+
+
 def _yaw_gain(cfg: Any) -> tuple[float, float]:
     """``(K_ψ, s_ψ)``: the zero-weight NN's yaw damping ``(K_v + ρ Z_M) s²`` and its task scale."""
     from ccrobot.experiments.config import vector
 
-    n = len(cfg["trajectory.center"])
+    n = _n_task(cfg)
     kv, rho, s = (
         vector(cfg[k], n, k) for k in ("controller.kv", "controller.rho", "controller.task_scale")
     )
@@ -466,7 +473,7 @@ def _xy_stiffness(cfg: Any) -> float:
     """The zero-weight NN's stiffness on x: ``(K_v + ρ Z_M) Λ s²`` [N/m]."""
     from ccrobot.experiments.config import vector
 
-    n = len(cfg["trajectory.center"])
+    n = _n_task(cfg)
     kv, rho, lam, s = (
         vector(cfg[k], n, k)
         for k in ("controller.kv", "controller.rho", "controller.lambda", "controller.task_scale")

@@ -340,7 +340,7 @@ def substeps_per_period(cfg: ScenarioConfig) -> float:
 
     robot = robots_for(cfg)
     plant = plant_from_config(cfg, robot)
-    xd, xd_dot, _ = trajectory_from_config(cfg, robot.n_task)(0.0)
+    xd, xd_dot, _ = trajectory_from_config(cfg, robot)(0.0)
     plant.reset(xd, xd_dot)
     return float(cfg.control_period / plant.substep)
 
@@ -475,7 +475,7 @@ def scaled_environment_runs(grid: list[RunSpec]) -> list[RunSpec]:
     predicted to need ≈ limit / 1.1. ``params`` carry ``amplitude_scale`` (s) and
     ``peak_over_limit`` at the paper's amplitude.
     """
-    from ccrobot.experiments.config import vector
+    from ccrobot.experiments.build import robots_for, trajectory_from_config
     from ccrobot.report.claims.achievability import impedance_achievable
     from ccrobot.report.claims.thresholds import ACHIEVABLE_MARGIN
 
@@ -486,9 +486,7 @@ def scaled_environment_runs(grid: list[RunSpec]) -> list[RunSpec]:
         if ok or not peak > 0:
             continue
         scale = 1.0 / (ACHIEVABLE_MARGIN * peak)
-        amp = vector(
-            cfg["trajectory.amplitude"], len(cfg["trajectory.center"]), "trajectory.amplitude"
-        )
+        amp = trajectory_from_config(cfg, robots_for(cfg)).amplitude
         out.append(
             replace(
                 spec.with_overrides({"trajectory.amplitude": [float(a) * scale for a in amp]}),

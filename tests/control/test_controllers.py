@@ -112,7 +112,7 @@ def test_frozen_weights_stay_the_robust_pd(robot4):
         "nn_position_frozen", {"environment.kind": "none", "impedance.enabled": False}
     )
     robot = robot4
-    traj = trajectory_from_config(cfg, robot.n_task)
+    traj = trajectory_from_config(cfg, robot)
     ctrl = controller_from_config(cfg, robot, traj)
     rng = np.random.default_rng(2)
     m = random_measurement(robot, rng, 0.0, traj)
@@ -276,7 +276,7 @@ def test_actuator_torques_produce_the_task_wrench(robot4, scenario, overrides):
     """Jᵀτ = F_task for every controller output (J at the measured pose)."""
     cfg = load_scenario(scenario, overrides)
     robot = robots_for(cfg)
-    traj = trajectory_from_config(cfg, robot.n_task)
+    traj = trajectory_from_config(cfg, robot)
     ctrl = controller_from_config(cfg, robot, traj)
     bounded = cfg["redundancy.method"] == "bounded_qp"
     # the QP is exact only while the wrench is within the torque limits: small errors there
@@ -299,7 +299,7 @@ def test_actuator_torques_produce_the_task_wrench(robot4, scenario, overrides):
 
 def test_bounded_distribution_respects_the_limits_when_the_wrench_is_infeasible(robot4):
     cfg = load_scenario("nn_position", {"redundancy.method": "bounded_qp"})
-    traj = trajectory_from_config(cfg, robot4.n_task)
+    traj = trajectory_from_config(cfg, robot4)
     ctrl = controller_from_config(cfg, robot4, traj)
     rng = np.random.default_rng(3)
     m = random_measurement(robot4, rng, 0.0, traj, scale=3.0)

@@ -21,5 +21,5 @@ def test_zero_controller_commands_no_torque():
 def test_passive_scenario_builds_the_zero_controller():
     cfg = load_scenario("passive", {"duration": 0.01})
     robot = robots_for(cfg)
-    ctrl = controller_from_config(cfg, robot, trajectory_from_config(cfg, robot.n_task))
+    ctrl = controller_from_config(cfg, robot, trajectory_from_config(cfg, robot))
     assert isinstance(ctrl, ZeroController)

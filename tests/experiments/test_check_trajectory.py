@@ -14,7 +14,7 @@ SLOW_WIDE = {"trajectory.amplitude": [0.5, 0.0, 0.0], "trajectory.frequency_hz":
 
 def _check(robot4, overrides):
     cfg = load_scenario("pd", overrides)
-    return check_trajectory(cfg, robot4, trajectory_from_config(cfg, robot4.n_task))
+    return check_trajectory(cfg, robot4, trajectory_from_config(cfg, robot4))
 
 
 def test_unreachable_pose_is_found_with_its_time(robot4):

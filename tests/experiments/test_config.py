@@ -17,6 +17,7 @@ from ccrobot.errors import ConfigError
 from ccrobot.experiments.build import command_from_config, robots_for, trajectory_from_config
 from ccrobot.experiments.config import (
     SCHEMA,
+    defaults,
     load_scenario,
     load_scenario_text,
     scenario_names,
@@ -204,7 +205,7 @@ def test_force_mode_stiffness_is_checked_on_the_force_axis_only(robot4):
         cfg = load_scenario("nn_force", {"environment.Ke": ke})
         robot = robots_for(cfg)
         return command_from_config(
-            cfg, robot, trajectory_from_config(cfg, robot.n_task), cfg.control_period
+            cfg, robot, trajectory_from_config(cfg, robot), cfg.control_period
         )
 
     with pytest.raises(ConfigError, match="environment.Ke"):
@@ -310,3 +311,33 @@ def test_library_errors_are_config_errors():
         load_scenario("nope")
     with pytest.raises(ConfigError, match="no such scenario file"):
         load_scenario(Path("/nonexistent/x.toml"))
+
+
+def test_task_sized_defaults_come_from_the_robot(robot4, robot_delta):
+    """trajectory.center = home, amplitude = the paper's per axis kind, impedance.mode = position."""
+    import math
+
+    from ccrobot.experiments.build import impedance_modes
+
+    d = defaults()
+    assert d["trajectory.center"] == [] and d["trajectory.amplitude"] == []
+    assert d["impedance.mode"] == [] and d["environment.wall_normal"] == []
+    planar = trajectory_from_config(d, robot4)
+    # the planar robots' values of the old fixed defaults, bit for bit (eqs. 41-43)
+    assert planar.center.tolist() == [0.0, 0.4, math.pi / 2]
+    assert planar.amplitude.tolist() == [0.1, 0.1, math.pi / 20]
+    spatial = trajectory_from_config(d, robot_delta)
+    np.testing.assert_array_equal(spatial.center, robot_delta.home_pose)
+    assert spatial.amplitude.tolist() == [0.1, 0.1, 0.1]
+    assert impedance_modes(d, robot_delta) == ["position"] * 3
+    assert impedance_modes(d, robot4) == ["position"] * 3
+    given = d.with_overrides({"impedance.mode": ["position", "position", "force"]})
+    assert impedance_modes(given, robot_delta) == ["position", "position", "force"]
+    with pytest.raises(ConfigError, match=r"impedance.mode.*3 entries .* or none"):
+        impedance_modes(d.with_overrides({"impedance.mode": ["force"]}), robot_delta)
+    with pytest.raises(ConfigError, match="trajectory.center"):
+        trajectory_from_config(d, 3)  # the robot's default needs the robot
+    explicit = d.with_overrides(
+        {"trajectory.center": [0.0, 0.0, -0.5], "trajectory.amplitude": 0.01}
+    )
+    assert trajectory_from_config(explicit, 3).center.tolist() == [0.0, 0.0, -0.5]

@@ -84,7 +84,7 @@ def required_torque_ratio(cfg) -> float:
     """
     robot = robots_for(cfg)
     n = robot.n_task
-    traj = trajectory_from_config(cfg, n)
+    traj = trajectory_from_config(cfg, robot)
     Z = np.zeros((n, n))
     Me = Be = Ke = Z
     if cfg["environment.kind"] == "mass_spring_damper" and cfg["environment.attached"]:

@@ -43,7 +43,7 @@ def perturbed_run(cfg, dx, steps):
     robot = robots_for(cfg)
     n = robot.n_task
     plant = plant_from_config(cfg, robot)
-    ctrl = controller_from_config(cfg, robot, trajectory_from_config(cfg, n))
+    ctrl = controller_from_config(cfg, robot, trajectory_from_config(cfg, robot))
     plant.reset(robot.home_pose + dx, np.zeros(n))
     ctrl.reset(0.0, plant.measure())
     Tc = cfg.control_period

@@ -18,7 +18,7 @@ def _trajectory_dynamics(values_key: str, robot_name: str, n_samples: int):
 
     values = json.loads(values_key)
     robot = load_robot(robot_name)
-    traj = trajectory_from_config(ScenarioConfig(values), robot.n_task)
+    traj = trajectory_from_config(ScenarioConfig(values), robot)
     f = np.asarray(values["trajectory.frequency_hz"], dtype=float)
     period = 1.0 / float(np.max(f)) if np.max(f) > 0 else 1.0
     rows = []
