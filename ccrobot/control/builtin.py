@@ -21,8 +21,16 @@ from ccrobot.control.registry import (
     zero_gains,
 )
 from ccrobot.control.zero import ZeroController
+from ccrobot.errors import CcrobotError, ConfigError
 from ccrobot.keys import Key, vector
+from ccrobot.laws.metrics import ANGLE_COORDINATES, POSITION_COORDINATES
 from ccrobot.laws.nn import ABLATIONS
+from ccrobot.model.robot import RobotModel
+
+#: Values of ``controller.gravity_net``.
+GRAVITY_NET_CHOICES = ("auto", "on", "off")
+#: ``gravity_in_task``: task gravity below this fraction of the robot's weight counts as none.
+GRAVITY_RTOL = 1e-9
 
 #: ``controller.kv`` is shared by FL-PD and the NN (one definition).
 _KV = {
@@ -72,10 +80,18 @@ NN_KEYS: dict[str, Key] = {
         choices=("paper", "preprocessed"),
     ),
     "controller.angle_features": Key(
-        False, "bool", "NN: sin/cos of the yaw coordinate in the input"
+        False, "bool", "NN: sin/cos of the angle coordinates (roll pitch yaw present) in the input"
     ),
     "controller.partitioned": Key(
-        False, "bool", "NN: three 2-layer NNs (inertia, Coriolis, friction terms)"
+        False,
+        "bool",
+        "NN: one 2-layer NN per term of eq. (33): inertia, Coriolis, friction (and gravity, controller.gravity_net)",
+    ),
+    "controller.gravity_net": Key(
+        "auto",
+        "str",
+        "NN, partitioned: a fourth NN for the gravity term of eq. (33); auto = when gravity does work in the task on the nominal model (the Delta; not the planar robots, where it is zero)",
+        choices=GRAVITY_NET_CHOICES,
     ),
     "controller.ablation": Key(
         "none",
@@ -99,6 +115,43 @@ def build_pd(ctx: BuildContext) -> FLPDController:
     )
 
 
+def gravity_in_task(robot: RobotModel) -> bool:
+    """Whether gravity does work in the task of the nominal model: ``Ḡ(x) ≠ 0`` (paper eq. 33).
+
+    ``Ḡ`` is the task wrench at rest (``h̄(x, 0)``), evaluated at the home pose and at
+    a displaced pose (position axes + 0.2 L, angles + 0.1 rad, ``L`` the characteristic
+    length; a gravity equilibrium at home does not hide it); it counts when it exceeds
+    :data:`GRAVITY_RTOL` times the robot's weight. False for the planar robots (their
+    plane is horizontal), true for the Delta.
+    """
+    weight = float(np.linalg.norm(robot.gravity)) * sum(float(I.mass) for I in robot.model.inertias)
+    if not weight > 0:
+        return False
+    home = np.array(robot.home_pose, dtype=float)
+    step = np.array(
+        [
+            0.2 * robot.characteristic_length if c in POSITION_COORDINATES else 0.1
+            for c in robot.task_coordinates
+        ]
+    )
+    zero = np.zeros(robot.n_task)
+    configs = [robot.q_home]
+    try:
+        configs.append(robot.inverse_kinematics(home + step))
+    except CcrobotError:  # the displaced pose is out of reach: home alone decides
+        pass
+    for q in configs:
+        g_task = robot.task_dynamics(q, zero)[1]
+        if float(np.linalg.norm(g_task)) > GRAVITY_RTOL * weight:
+            return True
+    return False
+
+
+def angle_axes(robot: RobotModel) -> tuple[int, ...]:
+    """Task indices of the angle coordinates (``roll pitch yaw`` present)."""
+    return tuple(i for i, c in enumerate(robot.task_coordinates) if c in ANGLE_COORDINATES)
+
+
 def build_nn(ctx: BuildContext) -> NNImpedanceController:
     """The Lewis NN impedance controller from its ``controller.*`` keys."""
     cfg, robot = ctx.cfg, ctx.robot
@@ -106,12 +159,16 @@ def build_nn(ctx: BuildContext) -> NNImpedanceController:
     lam = vector(cfg["controller.lambda"], n, "controller.lambda")
     kv = vector(cfg["controller.kv"], n, "controller.kv")
     rho = vector(cfg["controller.rho"], n, "controller.rho")
-    mode = "partitioned" if cfg["controller.partitioned"] else cfg["controller.preprocess"]
-    angular = (
-        (robot.task_coordinates.index("yaw"),)
-        if cfg["controller.angle_features"] and "yaw" in robot.task_coordinates
-        else ()
-    )
+    partitioned = bool(cfg["controller.partitioned"])
+    mode = "partitioned" if partitioned else cfg["controller.preprocess"]
+    angular = angle_axes(robot) if cfg["controller.angle_features"] else ()
+    choice = cfg["controller.gravity_net"]
+    if choice == "on" and not partitioned:
+        raise ConfigError(
+            "controller.gravity_net = 'on' needs controller.partitioned = true "
+            "(a single network learns gravity with the rest of f)"
+        )
+    gravity = partitioned and (choice == "on" or (choice == "auto" and gravity_in_task(robot)))
     nn = NNConfig(
         n_hidden=int(cfg["controller.hidden"]),
         Lambda=tuple(lam),
@@ -124,6 +181,7 @@ def build_nn(ctx: BuildContext) -> NNImpedanceController:
         input_mode=mode,
         angular_coordinates=angular,
         ablation=str(cfg["controller.ablation"]),
+        gravity_net=gravity,
     )
     scale = vector(cfg["controller.task_scale"], n, "controller.task_scale")
     return NNImpedanceController(
@@ -201,4 +259,15 @@ for _ct in (
 ):
     register_controller(_ct, replace=True)
 
-__all__ = ["NN_KEYS", "PD_KEYS", "build_nn", "build_none", "build_pd", "nn_gains", "pd_gains"]
+__all__ = [
+    "GRAVITY_NET_CHOICES",
+    "NN_KEYS",
+    "PD_KEYS",
+    "angle_axes",
+    "build_nn",
+    "build_none",
+    "build_pd",
+    "gravity_in_task",
+    "nn_gains",
+    "pd_gains",
+]

@@ -84,18 +84,21 @@ cos x_d(ang)]``, length ``n + n_ang``.
 Partitioned network
 -------------------
 The function to learn (paper eq. 33) is
-``f = M̄(x)(ẍ_d + Λė) + V̄(x, ẋ)(ẋ_d + Λe) + F̄_r(ẋ) + Ḡ`` (``Ḡ = 0`` for
-the planar robots). :class:`PartitionedNN` has one two-layer net per term,
-each fed only the features its term depends on (all functions of the
+``f = M̄(x)(ẍ_d + Λė) + V̄(x, ẋ)(ẋ_d + Λe) + F̄_r(ẋ) + Ḡ(x)``. The paper's
+planar robot has ``Ḡ = 0`` ("the gravity part is zero as the manipulator is
+planar") and three networks; a task in which gravity does work (the Delta's
+``z``) gets the fourth. :class:`PartitionedNN` has one two-layer net per
+term, each fed only the features its term depends on (all functions of the
 paper's ``y``, so the boundedness argument is unchanged):
 
 * mass-matrix net:         ``[ẍ_d + Λė, p(x_d)]``
 * Coriolis/centrifugal net: ``[ẋ_d + Λe, ẋ_d, p(x_d)]``
 * friction net:            ``[ẋ_d]``
+* gravity net (``gravity=True``): ``[p(x_d)]``
 
 Their outputs are summed; each sub-network is tuned with (39)–(40) on its
-own input and the common ``r``; ``Ẑ`` is the block diagonal of all six
-weight matrices.
+own input and the common ``r``; ``Ẑ`` is the block diagonal of all their
+weight matrices. Every size follows the task dimension ``n``.
 """
 
 from __future__ import annotations
@@ -163,6 +166,8 @@ class NNConfig:
         input_mode: One of :data:`INPUT_MODES`.
         angular_coordinates: Task indices that are angles (fed as sin/cos).
         ablation: One of :data:`ccrobot.laws.nn.ABLATIONS` (``"none"``: the paper's law).
+        gravity_net: ``"partitioned"`` only: a fourth sub-network for the gravity
+            term ``Ḡ(x)`` of eq. (33) (the paper's planar robot needs none).
     """
 
     n_hidden: int = 10
@@ -176,6 +181,7 @@ class NNConfig:
     input_mode: str = "paper"
     angular_coordinates: tuple[int, ...] = ()
     ablation: str = "none"
+    gravity_net: bool = False
 
     def __post_init__(self) -> None:
         nh = self.n_hidden
@@ -201,6 +207,14 @@ class NNConfig:
         )
         if self.ablation not in ABLATIONS:
             raise ConfigError(f"ablation: got {self.ablation!r}; valid: {', '.join(ABLATIONS)}")
+        if not isinstance(self.gravity_net, (bool, np.bool_)):
+            raise ConfigError(f"gravity_net: got {self.gravity_net!r}; must be True or False")
+        object.__setattr__(self, "gravity_net", bool(self.gravity_net))
+        if self.gravity_net and self.input_mode != "partitioned":
+            raise ConfigError(
+                f"gravity_net: needs input_mode 'partitioned', got {self.input_mode!r} "
+                "(a single network learns gravity with the rest of f)"
+            )
 
     def lambda_vector(self, n: int) -> FloatArray:
         """``Λ`` as a per-axis vector, (n,)."""
@@ -442,7 +456,7 @@ class TwoLayerNN:
 
 
 class PartitionedNN:
-    """Sum of three two-layer nets, one per term of paper eq. (33).
+    """Sum of three (four with ``gravity``) two-layer nets, one per term of paper eq. (33).
 
     Expects ``y`` from :func:`build_input` with ``mode="partitioned"``:
     ``[ẍ_d + Λė (n), ẋ_d + Λe (n), p(x_d) (n_pose), ẋ_d (n)]``. See the
@@ -451,20 +465,28 @@ class PartitionedNN:
     Args:
         n_task: Task dimension ``n``.
         n_pose: Length of the pose block ``n + n_angular``.
-        n_hidden: Hidden neurons per sub-network, an int or a
-            ``(mass, coriolis, friction)`` triple.
+        n_hidden: Hidden neurons per sub-network, an int or one per sub-network
+            (``(mass, coriolis, friction[, gravity])``).
+        gravity: Add the gravity network (input ``p(x_d)``).
     """
 
-    NAMES = law.PARTITION_NAMES
-
-    def __init__(self, n_task: int, n_pose: int, n_hidden: int | Sequence[int] = 10) -> None:
+    def __init__(
+        self,
+        n_task: int,
+        n_pose: int,
+        n_hidden: int | Sequence[int] = 10,
+        gravity: bool = False,
+    ) -> None:
         if isinstance(n_task, bool) or not isinstance(n_task, (int, np.integer)) or n_task < 1:
             raise ConfigError(f"n_task: got {n_task!r}; must be an integer >= 1")
         if not isinstance(n_pose, (int, np.integer)) or n_pose < n_task:
             raise ConfigError(f"n_pose: got {n_pose!r}; must be an integer >= n_task ({n_task})")
-        nh = law.hidden_sizes(n_hidden, 3)
         n, p = int(n_task), int(n_pose)
-        self._index = tuple(np.array(i, dtype=np.intp) for i in law.partition_indices(n, p))
+        sets = law.partition_indices(n, p, bool(gravity))
+        nh = law.hidden_sizes(n_hidden, len(sets))
+        #: Sub-network names (order of the weight list).
+        self.names = law.PARTITION_NAMES[: len(sets)]
+        self._index = tuple(np.array(i, dtype=np.intp) for i in sets)
         self._n_in = 3 * n + p
         self._n_out = n
         self._nets = tuple(
@@ -481,13 +503,13 @@ class PartitionedNN:
 
     @property
     def networks(self) -> dict[str, TwoLayerNN]:
-        """Sub-networks by name (``mass``, ``coriolis``, ``friction``)."""
-        return dict(zip(self.NAMES, self._nets, strict=True))
+        """Sub-networks by name (``mass``, ``coriolis``, ``friction``[, ``gravity``])."""
+        return dict(zip(self.names, self._nets, strict=True))
 
     @property
     def input_indices(self) -> dict[str, NDArray[np.intp]]:
         """Indices of ``y`` fed to each sub-network (copies)."""
-        return {name: idx.copy() for name, idx in zip(self.NAMES, self._index, strict=True)}
+        return {name: idx.copy() for name, idx in zip(self.names, self._index, strict=True)}
 
     @property
     def weights(self) -> list[tuple[FloatArray, FloatArray]]:
@@ -528,11 +550,11 @@ class PartitionedNN:
             net.update(y[idx], r, dt, eta1, eta2, k)
 
     def squared_norm(self) -> float:
-        """Squared Frobenius norm of the block diagonal of all six weight matrices."""
+        """Squared Frobenius norm of the block diagonal of all the weight matrices."""
         return float(law.squared_norm(NUMPY, self.weights))
 
     def frobenius_norm(self) -> float:
-        """Frobenius norm of the block diagonal of all six weight matrices."""
+        """Frobenius norm of the block diagonal of all the weight matrices."""
         return math.sqrt(self.squared_norm())
 
 
@@ -556,7 +578,7 @@ def make_network(config: NNConfig, n_task: int) -> TwoLayerNN | PartitionedNN:
     n_in = input_size(n_task, config.input_mode, config.angular_coordinates)
     if config.input_mode == "partitioned":
         n_pose = n_task + len(config.angular_coordinates)
-        return PartitionedNN(n_task, n_pose, config.n_hidden)
+        return PartitionedNN(n_task, n_pose, config.n_hidden, config.gravity_net)
     return TwoLayerNN(n_in, config.n_hidden, n_task)
 
 

@@ -115,6 +115,7 @@ class NNImpedanceController:
             input_mode=cfg.input_mode,
             angular=cfg.angular_coordinates,
             ablation=cfg.ablation,
+            gravity=cfg.gravity_net,
         )
         self.distribute = TorqueDistributor(robot, redundancy)
         self.tracker = ConfigurationTracker(robot)

@@ -79,6 +79,7 @@ class ControllerSpec:
         nn_mode: One of :data:`ccrobot.laws.nn.INPUT_MODES`.
         nn_angular: Task indices fed as sin/cos.
         nn_ablation: One of :data:`ccrobot.laws.nn.ABLATIONS`.
+        nn_gravity: Partitioned NN with the gravity sub-network.
         distribution: The torque split's structural ``method``
             (:data:`ccrobot.laws.distribution.METHODS`).
     """
@@ -97,6 +98,7 @@ class ControllerSpec:
     law_key: str = ""
     distribution: str = "min_norm"
     nn_ablation: str = "none"
+    nn_gravity: bool = False
 
     def __post_init__(self) -> None:
         if self.kind not in ("pd", "nn", "none", "law"):
@@ -123,12 +125,15 @@ class ControllerSpec:
             self.law_key,
             self.distribution,
             self.nn_ablation,
+            self.nn_gravity,
         )
 
 
 def _nn_template(spec: ControllerSpec, n: int) -> NNParams:
     """The NN law's parameter structure of ``spec`` (zero gains)."""
-    return NNParams.template(n, spec.nn_hidden, spec.nn_mode, spec.nn_angular, spec.nn_ablation)
+    return NNParams.template(
+        n, spec.nn_hidden, spec.nn_mode, spec.nn_angular, spec.nn_ablation, spec.nn_gravity
+    )
 
 
 def controller_parameters(layout: Layout, robot: RobotModel, spec: ControllerSpec) -> None:

@@ -188,6 +188,7 @@ def engine_spec(cfg: ScenarioConfig, robot: RobotModel, plant: Any, controller: 
             nn.input_mode,
             tuple(nn.angular_coordinates),
             nn_ablation=nn.ablation,
+            nn_gravity=nn.gravity_net,
         )
     elif ct.engine == "law":
         state = controller.law_state()

@@ -42,8 +42,14 @@ its sine and cosine):
 ``"preprocessed"`` ``y = [ẋ_d + Λe, ẍ_d + Λė, p(x_d), ẋ_d, ẍ_d]``
 ``"partitioned"``  ``y = [ẍ_d + Λė, ẋ_d + Λe, p(x_d), ẋ_d]``, three
                    sub-networks (mass, Coriolis, friction) on the index sets
-                   of :func:`subnetwork_inputs`, outputs summed
+                   of :func:`subnetwork_inputs`, outputs summed; with
+                   ``gravity`` a fourth (gravity, on ``p(x_d)``) for a task in
+                   which gravity does work (the paper's planar robot has none)
 =================  ==========================================================
+
+Every size follows the task: ``n = n_task`` inputs per block, ``n_task``
+outputs, ``p(x)`` with one sine and cosine per angle coordinate listed in
+``angular`` (any of ``roll pitch yaw``).
 """
 
 from __future__ import annotations
@@ -66,8 +72,9 @@ INPUT_MODES = ("paper", "preprocessed", "partitioned")
 #: frozen at ``ρ Z_M`` (instead of ``ρ (‖Ẑ‖_F + Z_M)``).
 ABLATIONS = ("none", "no_fhat", "fixed_robust_gain")
 
-#: Names of the sub-networks of the ``"partitioned"`` mode (paper eq. 33 terms).
-PARTITION_NAMES = ("mass", "coriolis", "friction")
+#: Names of the sub-networks of the ``"partitioned"`` mode (paper eq. 33 terms); the
+#: gravity network is the fourth, present only with ``NNParams.gravity``.
+PARTITION_NAMES = ("mass", "coriolis", "friction", "gravity")
 
 #: Largest exponent of :func:`sigmoid` (``e^{700}`` is finite in double precision).
 SIGMOID_EXP_LIMIT = 700.0
@@ -96,27 +103,43 @@ def input_size(n_task: int, mode: str = "paper", angular: Sequence[int] = ()) ->
     return (3 if mode == "partitioned" else 4) * n_task + n_pose
 
 
+def _check_gravity(mode: str, gravity: bool) -> None:
+    if gravity and mode != "partitioned":
+        raise ConfigError(
+            f"gravity: a gravity sub-network needs the partitioned mode, got mode {mode!r} "
+            "(a single network learns gravity with the rest of f)"
+        )
+
+
 def subnetwork_inputs(
-    n_task: int, mode: str, angular: Sequence[int] = ()
+    n_task: int, mode: str, angular: Sequence[int] = (), gravity: bool = False
 ) -> tuple[tuple[int, ...], ...]:
     """Indices of ``y`` fed to each sub-network: one set (all of ``y``) unless partitioned.
 
     Partitioned (order of :data:`PARTITION_NAMES`): mass ``[ẍ_d + Λė, p(x_d)]``,
-    Coriolis ``[ẋ_d + Λe, ẋ_d, p(x_d)]``, friction ``[ẋ_d]``.
+    Coriolis ``[ẋ_d + Λe, ẋ_d, p(x_d)]``, friction ``[ẋ_d]`` and, with
+    ``gravity``, gravity ``[p(x_d)]`` (paper eq. 33: ``Ḡ`` depends on the pose only).
     """
+    _check_gravity(mode, gravity)
     if mode != "partitioned":
         return (tuple(range(input_size(n_task, mode, angular))),)
-    return partition_indices(n_task, n_task + len(angular))
+    return partition_indices(n_task, n_task + len(angular), gravity)
 
 
-def partition_indices(n_task: int, n_pose: int) -> tuple[tuple[int, ...], ...]:
-    """The partitioned sub-networks' index sets for a pose block of length ``n_pose``."""
+def partition_indices(
+    n_task: int, n_pose: int, gravity: bool = False
+) -> tuple[tuple[int, ...], ...]:
+    """The partitioned sub-networks' index sets for a pose block of length ``n_pose``.
+
+    Three sets (mass, Coriolis, friction), four with ``gravity`` (the pose block).
+    """
     n = n_task
     acc = tuple(range(0, n))
     vel_ref = tuple(range(n, 2 * n))
     pose = tuple(range(2 * n, 2 * n + n_pose))
     vel = tuple(range(2 * n + n_pose, 3 * n + n_pose))
-    return (acc + pose, vel_ref + vel + pose, vel)
+    sets = (acc + pose, vel_ref + vel + pose, vel)
+    return sets + ((pose,) if gravity else ())
 
 
 def hidden_sizes(n_hidden: int | Sequence[int], n_nets: int) -> tuple[int, ...]:
@@ -143,10 +166,12 @@ class NNParams:
         eta2: Output-layer learning rate ``η2`` (0 freezes ``Ŵ``).
         k: e-modification gain.
         n_task: Task dimension.
-        n_hidden: Hidden neurons (per sub-network when partitioned: an int or a triple).
+        n_hidden: Hidden neurons (per sub-network when partitioned: an int or one per
+            sub-network).
         input_mode: One of :data:`INPUT_MODES`.
         angular: Task indices fed as sine and cosine.
         ablation: One of :data:`ABLATIONS` (what of the learning reaches the force).
+        gravity: Partitioned only: a fourth sub-network for the gravity term ``Ḡ``.
     """
 
     Lambda: Any = runtime()
@@ -162,9 +187,11 @@ class NNParams:
     input_mode: str = structural(default="paper")
     angular: tuple[int, ...] = structural(default=())
     ablation: str = structural(default="none")
+    gravity: bool = structural(default=False)
 
     def __post_init__(self) -> None:
         _check_ablation(self.ablation)
+        _check_gravity(self.input_mode, self.gravity)
 
     @staticmethod
     def template(
@@ -173,6 +200,7 @@ class NNParams:
         input_mode: str = "paper",
         angular: Sequence[int] = (),
         ablation: str = "none",
+        gravity: bool = False,
     ) -> NNParams:
         """Zero gains of the right shapes for this structure (slot layout)."""
         z = np.zeros(n_task)
@@ -180,12 +208,25 @@ class NNParams:
             n_hidden if isinstance(n_hidden, (int, np.integer)) else tuple(int(h) for h in n_hidden)
         )
         return NNParams(
-            z, z, z, z, 0.0, 0.0, 0.0, 0.0, int(n_task), nh, input_mode, tuple(angular), ablation
+            z,
+            z,
+            z,
+            z,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            int(n_task),
+            nh,
+            input_mode,
+            tuple(angular),
+            ablation,
+            bool(gravity),
         )
 
     def subnetworks(self) -> tuple[tuple[int, ...], ...]:
         """:func:`subnetwork_inputs` of this structure."""
-        return subnetwork_inputs(self.n_task, self.input_mode, self.angular)
+        return subnetwork_inputs(self.n_task, self.input_mode, self.angular, self.gravity)
 
     def weight_shapes(self) -> list[tuple[tuple[int, int], tuple[int, int]]]:
         """``(V̂ shape, Ŵ shape)`` of every sub-network."""

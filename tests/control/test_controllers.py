@@ -21,6 +21,7 @@ from ccrobot.control.flpd import FLPDConfig, FLPDController
 from ccrobot.control.nn import NNConfig
 from ccrobot.control.nn_impedance import NNImpedanceConfig, NNImpedanceController
 from ccrobot.control.redundancy import resolve_redundancy
+from ccrobot.errors import ConfigError
 from ccrobot.experiments.build import controller_from_config, robots_for
 from ccrobot.experiments.config import load_scenario
 from ccrobot.experiments.runner import run_scenario
@@ -310,3 +311,57 @@ def test_bounded_distribution_respects_the_limits_when_the_wrench_is_infeasible(
     assert not ctrl.distribute.qp_exact
     assert np.all(np.abs(tau) <= robot4.effort_limit + 1e-9)
     assert np.linalg.norm(J.T @ tau - F) < np.linalg.norm(F)
+
+
+# ------------------------------------------------------------------ spatial tasks
+def test_gravity_in_task_is_zero_on_the_planar_robots_only(robot4, robot3, five_bar, robot_delta):
+    """Paper: 'the gravity part is zero as the manipulator is planar'; the Delta carries its weight on z."""
+    from ccrobot.control.builtin import gravity_in_task
+
+    assert not gravity_in_task(robot4) and not gravity_in_task(robot3)
+    assert not gravity_in_task(five_bar)
+    assert gravity_in_task(robot_delta)
+    g = robot_delta.task_dynamics(robot_delta.q_home, np.zeros(3))[1]
+    assert abs(g[0]) < 1e-12 and abs(g[1]) < 1e-12 and 8.0 < g[2] < 10.0  # [N] along +z
+
+
+@pytest.mark.parametrize(
+    ("scenario", "choice", "nets"),
+    [
+        ("delta_pd", "auto", 4),
+        ("delta_pd", "off", 3),
+        ("nn_tuned", "auto", 3),  # planar: the paper's three networks, unchanged
+        ("nn_tuned", "on", 4),
+    ],
+)
+def test_partitioned_nn_gains_a_gravity_network_where_gravity_acts(scenario, choice, nets):
+    over = {
+        "controller.type": "nn",
+        "controller.partitioned": True,
+        "controller.gravity_net": choice,
+    }
+    cfg = load_scenario(scenario, over)
+    robot = robots_for(cfg)
+    ctrl = controller_from_config(cfg, robot, trajectory_from_config(cfg, robot))
+    n = robot.n_task
+    assert len(ctrl.params.weight_shapes()) == nets and ctrl.params.gravity == (nets == 4)
+    assert all(sw[1] == n for _, sw in ctrl.params.weight_shapes())  # outputs: one per task axis
+    assert ctrl.net.n_in == 4 * n  # [ẍ_d + Λė, ẋ_d + Λe, p(x_d), ẋ_d], no angle on these tasks
+    single = load_scenario(scenario, {**over, "controller.partitioned": False})
+    if choice == "on":
+        with pytest.raises(ConfigError, match="gravity_net.*partitioned"):
+            controller_from_config(single, robot, trajectory_from_config(single, robot))
+    else:  # auto / off without partitioning: one network, no gravity part
+        one = controller_from_config(single, robot, trajectory_from_config(single, robot))
+        assert len(one.params.weight_shapes()) == 1 and not one.params.gravity
+
+
+def test_angle_features_cover_every_angle_coordinate(robot4, robot_delta):
+    """sin/cos of roll, pitch and yaw wherever present: yaw on the 4RRR, none on the Delta."""
+    from types import SimpleNamespace
+
+    from ccrobot.control.builtin import angle_axes
+
+    assert angle_axes(robot4) == (2,) and angle_axes(robot_delta) == ()
+    assert angle_axes(SimpleNamespace(task_coordinates=("roll", "pitch"))) == (0, 1)
+    assert angle_axes(SimpleNamespace(task_coordinates=("x", "z", "pitch", "yaw"))) == (2, 3)

@@ -310,14 +310,19 @@ def test_build_input_layouts():
         build_input(e, ed, xd, vd, ad, lam, out=np.empty(3))
 
 
-def test_partitioned_network_sums_three_independently_tuned_nets():
+@pytest.mark.parametrize("gravity", [False, True])
+def test_partitioned_network_sums_independently_tuned_nets(gravity):
+    """Three nets (the paper's planar robot), four with the gravity net (input p(x_d) only)."""
     rng = np.random.default_rng(10)
     n, n_pose = 3, 4
-    pnn = PartitionedNN(n, n_pose, n_hidden=(5, 6, 4))
+    pnn = PartitionedNN(n, n_pose, n_hidden=(5, 6, 4, 3)[: 3 + gravity], gravity=gravity)
     idx = pnn.input_indices
     np.testing.assert_array_equal(idx["mass"], [0, 1, 2, 6, 7, 8, 9])
     np.testing.assert_array_equal(idx["coriolis"], [3, 4, 5, 10, 11, 12, 6, 7, 8, 9])
     np.testing.assert_array_equal(idx["friction"], [10, 11, 12])
+    assert pnn.names == ("mass", "coriolis", "friction", "gravity")[: 3 + gravity]
+    if gravity:
+        np.testing.assert_array_equal(idx["gravity"], [6, 7, 8, 9])
     nets = pnn.networks
     twins = {}
     for name, net in nets.items():
@@ -337,6 +342,15 @@ def test_partitioned_network_sums_three_independently_tuned_nets():
     norm = math.sqrt(sum(twins[m].frobenius_norm() ** 2 for m in nets))
     assert pnn.frobenius_norm() == pytest.approx(norm, rel=1e-14)
     assert isinstance(make_network(NNConfig(), 3), TwoLayerNN)
+    cfg = NNConfig(input_mode="partitioned", gravity_net=gravity)
+    assert len(make_network(cfg, 3).weights) == 3 + gravity
+
+
+def test_gravity_net_needs_the_partitioned_mode():
+    with pytest.raises(ConfigError, match="gravity_net.*partitioned"):
+        NNConfig(input_mode="preprocessed", gravity_net=True)
+    with pytest.raises(ConfigError, match="gravity_net"):
+        NNConfig(input_mode="partitioned", gravity_net="yes")
 
 
 def test_learning_improves_on_the_robust_pd_for_a_one_axis_plant():

@@ -17,6 +17,7 @@ from ccrobot.laws.nn import (
     net_update,
     nn_input,
     nn_task_force,
+    partition_indices,
     subnetwork_inputs,
     weight_derivatives,
 )
@@ -24,7 +25,7 @@ from ccrobot.laws.nn import (
 from .sx import assert_agree, sx_evaluate
 
 
-def random_params(rng, n, mode, angular, n_hidden=4, eta=(50.0, 10.0), k=0.1):
+def random_params(rng, n, mode, angular, n_hidden=4, eta=(50.0, 10.0), k=0.1, gravity=False):
     return NNParams(
         Lambda=rng.uniform(1.0, 100.0, n),
         Kv=rng.uniform(1.0, 20.0, n),
@@ -38,6 +39,7 @@ def random_params(rng, n, mode, angular, n_hidden=4, eta=(50.0, 10.0), k=0.1):
         n_hidden=n_hidden,
         input_mode=mode,
         angular=tuple(angular),
+        gravity=gravity,
     )
 
 
@@ -64,20 +66,25 @@ def task_force_flat(n_nets):
 
 
 @pytest.mark.parametrize(
-    ("n", "mode", "angular"),
+    ("n", "mode", "angular", "gravity"),
     [
-        (3, "paper", ()),
-        (3, "preprocessed", ()),
-        (3, "preprocessed", (2,)),
-        (3, "partitioned", (2,)),
-        (2, "paper", ()),
-        (2, "partitioned", ()),
+        (3, "paper", (), False),
+        (3, "preprocessed", (), False),
+        (3, "preprocessed", (2,), False),
+        (3, "partitioned", (2,), False),
+        (2, "paper", (), False),
+        (2, "partitioned", (), False),
+        (3, "partitioned", (), True),  # the Delta (x y z) with its gravity network
+        (2, "preprocessed", (0, 1), False),  # an ankle (roll pitch): both angles as sin/cos
+        (2, "partitioned", (0, 1), True),
     ],
 )
-def test_task_force_and_weight_update_agree(n, mode, angular):
-    rng = np.random.default_rng(len(mode) + 10 * n + len(angular))
-    p = random_params(rng, n, mode, angular, n_hidden=(3, 4, 2) if mode == "partitioned" else 4)
-    n_nets = len(subnetwork_inputs(n, mode, angular))
+def test_task_force_and_weight_update_agree(n, mode, angular, gravity):
+    rng = np.random.default_rng(len(mode) + 10 * n + len(angular) + 100 * gravity)
+    hidden = (3, 4, 2, 3)[: 3 + gravity] if mode == "partitioned" else 4
+    p = random_params(rng, n, mode, angular, n_hidden=hidden, gravity=gravity)
+    n_nets = len(subnetwork_inputs(n, mode, angular, gravity))
+    assert n_nets == (3 + gravity if mode == "partitioned" else 1)
     law = task_force_flat(n_nets)
     for trial in range(4):
         weights = random_weights(rng, p) if trial else p.zero_weights()
@@ -180,3 +187,34 @@ def test_ablations_agree_and_change_only_the_force(ablation):
 def test_unknown_ablation_is_rejected():
     with pytest.raises(ConfigError, match="ablation"):
         NNParams.template(3, ablation="nothing")
+
+
+def test_gravity_network_sees_the_pose_only():
+    """Paper eq. (33): Ḡ(x) depends on the pose; the fourth set is the p(x_d) block, sized by the task."""
+    for n, ang in ((3, ()), (2, (0, 1)), (6, (3, 4, 5))):
+        n_pose = n + len(ang)
+        sets = partition_indices(n, n_pose, gravity=True)
+        assert len(sets) == 4 and sets[:3] == partition_indices(n, n_pose)
+        assert sets[3] == tuple(range(2 * n, 2 * n + n_pose))
+        p = NNParams.template(n, (5, 5, 5, 7), "partitioned", ang, gravity=True)
+        assert p.weight_shapes()[3] == ((n_pose + 1, 7), (8, n))
+        assert input_size(n, "partitioned", ang) == 3 * n + n_pose
+    with pytest.raises(ConfigError, match="partitioned"):
+        NNParams.template(3, 10, "preprocessed", (), gravity=True)
+
+
+def test_gravity_network_learns_a_constant_load():
+    """A constant task load (the Delta's weight on z) is what the gravity net can represent:
+    with weights that output it and zero elsewhere, F is that load plus the robust PD."""
+    rng = np.random.default_rng(7)
+    p = random_params(rng, 3, "partitioned", (), n_hidden=2, gravity=True)
+    weights = p.zero_weights()
+    load = np.array([0.0, 0.0, 8.86])
+    V, W = weights[3]
+    W = W.copy()
+    W[0] = load  # the hidden bias row: a constant output
+    weights[3] = (V, W)
+    x = xc = rng.normal(size=3)
+    F, _, sig = nn_task_force(NUMPY, p, weights, x, np.zeros(3), xc, np.zeros(3), np.zeros(3), 1e-3)
+    np.testing.assert_allclose(sig["f_hat"], load, rtol=1e-15)
+    np.testing.assert_allclose(F, p.scale * load, rtol=1e-15)  # r = 0: no feedback
