@@ -4,10 +4,11 @@
 
 * ``comparison.md``: a Markdown table, one column per run, one row per metric
   (the lowest error of each error row in bold), followed by the figures;
-* ``position_error.png``: ``‖(x, y) − (x_c, y_c)‖`` [mm] over time (and
-  ``ψ − ψ_c`` [mrad] for robots with a yaw coordinate);
+* ``position_error.png``: ``‖p − p_c‖`` over the position axes present
+  (``x y z``) [mm] over time, and ``‖θ − θ_c‖`` over the angle axes present
+  (``roll pitch yaw``; ``ψ − ψ_c`` on a planar robot) [mrad] where there are any;
 * ``force.png``: the contact force ``F`` (the force on the environment) per
-  in-plane task axis [N], with the force set-point dashed where force control is on.
+  position axis present [N], with the force set-point dashed where force control is on.
 """
 
 from __future__ import annotations
@@ -138,33 +139,49 @@ def metrics_table(runs: Sequence[RunResult], labels: Sequence[str]) -> str:
     return "\n".join(rows) + "\n"
 
 
-def _task_index(run: RunResult, coord: str) -> int | None:
+_POSITION = ("x", "y", "z")
+_ANGLES = ("roll", "pitch", "yaw")
+
+
+def _task_indices(run: RunResult) -> dict[str, int]:
+    """Task index of every coordinate of the run's robot."""
     from ccrobot.model.loader import load_scenario_robot
 
-    coords = load_scenario_robot(run.config).task_coordinates
-    return coords.index(coord) if coord in coords else None
+    return {c: i for i, c in enumerate(load_scenario_robot(run.config).task_coordinates)}
 
 
 def _figures(runs: Sequence[RunResult], labels: Sequence[str], out_dir: Path) -> tuple[Path, Path]:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    idx = [{c: _task_index(r, c) for c in ("x", "y", "yaw")} for r in runs]
-    has_yaw = any(i["yaw"] is not None for i in idx)
-    fig = Figure(figsize=(8, 5.5 if has_yaw else 3.4), layout="constrained")
+    idx = [_task_indices(r) for r in runs]
+    kinds = [
+        (names, unit)
+        for names, unit in ((_POSITION, "mm"), (_ANGLES, "mrad"))
+        if any(c in ix for ix in idx for c in names)
+    ]
+    fig = Figure(figsize=(8, 2.1 + 2.2 * len(kinds)), layout="constrained")
     FigureCanvasAgg(fig)
-    axes = fig.subplots(2 if has_yaw else 1, 1, sharex=True, squeeze=False)[:, 0]
+    axes = fig.subplots(len(kinds), 1, sharex=True, squeeze=False)[:, 0]
     for r, lab, ix in zip(runs, labels, idx, strict=True):
         t, x, xc = r.log["t"], r.log["x"], r.log["xc"]
-        pos = [i for i in (ix["x"], ix["y"]) if i is not None]
-        axes[0].plot(t, 1000 * np.linalg.norm(x[:, pos] - xc[:, pos], axis=1), lw=1.2, label=lab)
-        if has_yaw and ix["yaw"] is not None:
-            j = ix["yaw"]
-            axes[1].plot(t, 1000 * (x[:, j] - xc[:, j]), lw=1.2, label=lab)
-    axes[0].set_ylabel("‖(x, y) − (x_c, y_c)‖ [mm]")
-    axes[0].set_title("Position error against the commanded trajectory", fontsize=10)
-    if has_yaw:
-        axes[1].set_ylabel("ψ − ψ_c [mrad]")
+        for ax, (names, _) in zip(axes, kinds, strict=True):
+            sel = [ix[c] for c in names if c in ix]
+            if not sel:
+                continue
+            if len(sel) == 1 and names is _ANGLES:  # one angle: its signed error
+                e = x[:, sel[0]] - xc[:, sel[0]]
+            else:
+                e = np.linalg.norm(x[:, sel] - xc[:, sel], axis=1)
+            ax.plot(t, 1000 * e, lw=1.2, label=lab)
+    for ax, (names, unit) in zip(axes, kinds, strict=True):
+        present = [c for c in names if any(c in ix for ix in idx)]
+        if names is _ANGLES and len(present) == 1:
+            sym = {"roll": "φ", "pitch": "θ", "yaw": "ψ"}[present[0]]
+            ax.set_ylabel(f"{sym} − {sym}_c [{unit}]")
+        else:
+            ax.set_ylabel(f"‖e‖ on {' '.join(present)} [{unit}]")
+    axes[0].set_title("Tracking error against the commanded trajectory", fontsize=10)
     axes[-1].set_xlabel("t [s]")
     for ax in axes:
         ax.grid(True, alpha=0.3)
@@ -172,21 +189,22 @@ def _figures(runs: Sequence[RunResult], labels: Sequence[str], out_dir: Path) ->
     p_pos = out_dir / POSITION_PNG
     fig.savefig(p_pos, dpi=110)
 
-    fig = Figure(figsize=(8, 5.5), layout="constrained")
+    force_axes = [c for c in _POSITION if any(c in ix for ix in idx)] or ["x"]
+    fig = Figure(figsize=(8, 0.6 + 2.45 * len(force_axes)), layout="constrained")
     FigureCanvasAgg(fig)
-    axes = fig.subplots(2, 1, sharex=True)
+    axes = fig.subplots(len(force_axes), 1, sharex=True, squeeze=False)[:, 0]
     for r, lab, ix in zip(runs, labels, idx, strict=True):
         t, F = r.log["t"], r.log["F"]
         fd = r.log.get("Fd")
         modes = list(r.config["impedance.mode"]) if r.config["impedance.enabled"] else []
-        for ax, c in zip(axes, ("x", "y"), strict=True):
-            i = ix[c]
+        for ax, c in zip(axes, force_axes, strict=True):
+            i = ix.get(c)
             if i is None:
                 continue
             (line,) = ax.plot(t, F[:, i], lw=1.2, label=lab)
             if fd is not None and i < len(modes) and modes[i] == "force":
                 ax.plot(t, fd[:, i], "--", color=line.get_color(), lw=1.0, label=f"{lab}: F_d")
-    for ax, c in zip(axes, ("x", "y"), strict=True):
+    for ax, c in zip(axes, force_axes, strict=True):
         ax.set_ylabel(f"F_{c} [N]")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)

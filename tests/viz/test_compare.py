@@ -110,3 +110,17 @@ def test_animate_script(two_runs, tmp_path):
     out = tmp_path / "a.html"
     assert mod.main([str(two_runs[1]), "--html", str(out), "--fps", "10"]) == 0
     assert out.stat().st_size > 100_000 and "leg1_proximal" in out.read_text()
+
+
+def test_compare_a_planar_and_a_spatial_run(two_runs, tmp_path):
+    """Axes of every run present: the Delta's z error and F_z next to the planar run's x y ψ."""
+    delta = write_run(
+        run_scenario(load_scenario("delta_nn", {"duration": 0.2, "metrics.eval_start": 0.1})),
+        tmp_path / "delta_nn",
+    )
+    md = compare_runs([two_runs[0], delta], tmp_path / "cmp").read_text()
+    z = row(md, "rms_error_z_m")
+    assert z[0] == "–" and float(z[1].strip("*")) > 0  # planar: no z; Delta: measured
+    assert row(md, "rms_orientation_error_rad")[1] == "–"  # the Delta has no angle axis
+    for name in (POSITION_PNG, FORCE_PNG):
+        assert (tmp_path / "cmp" / name).read_bytes().startswith(PNG_MAGIC)
