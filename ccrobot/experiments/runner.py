@@ -69,6 +69,7 @@ from ccrobot.laws.metrics import (
     finish,
     initial_accumulators,
 )
+from ccrobot.laws.metrics import axis_metric_key as axis_metric_key  # re-export (report layer)
 from ccrobot.laws.xp import NUMPY
 from ccrobot.model.robot import RobotModel
 

@@ -596,6 +596,178 @@ def _variants(R: Results, claims: list[dict[str, Any]]) -> list:
     ]
 
 
+#: Row labels of the spatial comparison by run role (``RunSpec.params["role"]``).
+_SPATIAL_ROLES = {
+    "pd": "FL-PD",
+    "nn": "NN (the paper's single network)",
+    "frozen": "NN frozen twin (η1 = η2 = 0: the robust PD it starts as)",
+    "partitioned": "NN partitioned (one network per term of eq. 33, gravity network where gravity acts)",
+}
+
+
+def _controlled_rms(o: Any, axes: list[int], task: tuple[str, ...]) -> float | None:
+    """RMS of ``‖x − x_c‖`` over ``axes`` from the per-axis metrics (``None`` without a result)."""
+    from ccrobot.experiments.runner import axis_metric_key
+
+    vals = [o.metric(axis_metric_key(task[i])) for i in axes]
+    if not axes or any(v is None for v in vals):
+        return None
+    return math.sqrt(sum(v * v for v in vals))
+
+
+def _zero_weight_stiffness(cfg: Any, n: int) -> np.ndarray:
+    """The NN at zero weights, per axis: ``(K_v + ρ Z_M) Λ s²`` [N/m, N m/rad]."""
+    from ccrobot.experiments.config import vector
+
+    kv, rho, lam, s = (
+        vector(cfg[k], n, k)
+        for k in ("controller.kv", "controller.rho", "controller.lambda", "controller.task_scale")
+    )
+    return (kv + rho * float(cfg["controller.zm"])) * lam * s**2
+
+
+def _flpd_stiffness(cfg: Any, robot: Any) -> np.ndarray:
+    """FL-PD at home, per axis: ``diag(M̄) K_p`` [N/m, N m/rad] (the nominal model)."""
+    from ccrobot.experiments.config import vector
+
+    n = robot.n_task
+    Mbar = robot.task_dynamics(robot.q_home, np.zeros(n))[0]
+    return np.diag(Mbar) * vector(cfg["controller.kp"], n, "controller.kp")
+
+
+def _spatial_pair(R: Results, pd: str, nn: str) -> list:
+    """One robot's FL-PD vs NN comparison: the table, the figure, the numbers; missing runs say so."""
+    from ccrobot.experiments.runner import axis_metric_key
+    from ccrobot.model.loader import load_scenario_robot
+    from ccrobot.report.runset import SPATIAL_VARIANTS
+
+    names = [pd, nn, *(f"{nn}_{k}" for k in SPATIAL_VARIANTS)]
+    present = [n for n in names if R[n] is not None]
+    absent = [n for n in (pd, nn) if R[n] is None]
+    head = f"{pd} vs {nn}"
+    if not present:
+        return [Para(f"{head}: not run in this set.")]
+    blocks: list = []
+    if absent:
+        blocks.append(Para(f"{head}: {', '.join(absent)} not run in this set."))
+    ref = R[nn] or R[pd]
+    cfg = ref.config
+    robot = load_scenario_robot(cfg)
+    task = robot.task_coordinates
+    axes = F.controlled_axes(cfg)
+    pos, ang, force = axes["position"], axes["angle"], axes["force"]
+    fd_axis = force[0] if force else None
+    pos_names = " ".join(task[i] for i in pos)
+    ang_names = " ".join(task[i] for i in ang)
+    header = ["run", "controller", "status", "window"]
+    header += [f"RMS error on {pos_names} [mm]"] if pos else []
+    header += [f"RMS error on {ang_names} [mrad]"] if ang else []
+    header += ["RMS error per axis [mm, mrad]"]
+    if fd_axis is not None:
+        header += [f"RMS force error on {task[fd_axis]} [N]", "mean force [N]"]
+    header += ["max |τ| [N m]", "saturation events"]
+    rows = []
+    for n in present:
+        o = R[n]
+        m = o.metrics or {}
+        per_axis = ", ".join(
+            f"{c} {fmt(None if (v := o.metric(axis_metric_key(c))) is None else 1e3 * v)}"
+            for c in task
+        )
+        row = [
+            n,
+            _SPATIAL_ROLES.get(o.spec.params.get("role", ""), o.config["controller.type"]),
+            o.status,
+            _window_text(R, n),
+        ]
+        for idx in (pos, ang):
+            if idx:
+                e = _controlled_rms(o, idx, task)
+                row.append(fmt(None if e is None else 1e3 * e))
+        row.append(per_axis)
+        if fd_axis is not None:
+            row += [fmt(o.metric("rms_force_error_N")), fmt(o.metric("mean_force_N"))]
+        row += [fmt(m.get("max_torque_Nm")), fmt(m.get("saturation_events"))]
+        rows.append(row)
+    table = Table(header, rows)
+    # the measured comparison and the gains that explain it
+    o_pd, o_nn = R[pd], R[nn]
+    parts = []
+    if o_pd is not None and o_nn is not None:
+        for names_k, idx, unit in ((pos_names, pos, "mm"), (ang_names, ang, "mrad")):
+            a, b = _controlled_rms(o_pd, idx, task), _controlled_rms(o_nn, idx, task)
+            if idx and a is not None and b is not None:
+                parts.append(
+                    f"RMS error on {names_k}: FL-PD {fmt(1e3 * a)} {unit}, NN {fmt(1e3 * b)} "
+                    f"{unit} (NN / FL-PD {fmt(b / a if a > 0 else None)})"
+                )
+        if fd_axis is not None:
+            fa, fb = o_pd.metric("rms_force_error_N"), o_nn.metric("rms_force_error_N")
+            fd = float(np.asarray(o_nn.config["impedance.Fd"], dtype=float).ravel()[fd_axis])
+            parts.append(
+                f"RMS force error on {task[fd_axis]} (F_d = {fmt(fd)} N): FL-PD {fmt(fa)} N "
+                f"(mean {fmt(o_pd.metric('mean_force_N'))} N), NN {fmt(fb)} N (mean "
+                f"{fmt(o_nn.metric('mean_force_N'))} N)"
+            )
+        frozen = R[f"{nn}_frozen"]
+        if frozen is not None and pos:
+            ef, en = _controlled_rms(frozen, pos, task), _controlled_rms(o_nn, pos, task)
+            if ef is not None and en is not None and en > 0:
+                parts.append(
+                    f"learning: the frozen twin's error on {pos_names} is {fmt(ef / en)}× the NN's"
+                )
+        k_nn = _zero_weight_stiffness(o_nn.config, robot.n_task)
+        k_pd = _flpd_stiffness(o_pd.config, robot)
+        gains = (
+            "zero-weight NN stiffness (K_v + ρ Z_M) Λ per axis "
+            + ", ".join(f"{c} {v:.4g}" for c, v in zip(task, k_nn, strict=True))
+            + "; FL-PD diag(M̄) K_p at home "
+            + ", ".join(f"{c} {v:.4g}" for c, v in zip(task, k_pd, strict=True))
+            + " [N/m, N m/rad]"
+        )
+        if fd_axis is not None and k_pd[fd_axis] < k_nn[fd_axis]:
+            gains += (
+                f" (on {task[fd_axis]} the contact force deflects the softer FL-PD loop from "
+                "x_c, and the filter's proportional force correction leaves part of that in "
+                "the force)"
+            )
+        parts.append(gains)
+    env = cfg["environment.kind"]
+    controlled = " ".join(task[i] for i in (*pos, *ang))
+    caption = (
+        f"{robot.name} (task {' '.join(task)}): position-controlled {controlled}"
+        + (f", force-controlled {task[fd_axis]}" if fd_axis is not None else "")
+        + f"; environment {env}; error against the commanded x_c. "
+        + ("; ".join(p for p in parts if p) + "." if parts else "")
+    )
+    fig = F.spatial_pair(R, present)
+    blocks += _fig(f"spatial_{nn}", fig, caption, "no run of the pair has a result")
+    if fig is None:
+        blocks.append(Para(caption))
+    blocks.append(table)
+    return blocks
+
+
+def _spatial(R: Results) -> list:
+    """The section "Beyond the paper: spatial robots" (every pair of ``SPATIAL_PAIRS``)."""
+    from ccrobot.report.runset import SPATIAL_PAIRS
+
+    blocks: list = [
+        Para(
+            "Beyond the paper: no claim of the paper is attached to these runs (its robot is "
+            "planar, its gravity part zero; the thresholds of claims.json do not judge them). "
+            "Each robot repeats the FL-PD vs NN comparison on equal terms: the two shipped "
+            "scenarios of a pair differ only in [controller], with the same robot, environment, "
+            "reference, impedance filter and force set-point, evaluation window and disturbance, "
+            "and the paper's gains (FL-PD Kp = 200, Kv = 10; NN Λ = 100, Kv = 10, ρ = 1, "
+            "ZM = 10, η1 = 50, η2 = 10, 10 hidden neurons, zero initial weights)."
+        )
+    ]
+    for pd, nn in SPATIAL_PAIRS:
+        blocks += _spatial_pair(R, pd, nn)
+    return blocks
+
+
 def _history(info: SessionInfo) -> list[Para]:
     """Earlier sessions that computed runs (their wall times are the ones that measure the set)."""
     rows = [
@@ -830,6 +1002,7 @@ def build_document(
     doc.sections.append(
         Section("Beyond the paper: learning ablations and NN variants", _variants(R, claims))
     )
+    doc.sections.append(Section("Beyond the paper: spatial robots", _spatial(R)))
     c7 = _claim(claims, "C7")
     doc.sections.append(
         Section(

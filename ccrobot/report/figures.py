@@ -437,3 +437,88 @@ def sampling_rate(R: Results) -> Figure | None:
         ax.grid(alpha=0.3, which="both")
     fig.tight_layout()
     return fig
+
+
+def controlled_axes(config) -> dict[str, list[int]]:
+    """A run's task axes by role: ``position`` / ``angle`` (position-controlled, by unit), ``force``.
+
+    From the run's robot and ``impedance.mode`` (every axis is position-controlled
+    without the impedance filter).
+    """
+    from ccrobot.experiments.build import impedance_modes
+    from ccrobot.model.loader import load_scenario_robot
+
+    robot = load_scenario_robot(config)
+    modes = impedance_modes(config, robot) if config["impedance.enabled"] else []
+    modes = modes or ["position"] * robot.n_task
+    out: dict[str, list[int]] = {"position": [], "angle": [], "force": []}
+    for i, (c, m) in enumerate(zip(robot.task_coordinates, modes, strict=True)):
+        if m == "force":
+            out["force"].append(i)
+        else:
+            out["position" if c in ("x", "y", "z") else "angle"].append(i)
+    return out
+
+
+#: Line styles of the spatial comparison by run role (``RunSpec.params["role"]``).
+_SPATIAL_STYLES = {
+    "pd": ("FL-PD", "tab:red", "-"),
+    "nn": ("NN", "tab:blue", "-"),
+    "frozen": ("NN frozen (η = 0)", "tab:gray", "--"),
+    "partitioned": ("NN partitioned", "tab:green", ":"),
+}
+
+
+def spatial_pair(R: Results, names: list[str]) -> Figure | None:
+    """FL-PD vs NN on one spatial robot: tracking error of the position-controlled axes, force.
+
+    ``names``: the pair's runs (and variants) in :data:`_SPATIAL_STYLES` roles; runs
+    without a result are left out. Top: ``‖x − x_c‖`` over the position-controlled
+    position axes [mm] (and angle axes [mrad], when present); bottom: the first
+    force-controlled axis' contact force against ``F_d`` [N].
+    """
+    from ccrobot.model.loader import load_scenario_robot
+
+    runs = [(n, R[n]) for n in names if R[n] is not None and R.log(n) is not None]
+    if not runs:
+        return None
+    first = runs[0][1].config
+    task = load_scenario_robot(first).task_coordinates
+    axes_of = controlled_axes(first)
+    panels = [k for k in ("position", "angle", "force") if axes_of[k]]
+    fig = Figure(figsize=(7.5, 2.6 * len(panels)))
+    axes = np.atleast_1d(fig.subplots(len(panels), 1, sharex=True))
+    for name, o in runs:
+        log = R.log(name)
+        label, color, style = _SPATIAL_STYLES.get(o.spec.params.get("role", ""), (name, None, "-"))
+        t = log["t"]
+        for ax, kind in zip(axes, panels, strict=True):
+            idx = axes_of[kind]
+            if kind == "force":
+                i = idx[0]
+                ax.plot(t, log["F"][:, i], style, color=color, lw=0.9, label=label)
+                continue
+            e = np.linalg.norm(log["x"][:, idx] - log["xc"][:, idx], axis=1)
+            ax.plot(t, 1e3 * e, style, color=color, lw=0.9, label=label)
+    t0 = float((runs[0][1].metrics or {}).get("eval_window_s", [0.0])[0])
+    for ax, kind in zip(axes, panels, strict=True):
+        names_k = " ".join(task[i] for i in axes_of[kind])
+        if kind == "force":
+            fd = R.log(runs[0][0])["Fd"][:, axes_of["force"][0]]
+            ax.plot(R.log(runs[0][0])["t"], fd, "k--", lw=1.0, label="$F_d$")
+            ax.set_ylabel(f"F on {names_k} [N]")
+        else:
+            unit = "mm" if kind == "position" else "mrad"
+            ax.set_ylabel(f"‖x − x_c‖ on {names_k} [{unit}]")
+            ax.set_yscale("log")
+            top = ax.get_ylim()[1]
+            ax.set_ylim(top * 1e-4, top)  # the runs start on x_c: no decades of zeros
+        if t0 > 0:
+            ax.axvline(t0, color="gray", lw=0.8, ls=":", label="window start")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7, loc="upper right")
+    axes[-1].set_xlabel("t [s]")
+    robot = str(first["robot"])
+    axes[0].set_title(f"{robot}: FL-PD vs NN impedance control (error against x_c)")
+    fig.tight_layout()
+    return fig

@@ -40,6 +40,11 @@ Groups (paper section in brackets):
 * ``variants`` – the paper's partitioned NN (three networks) on the Fig. 3
   setting, and the per-axis tuned ``nn_tuned`` with its frozen twin and in free
   space (beyond the paper).
+* ``spatial`` – beyond the paper, no claim attached: the same FL-PD vs NN
+  comparison on spatial robots, one pair of shipped scenarios per robot in
+  :data:`SPATIAL_PAIRS` (the Delta: ``delta_pd_contact``, ``delta_nn``); the
+  full set adds the NN's frozen twin and its partitioned variant
+  (``<nn>_frozen``, ``<nn>_partitioned``).
 
 Budget rule: a sweep run whose plant needs more than
 :data:`STIFF_SUBSTEPS` RK4 sub-steps per control period (a stiff
@@ -83,6 +88,8 @@ class Durations:
         env_Me / env_Be / env_Ke: Environment grid (isotropic, paper eq. 44 form).
         section2_instances: Random instances of the Section-2 verification.
         workspace_grid: Points per side of the workspace map.
+        spatial_s: Duration of the spatial-robot runs [s].
+        spatial_variants: Add each spatial NN's frozen twin and partitioned variant.
     """
 
     headline_s: float
@@ -99,6 +106,8 @@ class Durations:
     env_Ke: tuple[float, ...]  # noqa: N815 - paper symbol
     section2_instances: int
     workspace_grid: int
+    spatial_s: float
+    spatial_variants: bool
 
 
 FULL = Durations(
@@ -116,6 +125,8 @@ FULL = Durations(
     env_Ke=(0.0, 9.0, 18.0),
     section2_instances=200,
     workspace_grid=41,
+    spatial_s=10.0,
+    spatial_variants=True,
 )
 
 QUICK = Durations(
@@ -134,6 +145,9 @@ QUICK = Durations(
     env_Ke=(0.0, 18.0),
     section2_instances=20,
     workspace_grid=21,
+    # two short runs: the Delta pair (the section's figures and table in every set)
+    spatial_s=1.0,
+    spatial_variants=False,
 )
 
 #: Robustness variants: name → overrides (paper Sec. 4).
@@ -212,7 +226,21 @@ GROUPS: tuple[str, ...] = (
     "ablation",
     "sampling_rate",
     "variants",
+    "spatial",
 )
+
+#: Beyond the paper, on spatial robots: ``(FL-PD scenario, NN scenario)`` per robot, shipped
+#: scenarios that differ only in ``[controller]`` (run names = scenario names). The report's
+#: section "Beyond the paper: spatial robots" shows every pair; add e.g.
+#: ``("ankle_pd", "ankle_nn")`` to compare another robot the same way.
+SPATIAL_PAIRS: tuple[tuple[str, str], ...] = (("delta_pd_contact", "delta_nn"),)
+
+#: Full set only: variants of each spatial NN run, name suffix → overrides (learning
+#: separated from gain; the partitioned NN with its gravity network where gravity acts).
+SPATIAL_VARIANTS: dict[str, dict[str, Any]] = {
+    "frozen": {"controller.eta1": 0.0, "controller.eta2": 0.0},
+    "partitioned": {"controller.partitioned": True},
+}
 
 #: NN variants next to the paper's single network: run name → (shipped scenario, overrides).
 #: ``nn_tuned`` is judged on its own targets (``TUNED_*`` in ``claims/thresholds.py``).
@@ -460,10 +488,39 @@ def paper_run_set(quick: bool = False, budget: bool = True) -> list[RunSpec]:
                 name, "nn_position", tuple(over.items()), "ablation", params={"ablation": ablation}
             )
         )
+    specs += spatial_runs(d)
     if budget:
         specs = [apply_budget(s, d) for s in specs]
     check_unique(specs)
     return specs
+
+
+def spatial_runs(d: Durations) -> list[RunSpec]:
+    """The ``spatial`` group: every pair of :data:`SPATIAL_PAIRS` (and, with
+    ``d.spatial_variants``, each NN's :data:`SPATIAL_VARIANTS`), ``d.spatial_s`` long.
+
+    ``params``: ``pair`` (the NN scenario, naming the pair) and ``role`` (``pd``,
+    ``nn`` or a variant's suffix). The window is the scenario's own (``metrics.eval_start``)
+    in the full set and the quick set's in the quick one.
+    """
+    ev = _eval(d)
+    out: list[RunSpec] = []
+    for pd, nn in SPATIAL_PAIRS:
+        roles = [(pd, pd, "pd", {}), (nn, nn, "nn", {})]
+        if d.spatial_variants:
+            roles += [(f"{nn}_{k}", nn, k, ov) for k, ov in SPATIAL_VARIANTS.items()]
+        for name, scenario, role, ov in roles:
+            over = {"duration": d.spatial_s, **ov, **ev}
+            out.append(
+                RunSpec(
+                    name,
+                    scenario,
+                    tuple(over.items()),
+                    "spatial",
+                    params={"pair": nn, "role": role},
+                )
+            )
+    return out
 
 
 def scaled_environment_runs(grid: list[RunSpec]) -> list[RunSpec]:

@@ -211,3 +211,17 @@ def test_claims_of_no_runs_are_valid_and_fail():
     assert {c["verdict"] for c in claims} == {"FAIL"}
     c8 = next(c for c in claims if c["id"] == "C8")
     assert c8["threshold"]["ablation_fixed_robust_gain_over_nn"] is None
+
+
+def test_spatial_section_says_what_was_not_run():
+    """A pair missing from the set renders one 'not run in this set' line, nothing crashes."""
+    from ccrobot.report.document import _spatial
+    from ccrobot.report.html import Para
+    from ccrobot.report.results import Results
+    from ccrobot.report.runset import SPATIAL_PAIRS
+
+    blocks = _spatial(Results({}))
+    lines = [b.text for b in blocks if isinstance(b, Para)]
+    assert "no claim of the paper is attached" in lines[0]
+    for pd, nn in SPATIAL_PAIRS:
+        assert f"{pd} vs {nn}: not run in this set." in lines

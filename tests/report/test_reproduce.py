@@ -28,6 +28,7 @@ FIGURES = (
     "environment_sweep",
     "free_to_contact",
     "workspace",
+    "spatial_delta_nn",
 )
 REMOTE = re.compile(
     r"""(?:\b(?:src|href)\s*=\s*["']?\s*|url\(\s*["']?\s*)(?:https?:|//)""", re.IGNORECASE
@@ -173,6 +174,24 @@ def test_claims_validate_and_verdicts_follow_from_numbers(quick):
     c5 = by_id["C5"]
     for name in c5["evidence"]["not achievable at the paper's amplitude (not judged there)"]:
         assert c5["op"][f"{name}_scaled.saturation_events"] == "=="
+
+
+def test_spatial_section_reports_the_runs_numbers_and_no_claim(quick):
+    """The Delta pair is in the quick set; its section quotes metrics.json, attached to no claim."""
+    out = quick[0]
+    md = (out / "report.md").read_text()
+    section = md.split("## Beyond the paper: spatial robots", 1)[1].split("\n## ", 1)[0]
+    assert "no claim of the paper is attached" in section
+    m = {
+        n: json.loads((out / "runs" / n / "metrics.json").read_text())
+        for n in ("delta_pd_contact", "delta_nn")
+    }
+    for n, mm in m.items():
+        exy = math.hypot(mm["rms_error_x_m"], mm["rms_error_y_m"])
+        assert f"| {n} |" in section and f"| {1e3 * exy:.3g} |" in section, n
+        assert f"| {mm['rms_force_error_N']:.3g} |" in section, n
+    claims = json.loads((out / "claims.json").read_text())
+    assert "delta_nn" not in json.dumps(claims)  # no claim judges the spatial runs
 
 
 def test_claims_table_script_on_the_quick_claims(quick, tmp_path, capsys):

@@ -69,3 +69,22 @@ def test_variant_runs(quick_specs):
     frozen = specs["nn_tuned_frozen"].config()
     assert frozen["controller.eta1"] == 0.0 and frozen["controller.eta2"] == 0.0
     assert specs["nn_tuned_free"].config()["environment.kind"] == "none"
+
+
+def test_spatial_pairs_differ_only_in_the_controller(quick_specs):
+    """Equal terms: each pair's scenarios share every key outside controller.* (the report's promise)."""
+    from ccrobot.report.runset import FULL, SPATIAL_PAIRS, SPATIAL_VARIANTS, spatial_runs
+
+    for pd, nn in SPATIAL_PAIRS:
+        a, b = quick_specs[pd].config(), quick_specs[nn].config()
+        assert a["controller.type"] == "pd" and b["controller.type"] == "nn"
+        differ = {k for k in a.values if a[k] != b[k] and not k.startswith("controller.")}
+        assert differ <= {"name", "description"}, differ
+        assert quick_specs[pd].group == quick_specs[nn].group == "spatial"
+    quick = [s.name for s in quick_specs.values() if s.group == "spatial"]
+    assert len(quick) == 2 * len(SPATIAL_PAIRS)  # the quick set stays small
+    full = {s.name: s for s in spatial_runs(FULL)}
+    for _, nn in SPATIAL_PAIRS:
+        for k, ov in SPATIAL_VARIANTS.items():
+            assert dict(full[f"{nn}_{k}"].overrides).items() >= ov.items()
+            assert full[f"{nn}_{k}"].params == {"pair": nn, "role": k}
