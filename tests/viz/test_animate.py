@@ -379,3 +379,17 @@ def test_live_viewer_binds_loopback_only(runs):
     while time.monotonic() < deadline and any(_listening(p) for _, p in addrs):
         time.sleep(0.05)
     assert not any(_listening(p) for _, p in addrs)
+
+
+def test_floor_plate_face_on_the_tilted_floor():
+    """delta_nn's floor (normal (sin 10°, 0, cos 10°)): the plate's x axis is the normal, its face on it."""
+    run = run_scenario(load_scenario("delta_nn", {"duration": 0.005}), check=False)
+    scene = vs.RunScene(run)
+    T, (thickness, length, width) = scene.wall_transform()
+    a = math.radians(10.0)
+    n = np.array([math.sin(a), 0.0, math.cos(a)])
+    np.testing.assert_allclose(T[:3, 0], n, atol=1e-12)
+    np.testing.assert_allclose(T[:3, :3].T @ T[:3, :3], np.eye(3), atol=1e-12)  # a rotation
+    face = T[:3, 3] + 0.5 * thickness * n
+    assert float(n @ face) == pytest.approx(float(run.config["environment.wall_offset"]), abs=1e-12)
+    assert length == width > 0
