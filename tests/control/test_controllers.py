@@ -365,3 +365,41 @@ def test_angle_features_cover_every_angle_coordinate(robot4, robot_delta):
     assert angle_axes(robot4) == (2,) and angle_axes(robot_delta) == ()
     assert angle_axes(SimpleNamespace(task_coordinates=("roll", "pitch"))) == (0, 1)
     assert angle_axes(SimpleNamespace(task_coordinates=("x", "z", "pitch", "yaw"))) == (2, 3)
+
+
+def test_command_generator_estimates_the_floor_stiffness_on_z():
+    """x y z task, force axis z: one estimator (z only) learns a 2000 N/m floor from a 1000 N/m
+    guess and the force reaches F_d; ideal tracking x = x_c, 3 s at 1 kHz (measured: K̂ = 1998.7
+    N/m, F_z = −5.0006 N)."""
+    from ccrobot.control.estimator import StiffnessEstimatorConfig
+    from ccrobot.control.impedance import ImpedanceConfig
+
+    k, b, o, fd = 2000.0, 50.0, -0.484, -5.0
+    traj = SineTrajectory(
+        center=np.array([0.0, 0.0, o]),
+        amplitude=np.array([0.03, 0.03, 0.0]),
+        frequency_hz=np.array([1.0, 1.0, 0.0]),
+        phase=np.array([0.0, np.pi / 2, 0.0]),
+    )
+    cfg = CommandConfig(
+        ImpedanceConfig(),
+        (False, False, True),
+        (0.0, 0.0, fd),
+        StiffnessEstimatorConfig(initial_stiffness=1000.0, filter_bandwidth=30.0),
+    )
+    gen = CommandGenerator(3, T, traj, cfg)
+    x_env = np.array([0.0, 0.0, o])
+
+    def meas(t, x, xdot):
+        F = np.array([0.0, 0.0, min(0.0, k * (x[2] - o) + b * xdot[2])])
+        return Measurement(t, x, xdot, np.zeros(3), np.zeros(3), F, x_env.copy())
+
+    x0, v0, _ = traj(0.0)
+    x0[2] = o + fd / k  # start pressed in at the set-point
+    gen.reset(0.0, meas(0.0, x0, v0))
+    x, xdot = x0, v0
+    for i in range(3000):
+        x, xdot, _ = gen.step(i * T, meas(i * T, x, xdot))
+    assert gen.k_hat[2] == pytest.approx(k, rel=1e-3)
+    assert np.isnan(gen.k_hat[:2]).all() and set(gen.estimators) == {2}
+    assert k * (x[2] - o) + b * xdot[2] == pytest.approx(fd, abs=0.005)

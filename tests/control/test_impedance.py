@@ -384,3 +384,30 @@ def test_force_mode_argument_errors():
         filt.step(z, z, z, z, force_axes=[3], Fd=1.0, x_env=z, stiffness_estimate=1.0)
     with pytest.raises(ConfigError, match="force_axes"):
         filt.step(z, z, z, z, force_axes=np.array([True, False]), Fd=1.0, x_env=z)
+
+
+@pytest.mark.parametrize("ke_hat", [2000.0, 1000.0])
+def test_force_on_z_of_a_spatial_task_against_a_floor(ke_hat):
+    """x y z task, force on z against a floor spring at z = o (F_z = k (z − o) < 0 when pressed):
+    F_d = −5 N is reached with the true stiffness, the docstring's ratio with a wrong one; x y
+    (position axes, no force) follow x_d exactly. Ideal tracking x = x_c, 3 s at 1 kHz."""
+    kd, k, o, fd = 500.0, 2000.0, -0.484, -5.0
+    filt = ImpedanceFilter(ImpedanceConfig(), DT, 3)
+    omega = 2 * np.pi
+    filt.reset([0.0, 0.03, o], [0.03 * omega, 0.0, 0.0])
+    F = np.zeros(3)
+    worst_xy = 0.0
+    for i in range(3000):
+        t = i * DT
+        xd = np.array([0.03 * np.sin(omega * t), 0.03 * np.cos(omega * t), -0.48])
+        vd = 0.03 * omega * np.array([np.cos(omega * t), -np.sin(omega * t), 0.0])
+        ad = -(omega**2) * np.array([xd[0], xd[1], 0.0])
+        x_env = np.array([0.0, 0.0, o])
+        xc, _, _ = filt.step(
+            xd, vd, ad, F, force_axes=[2], Fd=[0.0, 0.0, fd], x_env=x_env, stiffness_estimate=ke_hat
+        )
+        worst_xy = max(worst_xy, float(np.max(np.abs(xc[:2] - xd[:2]))))
+        F = np.array([0.0, 0.0, min(0.0, k * (xc[2] - o))])  # a floor never pulls
+    expected = fd * (kd * k / ke_hat + k) / (kd + k)  # g = 1
+    assert F[2] == pytest.approx(expected, rel=1e-9)
+    assert worst_xy <= 1e-12

@@ -90,3 +90,31 @@ def test_initial_state_returns_the_initial_command():
 def test_unstable_target_impedance_is_rejected():
     with pytest.raises(ConfigError, match="asymptotically stable"):
         ImpedanceParams.build(np.eye(2), np.zeros((2, 2)), np.eye(2), 1.0, 1e-3)
+
+
+@pytest.mark.parametrize(("n", "force_axes"), [(2, (1,)), (6, (2,)), (6, (0, 5)), (1, (0,))])
+def test_numpy_and_sx_agree_in_any_task_dimension(n, force_axes):
+    """An ankle (roll pitch), a 6-D task with force on z, one axis: the same law in both namespaces."""
+    rng = np.random.default_rng(20 + n + len(force_axes))
+    p = random_params(rng, n, False)
+    f = law(force_axes, True)
+    for _ in range(3):
+        z = rng.normal(size=2 * n)
+        held = rng.integers(0, 2, n).astype(float)
+        xd, xd_dot, xd_ddot, F, Fd, xe, xe_dot, xe_ddot = rng.normal(size=(8, n))
+        inputs = [
+            z,
+            held,
+            xd,
+            xd_dot,
+            xd_ddot,
+            F,
+            Fd,
+            xe,
+            rng.uniform(1.0, 50.0, n),
+            xe_dot,
+            xe_ddot,
+        ]
+        ref = f(NUMPY, p, *inputs)
+        assert ref[0].shape == (n,) and ref[3].shape == (2 * n,)
+        assert_agree(ref, sx_evaluate(f, p, inputs))
