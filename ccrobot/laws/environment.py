@@ -75,7 +75,7 @@ class EnvironmentParams:
         wall_offset: ``o`` [m].
         wall: 1.0 with a wall (the reported environment pose is the contact pose).
         pose_default: Environment pose reported without a wall (rest pose or home).
-        angle_indices: Task indices of the angle coordinates (``roll pitch yaw``), wrapped in ``δ``.
+        angle_indices: Task indices of the angles (``roll pitch yaw``), wrapped in ``δ``.
     """
 
     Me: Any = runtime()

@@ -92,7 +92,7 @@ class MetricParams:
     def for_task(
         coordinates: Sequence[str], force_axes: Sequence[int], window: Any, fd: float
     ) -> MetricParams:
-        """The axes from the task coordinates (position ``x y z``, angles ``roll pitch yaw``) and the first force axis."""
+        """The axes of the task coordinates (``x y z``; ``roll pitch yaw``) and the first force axis."""
         coords = tuple(coordinates)
         return MetricParams(
             window=window,

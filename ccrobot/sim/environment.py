@@ -20,8 +20,8 @@ Environments
           \\qquad \\delta = x - x_{env},
 
 with ``x_env`` the environment's rest pose (default: the robot's home pose)
-and the angle components of ``δ`` (roll, pitch, yaw) wrapped to ``[-π, π)``. *Attached* (the paper's
-contact condition, eq. 7) means the contact point moves with the task frame,
+and the angle components of ``δ`` (roll, pitch, yaw) wrapped to ``[-π, π)``.
+*Attached* (the paper's contact condition, eq. 7) means the contact point moves with the task frame,
 so ``δ̇ = ẋ``, ``δ̈ = ẍ`` and the environment mass adds to the robot's
 inertia exactly: the plant puts ``J_tᵀ M_e J_t`` into its mass matrix.
 A detached environment (``attached=False``) is inert: it rests at
@@ -33,8 +33,9 @@ modelled with :class:`Wall`.
 for a task with two position axes), in the task's position axes (any of
 ``x y z`` present), with unit outward normal ``n`` (pointing from the wall
 into free space) and surface ``n·p = offset``: a wall in front of a planar
-robot, a floor ``n = (0, 0, 1)`` under the Delta. With the penetration ``d = offset − n·p`` of the
-task point ``p`` (Kelvin–Voigt contact, clamped so the wall never pulls):
+robot, a floor ``n = (0, 0, 1)`` under the Delta. With the penetration
+``d = offset − n·p`` of the task point ``p`` (Kelvin–Voigt contact, clamped
+so the wall never pulls):
 
 .. math:: f = \\max(0,\\; k d + b \\dot d)\\ \\text{if}\\ d > 0\\ \\text{else}\\ 0,
           \\qquad F = -f\\, n\\ (\\text{no moment}),
