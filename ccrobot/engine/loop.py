@@ -68,13 +68,7 @@ from ccrobot.errors import ConfigError
 from ccrobot.laws import plant as plant_law
 from ccrobot.laws.actuation import applied_torque, clip_to_limit
 from ccrobot.laws.integrator import rk4_step
-from ccrobot.laws.metrics import (
-    ACCUMULATORS,
-    MetricParams,
-    accumulate,
-    actuation_condition,
-    angle_axes,
-)
+from ccrobot.laws.metrics import MetricParams, accumulate, accumulator_names, actuation_condition
 from ccrobot.laws.params import runtime_values
 from ccrobot.laws.tracker import has_idle, velocity_map
 from ccrobot.laws.xp import casadi_namespace
@@ -233,7 +227,7 @@ class Engine:
             "sing_t",
             "sing_c",
             "unconverged",
-            *(f"m_{a}" for a in ACCUMULATORS),
+            *(f"m_{a}" for a in accumulator_names(self.metric_template)),
         ):
             S.add(k, 1)
         self.S = S
@@ -274,7 +268,7 @@ class Engine:
         M = self.plant.terms.mass_matrix(sym.q) if idle else None
         S = velocity_map(xp, A, sym.n_tree, sym.n_c, sym.n_task, M)
         J = xp.take(S, [int(i) for i in robot.actuated_index])
-        cond = actuation_condition(xp, J, angle_axes(robot.task_coordinates), Pd["char_length"])
+        cond = actuation_condition(xp, J, self.metric_template.angle_axes, Pd["char_length"])
         return ca.Function(
             "actuation_condition", [sym.q, p], [cond], ["q", "p"], ["cond"], {"cse": True}
         )
@@ -377,7 +371,15 @@ class Engine:
         xp = casadi_namespace()
         mp = symbolic_params(self.metric_template, Pd, METRICS_PREFIX)
         acc_next = accumulate(
-            xp, mp, {a: Sd[f"m_{a}"] for a in ACCUMULATORS}, t, x, xc, xd, Cd["F_true"], logged
+            xp,
+            mp,
+            {a: Sd[f"m_{a}"] for a in accumulator_names(mp)},
+            t,
+            x,
+            xc,
+            xd,
+            Cd["F_true"],
+            logged,
         )
         nxt: dict[str, Any] = {}
         for key in S.slots:
@@ -411,7 +413,7 @@ class Engine:
         nxt["sing_c"] = ca.if_else(first, cond, Sd["sing_c"])
         acc("sing_n", SX(1), warn)
         acc("unconverged", ca.if_else(Cd["converged"] > 0.5, 0, 1), logged)
-        for a in ACCUMULATORS:
+        for a in accumulator_names(mp):
             nxt[f"m_{a}"] = acc_next[a]
         row = {
             "q": Sd["q"],

@@ -30,6 +30,21 @@ def environment_from_config(cfg: ScenarioConfig, robot: RobotModel):
     return get_environment_type(cfg["environment.kind"]).build(cfg, robot)
 
 
+def wall_normal_world(cfg: ScenarioConfig, robot: RobotModel) -> np.ndarray:
+    """The unit wall normal of ``environment.wall_*`` in world axes ``(x, y, z)``, shape (3,).
+
+    The plant's normal (the key, or the robot's default: against gravity, or ``−y``
+    on a planar robot), zero along the world axes the task has no position
+    coordinate for.
+    """
+    from ccrobot.sim.builtin import wall_normal_from_config
+    from ccrobot.sim.environment import wall_normal_in_task
+
+    nt = wall_normal_in_task(wall_normal_from_config(cfg, robot), robot)
+    coords = robot.task_coordinates
+    return np.array([nt[coords.index(c)] if c in coords else 0.0 for c in ("x", "y", "z")])
+
+
 def plant_from_config(cfg: ScenarioConfig, robot: RobotModel):
     from ccrobot.sim import DisturbanceConfig, Plant, SensorConfig
 
@@ -121,6 +136,20 @@ def redundancy_from_config(cfg: ScenarioConfig, robot: RobotModel):
     )
 
 
+def impedance_modes(cfg: ScenarioConfig, robot: RobotModel) -> list[str]:
+    """``impedance.mode`` per task axis: the list given (one entry per axis) or, empty, position everywhere."""
+    modes = list(cfg["impedance.mode"])
+    n = robot.n_task
+    if not modes:
+        return ["position"] * n
+    if len(modes) != n:
+        raise ConfigError(
+            f"impedance.mode = {modes} needs {n} entries (one per task axis {list(robot.task_coordinates)}) "
+            "or none (position on every axis)"
+        )
+    return modes
+
+
 def command_from_config(
     cfg: ScenarioConfig, robot: RobotModel, trajectory: SineTrajectory, dt: float
 ) -> CommandGenerator:
@@ -135,11 +164,7 @@ def command_from_config(
             Bd=matrix(cfg["impedance.Bd"], n, "impedance.Bd", "psd"),
             Kd=matrix(cfg["impedance.Kd"], n, "impedance.Kd", "pd"),
         )
-        modes = cfg["impedance.mode"]
-        if len(modes) != n:
-            raise ConfigError(
-                f"impedance.mode = {modes} needs {n} entries (one per task axis {list(robot.task_coordinates)})"
-            )
+        modes = impedance_modes(cfg, robot)
         force_axes = tuple(m == "force" for m in modes)
         fd = tuple(vector(cfg["impedance.Fd"], n, "impedance.Fd"))
         if any(force_axes):
@@ -302,8 +327,10 @@ __all__ = [
     "command_from_config",
     "controller_from_config",
     "environment_from_config",
+    "impedance_modes",
     "plant_from_config",
     "resolve_redundancy",
     "robots_for",
+    "wall_normal_world",
     "trajectory_from_config",
 ]

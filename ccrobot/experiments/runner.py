@@ -8,12 +8,13 @@ hold) over ``T`` in the plant. Row ``k`` of the log is the state at
 Metrics (window ``[t0, t1]`` = ``[metrics.eval_start, metrics.eval_end or duration]``;
 ``t0`` falls back to 0 when the run is shorter than ``t0``):
 
-* ``rms_position_error_m`` = RMS over the window of ``‖p − p_c‖`` over the position
-  coordinates present (``x y`` planar, ``x y z`` spatial; ``x_c = x_d`` without an
-  impedance filter); ``max_position_error_m`` its max;
-  ``rms_position_error_desired_m`` the same against ``x_d`` (null without positions);
-* ``rms_orientation_error_rad`` = RMS of ``‖a − a_c‖`` over the angle coordinates
-  present (``ψ − ψ_c`` planar, ``(roll, pitch)`` on the ankles; null without angles);
+* ``rms_position_error_m`` = RMS over the window of ``‖p − p_c‖`` over the
+  position axes present (``x y z``; ``x_c = x_d`` without an impedance filter);
+  ``max_position_error_m`` its max; ``rms_position_error_desired_m`` the same
+  against ``x_d``; null without a position axis;
+* ``rms_orientation_error_rad`` = RMS of ``‖θ − θ_c‖`` over the angle axes present
+  (``roll pitch yaw``; ``ψ − ψ_c`` on a planar robot; null without one);
+* ``rms_error_<axis>_<unit>`` per task coordinate (e.g. ``rms_error_z_m``);
 * ``rms_force_error_N``, ``mean_force_N`` on the first force-controlled axis
   (true contact force against ``F_d``; null without force control);
 * ``max_constraint_residual_m`` (plant loop mismatch over the whole run),
@@ -64,11 +65,11 @@ from ccrobot.laws.metrics import (
     MetricParams,
     accumulate,
     actuation_condition,
-    angle_axes,
     evaluation_window,
     finish,
     initial_accumulators,
 )
+from ccrobot.laws.metrics import axis_metric_key as axis_metric_key  # re-export (report layer)
 from ccrobot.laws.xp import NUMPY
 from ccrobot.model.robot import RobotModel
 
@@ -180,7 +181,7 @@ def setup_run(cfg: ScenarioConfig, *, check: bool = True, robot: Any = None) -> 
     """
     robot = robots_for(cfg) if robot is None else robot
     n = robot.n_task
-    traj = trajectory_from_config(cfg, n)
+    traj = trajectory_from_config(cfg, robot)
     if check:
         check_trajectory(cfg, robot, traj)
     plant = plant_from_config(cfg, robot)
@@ -233,7 +234,7 @@ def run_scenario(
         bar = tqdm(
             total=n_ticks, desc=cfg.name, unit="tick", mininterval=0.5, file=sys.stderr, leave=False
         )
-    ang_cols = angle_axes(robot.task_coordinates)
+    angle_axes = MetricParams.for_task(robot.task_coordinates, (), (0.0, 0.0), 0.0).angle_axes
     t_wall = time.perf_counter()
     k = 0
     max_res = 0.0
@@ -282,7 +283,7 @@ def run_scenario(
                     actuation_condition(
                         NUMPY,
                         plant.robot.jacobian_actuated_from_task(plant.q),
-                        ang_cols,
+                        angle_axes,
                         plant.robot.characteristic_length,
                     )
                 )
@@ -405,7 +406,7 @@ def compute_metrics(
     """Tracking metrics over the evaluation window: the log rows through the metrics law."""
     t = log["t"]
     p = metric_params(cfg, robot, force_axes, fd, float(t[-1]) if t.size else None)
-    acc = initial_accumulators()
+    acc = initial_accumulators(p)
     x, xc, xd, F = log["x"], log["xc"], log["xd"], log["F"]
     for k in range(t.size):
         acc = accumulate(NUMPY, p, acc, float(t[k]), x[k], xc[k], xd[k], F[k], True)

@@ -21,6 +21,7 @@ from ccrobot.control.flpd import FLPDConfig, FLPDController
 from ccrobot.control.nn import NNConfig
 from ccrobot.control.nn_impedance import NNImpedanceConfig, NNImpedanceController
 from ccrobot.control.redundancy import resolve_redundancy
+from ccrobot.errors import ConfigError
 from ccrobot.experiments import run
 from ccrobot.experiments.build import controller_from_config, robots_for
 from ccrobot.experiments.config import load_scenario
@@ -112,7 +113,7 @@ def test_frozen_weights_stay_the_robust_pd(robot4):
         "nn_position_frozen", {"environment.kind": "none", "impedance.enabled": False}
     )
     robot = robot4
-    traj = trajectory_from_config(cfg, robot.n_task)
+    traj = trajectory_from_config(cfg, robot)
     ctrl = controller_from_config(cfg, robot, traj)
     rng = np.random.default_rng(2)
     m = random_measurement(robot, rng, 0.0, traj)
@@ -276,7 +277,7 @@ def test_actuator_torques_produce_the_task_wrench(robot4, scenario, overrides):
     """Jᵀτ = F_task for every controller output (J at the measured pose)."""
     cfg = load_scenario(scenario, overrides)
     robot = robots_for(cfg)
-    traj = trajectory_from_config(cfg, robot.n_task)
+    traj = trajectory_from_config(cfg, robot)
     ctrl = controller_from_config(cfg, robot, traj)
     bounded = cfg["redundancy.method"] == "bounded_qp"
     # the QP is exact only while the wrench is within the torque limits: small errors there
@@ -299,7 +300,7 @@ def test_actuator_torques_produce_the_task_wrench(robot4, scenario, overrides):
 
 def test_bounded_distribution_respects_the_limits_when_the_wrench_is_infeasible(robot4):
     cfg = load_scenario("nn_position", {"redundancy.method": "bounded_qp"})
-    traj = trajectory_from_config(cfg, robot4.n_task)
+    traj = trajectory_from_config(cfg, robot4)
     ctrl = controller_from_config(cfg, robot4, traj)
     rng = np.random.default_rng(3)
     m = random_measurement(robot4, rng, 0.0, traj, scale=3.0)
@@ -310,3 +311,95 @@ def test_bounded_distribution_respects_the_limits_when_the_wrench_is_infeasible(
     assert not ctrl.distribute.qp_exact
     assert np.all(np.abs(tau) <= robot4.effort_limit + 1e-9)
     assert np.linalg.norm(J.T @ tau - F) < np.linalg.norm(F)
+
+
+# ------------------------------------------------------------------ spatial tasks
+def test_gravity_in_task_is_zero_on_the_planar_robots_only(robot4, robot3, five_bar, robot_delta):
+    """Paper: 'the gravity part is zero as the manipulator is planar'; the Delta carries its weight on z."""
+    from ccrobot.control.builtin import gravity_in_task
+
+    assert not gravity_in_task(robot4) and not gravity_in_task(robot3)
+    assert not gravity_in_task(five_bar)
+    assert gravity_in_task(robot_delta)
+    g = robot_delta.task_dynamics(robot_delta.q_home, np.zeros(3))[1]
+    assert abs(g[0]) < 1e-12 and abs(g[1]) < 1e-12 and 8.0 < g[2] < 10.0  # [N] along +z
+
+
+@pytest.mark.parametrize(
+    ("scenario", "choice", "nets"),
+    [
+        ("delta_pd", "auto", 4),
+        ("delta_pd", "off", 3),
+        ("nn_tuned", "auto", 3),  # planar: the paper's three networks, unchanged
+        ("nn_tuned", "on", 4),
+    ],
+)
+def test_partitioned_nn_gains_a_gravity_network_where_gravity_acts(scenario, choice, nets):
+    over = {
+        "controller.type": "nn",
+        "controller.partitioned": True,
+        "controller.gravity_net": choice,
+    }
+    cfg = load_scenario(scenario, over)
+    robot = robots_for(cfg)
+    ctrl = controller_from_config(cfg, robot, trajectory_from_config(cfg, robot))
+    n = robot.n_task
+    assert len(ctrl.params.weight_shapes()) == nets and ctrl.params.gravity == (nets == 4)
+    assert all(sw[1] == n for _, sw in ctrl.params.weight_shapes())  # outputs: one per task axis
+    assert ctrl.net.n_in == 4 * n  # [ẍ_d + Λė, ẋ_d + Λe, p(x_d), ẋ_d], no angle on these tasks
+    single = load_scenario(scenario, {**over, "controller.partitioned": False})
+    if choice == "on":
+        with pytest.raises(ConfigError, match="gravity_net.*partitioned"):
+            controller_from_config(single, robot, trajectory_from_config(single, robot))
+    else:  # auto / off without partitioning: one network, no gravity part
+        one = controller_from_config(single, robot, trajectory_from_config(single, robot))
+        assert len(one.params.weight_shapes()) == 1 and not one.params.gravity
+
+
+def test_angle_features_cover_every_angle_coordinate(robot4, robot_delta):
+    """sin/cos of roll, pitch and yaw wherever present: yaw on the 4RRR, none on the Delta."""
+    from types import SimpleNamespace
+
+    from ccrobot.control.builtin import angle_axes
+
+    assert angle_axes(robot4) == (2,) and angle_axes(robot_delta) == ()
+    assert angle_axes(SimpleNamespace(task_coordinates=("roll", "pitch"))) == (0, 1)
+    assert angle_axes(SimpleNamespace(task_coordinates=("x", "z", "pitch", "yaw"))) == (2, 3)
+
+
+def test_command_generator_estimates_the_floor_stiffness_on_z():
+    """x y z task, force axis z: one estimator (z only) learns a 2000 N/m floor from a 1000 N/m
+    guess and the force reaches F_d; ideal tracking x = x_c, 3 s at 1 kHz (measured: K̂ = 1998.7
+    N/m, F_z = −5.0006 N)."""
+    from ccrobot.control.estimator import StiffnessEstimatorConfig
+    from ccrobot.control.impedance import ImpedanceConfig
+
+    k, b, o, fd = 2000.0, 50.0, -0.484, -5.0
+    traj = SineTrajectory(
+        center=np.array([0.0, 0.0, o]),
+        amplitude=np.array([0.03, 0.03, 0.0]),
+        frequency_hz=np.array([1.0, 1.0, 0.0]),
+        phase=np.array([0.0, np.pi / 2, 0.0]),
+    )
+    cfg = CommandConfig(
+        ImpedanceConfig(),
+        (False, False, True),
+        (0.0, 0.0, fd),
+        StiffnessEstimatorConfig(initial_stiffness=1000.0, filter_bandwidth=30.0),
+    )
+    gen = CommandGenerator(3, T, traj, cfg)
+    x_env = np.array([0.0, 0.0, o])
+
+    def meas(t, x, xdot):
+        F = np.array([0.0, 0.0, min(0.0, k * (x[2] - o) + b * xdot[2])])
+        return Measurement(t, x, xdot, np.zeros(3), np.zeros(3), F, x_env.copy())
+
+    x0, v0, _ = traj(0.0)
+    x0[2] = o + fd / k  # start pressed in at the set-point
+    gen.reset(0.0, meas(0.0, x0, v0))
+    x, xdot = x0, v0
+    for i in range(3000):
+        x, xdot, _ = gen.step(i * T, meas(i * T, x, xdot))
+    assert gen.k_hat[2] == pytest.approx(k, rel=1e-3)
+    assert np.isnan(gen.k_hat[:2]).all() and set(gen.estimators) == {2}
+    assert k * (x[2] - o) + b * xdot[2] == pytest.approx(fd, abs=0.005)
