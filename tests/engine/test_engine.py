@@ -143,7 +143,16 @@ def test_actuator_failure_5s_agrees_as_well_as_numpy_with_itself(monkeypatch):
 @needs_cc
 def test_actuator_failure_bounded_qp_agrees():
     """The torque-limit-aware split (``bounded_qp``, one law in both engines) through the fault."""
-    cfg = load_scenario("actuator_failure", {"redundancy.method": "bounded_qp", "duration": 3.0})
+    # the fault moved to 0.6 s of a 1.2 s run (the shipped 2.5 s of 5 s is the slow-test horizon)
+    cfg = load_scenario(
+        "actuator_failure",
+        {
+            "redundancy.method": "bounded_qp",
+            "duration": 1.2,
+            "faults.time": 0.6,
+            "metrics.eval_start": 0.0,
+        },
+    )
     assert unsupported_features(cfg) == []
     a = run_scenario(cfg)
     b = run_scenario_compiled(cfg)
