@@ -26,7 +26,7 @@ import numpy as np
 from ccrobot.errors import UrdfError
 from ccrobot.model.robot import RobotModel
 from ccrobot.model.rpy import TASK_COORDINATES
-from ccrobot.model.urdf import RobotDescription, TaskSpec, read_robot_description
+from ccrobot.model.urdf import RobotDescription, TaskSpec, check_actuated, read_robot_description
 
 #: File suffixes read as MJCF.
 MJCF_SUFFIXES = (".xml", ".mjcf")
@@ -158,16 +158,7 @@ def apply_options(
     names = _words(actuated, "actuated")
     act = desc.actuated
     if names is not None:
-        for n in names:
-            js = desc.joints.get(n)
-            if js is None or js.type != "revolute":
-                valid = [k for k, s in desc.joints.items() if s.type == "revolute"]
-                raise UrdfError(
-                    f"{where}: actuated joint {n!r} is not a revolute joint of the robot "
-                    f"(revolute joints: {', '.join(valid)})"
-                )
-        if len(set(names)) != len(names):
-            raise UrdfError(f"{where}: actuated lists a joint twice: {list(names)}")
+        check_actuated(desc, names, where, "actuated joint")
         act = names
     return dataclasses.replace(desc, task=spec, actuated=tuple(act))
 

@@ -36,7 +36,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from ccrobot.errors import ModelProblem, OutputError
+from ccrobot.errors import ModelProblem
 from ccrobot.model.robot import RobotModel
 
 #: ``solref`` of the loop constraints (time constant [s], damping ratio).
@@ -235,16 +235,11 @@ def export_mjcf(robot: RobotModel, out: str | Path | None = None, **kw: object) 
     Raises:
         OutputError: ``out`` cannot be written.
     """
+    from ccrobot.model.convert import write_text_atomically
+
     text = mjcf_string(robot, **kw)  # type: ignore[arg-type]
     if out is not None:
-        p = Path(out)
-        tmp = p.with_name(f".{p.name}.tmp")
-        try:
-            p.parent.mkdir(parents=True, exist_ok=True)
-            tmp.write_text(text)
-            tmp.replace(p)
-        except OSError as exc:
-            raise OutputError(f"{p}: cannot write the MJCF file ({exc})") from None
+        write_text_atomically(text, out, "MJCF file")
     return text
 
 

@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from ccrobot.errors import UrdfError
-from ccrobot.model.urdf import LoopJoint, RobotDescription, parse_robot_description
+from ccrobot.model.urdf import LoopJoint, RobotDescription, check_actuated, parse_robot_description
 
 #: Sidecar pair type → loop cut type.
 PAIR_TYPES = {"3d": "spherical", "6d": "fixed"}
@@ -120,16 +120,7 @@ def apply_sidecar(desc: RobotDescription, yaml_path: str | Path) -> RobotDescrip
             raise UrdfError(f"{path}: closed_loop pair {k} repeats {pair}")
         used.add(name)
         loops.append(LoopJoint(name, l1, l2, T1, T2, np.array([0.0, 0.0, 1.0]), type=PAIR_TYPES[t]))
-    for m in motors:
-        js = desc.joints.get(m)
-        if js is None or js.type != "revolute":
-            valid = [n for n, s in desc.joints.items() if s.type == "revolute"]
-            raise UrdfError(
-                f"{path}: name_mot names {m!r}, which is not a revolute joint of {desc.path} "
-                f"(revolute joints: {', '.join(valid)})"
-            )
-    if len(set(motors)) != len(motors):
-        raise UrdfError(f"{path}: name_mot lists a joint twice: {motors}")
+    check_actuated(desc, motors, str(path), "name_mot joint")
     return RobotDescription(
         desc.path,
         desc.name,

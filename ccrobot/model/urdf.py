@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 import xml.etree.ElementTree as ET
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -437,6 +438,24 @@ def parse_robot_description(
         _joint_frames(joints),
         tuple(notes),
     )
+
+
+def check_actuated(desc: RobotDescription, names: Sequence[str], where: str, what: str) -> None:
+    """``names`` must be distinct revolute joints of ``desc``.
+
+    Raises:
+        UrdfError: ``"{where}: {what} ..."`` naming the joint and listing the valid ones.
+    """
+    for n in names:
+        js = desc.joints.get(n)
+        if js is None or js.type != "revolute":
+            valid = [k for k, s in desc.joints.items() if s.type == "revolute"]
+            raise UrdfError(
+                f"{where}: {what} {n!r} is not a revolute joint of {desc.path} "
+                f"(revolute joints: {', '.join(valid)})"
+            )
+    if len(set(names)) != len(names):
+        raise UrdfError(f"{where}: {what} lists a joint twice: {list(names)}")
 
 
 def _joint_frames(joints: dict[str, JointSpec]) -> dict[str, tuple[str, np.ndarray]]:
