@@ -249,6 +249,11 @@ def test_sigkill_group_then_resume_computes_only_the_rest(tmp_path):
     except ProcessLookupError:
         pass  # the group is gone
     else:  # only zombies may remain: dead, waiting for a reaper
+        # a SIGKILLed process still tearing down its memory shows as R for a moment on a
+        # loaded machine (its /proc cmdline already unreadable): allow DEATH_TIMEOUT_S for it
+        deadline = time.monotonic() + DEATH_TIMEOUT_S
+        while not _group_states(pgid) <= {"Z", "X"} and time.monotonic() < deadline:
+            time.sleep(0.05)
         assert _group_states(pgid) <= {"Z", "X"}, _group_states(pgid)
 
     done = _check_directory(out)
