@@ -25,8 +25,13 @@ import numpy as np
 
 from ccrobot.errors import UrdfError
 from ccrobot.model.robot import RobotModel
-from ccrobot.model.rpy import TASK_COORDINATES
-from ccrobot.model.urdf import RobotDescription, TaskSpec, check_actuated, read_robot_description
+from ccrobot.model.urdf import (
+    RobotDescription,
+    TaskSpec,
+    check_actuated,
+    read_robot_description,
+    task_coordinates,
+)
 
 #: File suffixes read as MJCF.
 MJCF_SUFFIXES = (".xml", ".mjcf")
@@ -117,12 +122,7 @@ def apply_options(
     where = desc.path
     coords = _words(coordinates, "coordinates")
     if coords is not None:
-        bad = [c for c in coords if c not in TASK_COORDINATES]
-        if bad or len(set(coords)) != len(coords):
-            raise UrdfError(
-                f"{where}: coordinates {' '.join(coords)!r}; use distinct names from {' '.join(TASK_COORDINATES)}"
-            )
-        coords = tuple(c for c in TASK_COORDINATES if c in coords)
+        coords = task_coordinates(coords, f"{where}: coordinates")
     spec = desc.task
     if task is not None:
         if task in desc.links:

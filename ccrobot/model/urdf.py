@@ -392,40 +392,7 @@ def parse_robot_description(
     tasks = root.findall("task")
     notes += _missing_meshes(root, path)
     xml = ET.tostring(root, encoding="unicode") if third_party else text
-    if third_party and not tasks:
-        return RobotDescription(
-            path,
-            name,
-            xml,
-            tuple(links),
-            joints,
-            tuple(loops),
-            tuple(actuated),
-            None,
-            _joint_frames(joints),
-            tuple(notes),
-        )
-    if len(tasks) != 1:
-        raise UrdfError(
-            f'{path}: need exactly one <task link=... coordinates="x y yaw"/> element, found {len(tasks)}'
-        )
-    te = tasks[0]
-    tlink = te.get("link")
-    if not tlink or tlink not in links:
-        raise UrdfError(f"{path}: <task> names link {tlink!r}, which is not a <link> of the robot")
-    coords = tuple((te.get("coordinates") or "x y yaw").split())
-    if (
-        not coords
-        or any(c not in TASK_COORDINATES for c in coords)
-        or len(set(coords)) != len(coords)
-    ):
-        raise UrdfError(
-            f"{path}: <task> coordinates={' '.join(coords)!r}; use distinct names from {' '.join(TASK_COORDINATES)}"
-        )
-    coords = tuple(c for c in TASK_COORDINATES if c in coords)
-    home = te.get("home")
-    home_vals = tuple(_floats(home, len(coords), "<task> home", path)) if home is not None else None
-    task = TaskSpec(tlink, coords, home_vals, _origin(te, "<task>", path))
+    task = None if third_party and not tasks else _task(tasks, links, path)
     return RobotDescription(
         path,
         name,
@@ -438,6 +405,41 @@ def parse_robot_description(
         _joint_frames(joints),
         tuple(notes),
     )
+
+
+def task_coordinates(coords: Sequence[str], what: str) -> tuple[str, ...]:
+    """``coords`` validated (distinct names of :data:`TASK_COORDINATES`) and put in their order.
+
+    Raises:
+        UrdfError: ``"{what}={coords}; use distinct names from x y z roll pitch yaw"``.
+    """
+    if (
+        not coords
+        or any(c not in TASK_COORDINATES for c in coords)
+        or len(set(coords)) != len(coords)
+    ):
+        raise UrdfError(
+            f"{what}={' '.join(coords)!r}; use distinct names from {' '.join(TASK_COORDINATES)}"
+        )
+    return tuple(c for c in TASK_COORDINATES if c in coords)
+
+
+def _task(tasks: list[ET.Element], links: list[str], path: str) -> TaskSpec:
+    """The one ``<task>`` element, validated."""
+    if len(tasks) != 1:
+        raise UrdfError(
+            f'{path}: need exactly one <task link=... coordinates="x y yaw"/> element, found {len(tasks)}'
+        )
+    te = tasks[0]
+    tlink = te.get("link")
+    if not tlink or tlink not in links:
+        raise UrdfError(f"{path}: <task> names link {tlink!r}, which is not a <link> of the robot")
+    coords = task_coordinates(
+        tuple((te.get("coordinates") or "x y yaw").split()), f"{path}: <task> coordinates"
+    )
+    home = te.get("home")
+    home_vals = tuple(_floats(home, len(coords), "<task> home", path)) if home is not None else None
+    return TaskSpec(tlink, coords, home_vals, _origin(te, "<task>", path))
 
 
 def check_actuated(desc: RobotDescription, names: Sequence[str], where: str, what: str) -> None:
