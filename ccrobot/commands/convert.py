@@ -14,7 +14,8 @@ HELP = (
 
 def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
-        "input", help="shipped robot name or robot file (.urdf, .urdf + sidecar .yaml, .xml/.mjcf)"
+        "input",
+        help="shipped robot name or robot file (.urdf with <loop_joint> or URDF+ <loop>, .urdf + sidecar .yaml, .xml/.mjcf)",
     )
     parser.add_argument("output", help="output file: .urdf (project URDF) or .xml/.mjcf (MJCF)")
     parser.add_argument("--task", help="task frame if the input names none")

@@ -14,7 +14,7 @@ _INTEGRATORS = ("Euler", "RK4", "implicit", "implicitfast")
 def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "robot",
-        help="shipped robot name or a robot file (.urdf, .urdf + sidecar .yaml, .xml/.mjcf)",
+        help="shipped robot name or a robot file (.urdf with <loop_joint> or URDF+ <loop>, .urdf + sidecar .yaml, .xml/.mjcf)",
     )
     parser.add_argument("--out", help="output file (default: print to stdout)")
     parser.add_argument(

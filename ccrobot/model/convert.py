@@ -46,7 +46,7 @@ def project_urdf(robot: RobotModel) -> str:
     """The project URDF of ``robot`` with ``q = 0`` at its ``q_home`` (see the module docstring)."""
     desc = robot.description
     root = ET.fromstring(desc.xml)
-    for tag in ("loop_joint", "transmission", "task"):
+    for tag in ("loop_joint", "loop", "transmission", "task"):
         for e in root.findall(tag):
             root.remove(e)
     q_home = {n: float(v) for n, v in zip(robot.joint_names, robot.q_home, strict=True)}

@@ -4,6 +4,8 @@ Formats, chosen by the file:
 
 * ``.urdf`` with ``<loop_joint>``/``<task>``: the project URDF
   (:mod:`ccrobot.model.urdf`);
+* ``.urdf`` with URDF+ ``<loop>`` cuts (read as a third-party file: the task and
+  the actuated joints may come from the keyword arguments);
 * ``.urdf`` with a sidecar ``<stem>.yaml`` or ``robot.yaml`` beside it: the
   Gepetto layout of toolbox-parallel-robots (:mod:`ccrobot.model.sidecar`);
 * ``.xml``/``.mjcf``: MJCF with ``<equality><connect|weld>`` loops

@@ -10,6 +10,10 @@ element that Pinocchio's parser ignores and that are read here with
   ``spherical`` or ``fixed``; its closure rows are in
   :mod:`ccrobot.model.cuts` (the two frames' origins coincide, and for
   revolute the axes, for fixed the frames, when the loop is closed).
+* URDF+ ``<loop name type>`` (Chignoli et al., 2024) with ``<predecessor link/>``,
+  ``<successor link/>``, each end placed by ``<predecessor_origin xyz rpy/>`` /
+  ``<successor_origin/>`` or an ``<origin/>`` inside it, and ``<axis xyz/>`` in the
+  joint frame: the same cut as a ``<loop_joint>`` (predecessor = frame 1).
 * standard ``<transmission>`` elements: their ``<joint name>`` children name
   the actuated joints, in actuator order.
 * ``<task link coordinates="x y yaw" home="..." [xyz rpy]/>``: the task frame
@@ -24,6 +28,7 @@ element and what would be valid.
 from __future__ import annotations
 
 import math
+import re
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -204,7 +209,13 @@ def read_robot_description(path: str | Path) -> RobotDescription:
         text = p.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise UrdfError(f"{spath}: cannot read the file ({exc})") from None
-    return parse_robot_description(text, spath)
+    return parse_robot_description(text, spath, third_party=is_urdf_plus(text))
+
+
+def is_urdf_plus(text: str) -> bool:
+    """A URDF+ file (``<loop>`` cuts, no ``<loop_joint>``): read as written for another tool
+    (``third_party``: no ``<task>`` needed, ``continuous`` joints accepted)."""
+    return re.search(r"<loop[\s/>]", text) is not None and "<loop_joint" not in text
 
 
 def parse_robot_description(
@@ -216,7 +227,7 @@ def parse_robot_description(
         text: URDF text.
         path: The file it came from (messages; mesh files are looked up beside it).
         third_party: Read a URDF written for another tool (the Gepetto sidecar
-            layout): no ``<task>`` is needed, a ``continuous`` joint is read as
+            layout, URDF+): no ``<task>`` is needed, a ``continuous`` joint is read as
             a revolute joint without limits and a joint without ``<limit>`` has
             effort 0 (each said in ``notes``).
     """
@@ -312,65 +323,16 @@ def parse_robot_description(
 
     loops: list[LoopJoint] = []
     loop_names: set[str] = set()
-    for lj in root.findall("loop_joint"):
-        lname = _name(lj, "loop_joint", path)
+    cuts = [(e, "loop_joint") for e in root.findall("loop_joint")]
+    cuts += [(e, "loop") for e in root.findall("loop")]
+    for lj, tag in cuts:
+        lname = _name(lj, tag, path)
         if lname in loop_names or lname in joints:
             raise UrdfError(
-                f"{path}: duplicate joint name {lname!r} (loop joint); joint names must be unique"
+                f"{path}: duplicate joint name {lname!r} ({tag}); joint names must be unique"
             )
         loop_names.add(lname)
-        ltype = lj.get("type", "")
-        if ltype not in LOOP_JOINT_TYPES:
-            raise UrdfError(
-                f"{path}: loop_joint {lname!r} has type {ltype!r}; use one of "
-                f"{', '.join(LOOP_JOINT_TYPES)}"
-            )
-        ends = []
-        for tag in ("link1", "link2"):
-            e = lj.find(tag)
-            if e is None:
-                raise UrdfError(
-                    f"{path}: loop_joint {lname!r} needs a <{tag} link=... xyz=... rpy=.../> child"
-                )
-            lk = e.get("link")
-            if not lk or lk not in links:
-                raise UrdfError(
-                    f"{path}: loop_joint {lname!r} <{tag}> names link {lk!r}, which is not a <link> of the robot"
-                )
-            ends.append((lk, _origin(e, f"loop_joint {lname!r} {tag}", path)))
-        if ends[0][0] == ends[1][0]:
-            raise UrdfError(f"{path}: loop_joint {lname!r} connects link {ends[0][0]!r} to itself")
-        ax = lj.find("axis")
-        axis = np.array(
-            _floats(
-                ax.get("xyz", "0 0 1") if ax is not None else "0 0 1",
-                3,
-                f"loop_joint {lname!r} axis",
-                path,
-            )
-        )
-        if np.linalg.norm(axis) < 1e-12:
-            raise UrdfError(f"{path}: loop_joint {lname!r} axis is zero; give a unit direction")
-        damping, friction = _dynamics(lj, f"loop_joint {lname!r}", path)
-        if ltype != "revolute" and (damping or friction):
-            raise UrdfError(
-                f"{path}: loop_joint {lname!r} ({ltype}) has <dynamics damping={damping} "
-                f"friction={friction}>; joint friction is modelled on revolute loop joints only "
-                "(remove it or use 0)"
-            )
-        loops.append(
-            LoopJoint(
-                lname,
-                ends[0][0],
-                ends[1][0],
-                ends[0][1],
-                ends[1][1],
-                axis / np.linalg.norm(axis),
-                damping,
-                friction,
-                ltype,
-            )
-        )
+        loops.append(_loop_cut(lj, tag, lname, links, path))
 
     actuated: list[str] = []
     for tr in root.findall("transmission"):
@@ -493,6 +455,97 @@ def _missing_meshes(root: ET.Element, path: str) -> list[str]:
         if not any(c.is_file() for c in cands):
             out.append(f"mesh {fn!r} not found: drawn as a primitive in the viewer")
     return out
+
+
+#: URDF+ ``<loop>`` ends: (element tag, accepted spellings). ACDC4Robot's exporter writes
+#: ``<sucessor>``; both spellings are read.
+_URDFPLUS_ENDS = (("predecessor", ("predecessor",)), ("successor", ("successor", "sucessor")))
+
+
+def _loop_ends(
+    lj: ET.Element, tag: str, lname: str, links: Sequence[str] | dict, path: str
+) -> list[tuple[str, np.ndarray]]:
+    """The two ``(link, placement)`` ends of a cut.
+
+    ``<loop_joint>`` (Isaac): ``<link1 link xyz rpy/>`` and ``<link2 .../>``. URDF+
+    ``<loop>``: ``<predecessor link/>`` and ``<successor link/>`` (``name=`` accepted for
+    ``link=``), each end's placement in its link from ``<predecessor_origin xyz rpy/>`` /
+    ``<successor_origin .../>`` or an ``<origin/>`` inside the end element (identity
+    when neither is given, as a URDF ``<origin>``).
+    """
+    where = f"{tag} {lname!r}"
+    ends: list[tuple[str, np.ndarray]] = []
+    if tag == "loop_joint":
+        for end in ("link1", "link2"):
+            e = lj.find(end)
+            if e is None:
+                raise UrdfError(f"{path}: {where} needs a <{end} link=... xyz=... rpy=.../> child")
+            lk = e.get("link")
+            if not lk or lk not in links:
+                raise UrdfError(
+                    f"{path}: {where} <{end}> names link {lk!r}, which is not a <link> of the robot"
+                )
+            ends.append((lk, _origin(e, f"{where} {end}", path)))
+        return ends
+    for end, spellings in _URDFPLUS_ENDS:
+        found = [x for sp in spellings for x in lj.findall(sp)]
+        if len(found) != 1:
+            raise UrdfError(
+                f"{path}: {where} needs exactly one <{end} link=.../> child, found {len(found)}"
+            )
+        e = found[0]
+        lk = e.get("link", e.get("name"))
+        if not lk or lk not in links:
+            raise UrdfError(
+                f"{path}: {where} <{end}> names link {lk!r}, which is not a <link> of the robot"
+            )
+        outer, inner = lj.find(f"{end}_origin"), e.find("origin")
+        if outer is not None and inner is not None:
+            raise UrdfError(
+                f"{path}: {where} gives the {end} placement twice (<{end}_origin> and "
+                f"<{end}><origin>); keep one"
+            )
+        ends.append((lk, _origin(outer if outer is not None else inner, f"{where} {end}", path)))
+    return ends
+
+
+def _loop_cut(
+    lj: ET.Element, tag: str, lname: str, links: Sequence[str] | dict, path: str
+) -> LoopJoint:
+    """One cut joint from a ``<loop_joint>`` or a URDF+ ``<loop>`` element."""
+    where = f"{tag} {lname!r}"
+    ltype = lj.get("type", "")
+    if ltype not in LOOP_JOINT_TYPES:
+        raise UrdfError(
+            f"{path}: {where} has type {ltype!r}; use one of {', '.join(LOOP_JOINT_TYPES)}"
+        )
+    ends = _loop_ends(lj, tag, lname, links, path)
+    if ends[0][0] == ends[1][0]:
+        raise UrdfError(f"{path}: {where} connects link {ends[0][0]!r} to itself")
+    ax = lj.find("axis")
+    axis = np.array(
+        _floats(ax.get("xyz", "0 0 1") if ax is not None else "0 0 1", 3, f"{where} axis", path)
+    )
+    if np.linalg.norm(axis) < 1e-12:
+        raise UrdfError(f"{path}: {where} axis is zero; give a unit direction")
+    damping, friction = _dynamics(lj, where, path)
+    if ltype != "revolute" and (damping or friction):
+        raise UrdfError(
+            f"{path}: {where} ({ltype}) has <dynamics damping={damping} "
+            f"friction={friction}>; joint friction is modelled on revolute loop joints only "
+            "(remove it or use 0)"
+        )
+    return LoopJoint(
+        lname,
+        ends[0][0],
+        ends[1][0],
+        ends[0][1],
+        ends[1][1],
+        axis / np.linalg.norm(axis),
+        damping,
+        friction,
+        ltype,
+    )
 
 
 def _dynamics(elem: ET.Element, what: str, path: str) -> tuple[float, float]:

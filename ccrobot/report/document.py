@@ -635,6 +635,26 @@ def _flpd_stiffness(cfg: Any, robot: Any) -> np.ndarray:
     return np.diag(Mbar) * vector(cfg["controller.kp"], n, "controller.kp")
 
 
+def _force_unit(task: tuple[str, ...], axis: int | None) -> str:
+    """The unit of the wrench on task axis ``axis``: N on ``x y z``, N m on an angle."""
+    return "N m" if axis is not None and task[axis] not in ("x", "y", "z") else "N"
+
+
+def _gains_text(pd_cfg: Any, nn_cfg: Any) -> str:
+    """The pair's gains as its scenarios give them (scalars or per axis)."""
+
+    def g(cfg: Any, key: str) -> str:
+        return fmt(cfg[key], 4)
+
+    return (
+        f"gains: FL-PD K_p = {g(pd_cfg, 'controller.kp')}, K_v = {g(pd_cfg, 'controller.kv')}; "
+        f"NN Λ = {g(nn_cfg, 'controller.lambda')}, K_v = {g(nn_cfg, 'controller.kv')}, "
+        f"ρ = {g(nn_cfg, 'controller.rho')}, Z_M = {g(nn_cfg, 'controller.zm')}, "
+        f"η1 = {g(nn_cfg, 'controller.eta1')}, η2 = {g(nn_cfg, 'controller.eta2')}, "
+        f"{nn_cfg['controller.hidden']} hidden neurons"
+    )
+
+
 def _spatial_pair(R: Results, pd: str, nn: str) -> list:
     """One robot's FL-PD vs NN comparison: the table, the figure, the numbers; missing runs say so."""
     from ccrobot.experiments.runner import axis_metric_key
@@ -663,8 +683,9 @@ def _spatial_pair(R: Results, pd: str, nn: str) -> list:
     header += [f"RMS error on {pos_names} [mm]"] if pos else []
     header += [f"RMS error on {ang_names} [mrad]"] if ang else []
     header += ["RMS error per axis [mm, mrad]"]
+    f_unit = _force_unit(task, fd_axis)
     if fd_axis is not None:
-        header += [f"RMS force error on {task[fd_axis]} [N]", "mean force [N]"]
+        header += [f"RMS force error on {task[fd_axis]} [{f_unit}]", f"mean force [{f_unit}]"]
     header += ["max |τ| [N m]", "saturation events"]
     rows = []
     for n in present:
@@ -705,17 +726,20 @@ def _spatial_pair(R: Results, pd: str, nn: str) -> list:
             fa, fb = o_pd.metric("rms_force_error_N"), o_nn.metric("rms_force_error_N")
             fd = float(np.asarray(o_nn.config["impedance.Fd"], dtype=float).ravel()[fd_axis])
             parts.append(
-                f"RMS force error on {task[fd_axis]} (F_d = {fmt(fd)} N): FL-PD {fmt(fa)} N "
-                f"(mean {fmt(o_pd.metric('mean_force_N'))} N), NN {fmt(fb)} N (mean "
-                f"{fmt(o_nn.metric('mean_force_N'))} N)"
+                f"RMS force error on {task[fd_axis]} (F_d = {fmt(fd)} {f_unit}): FL-PD {fmt(fa)} "
+                f"{f_unit} (mean {fmt(o_pd.metric('mean_force_N'))} {f_unit}), NN {fmt(fb)} "
+                f"{f_unit} (mean {fmt(o_nn.metric('mean_force_N'))} {f_unit})"
             )
         frozen = R[f"{nn}_frozen"]
-        if frozen is not None and pos:
-            ef, en = _controlled_rms(frozen, pos, task), _controlled_rms(o_nn, pos, task)
+        for names_k, idx in ((pos_names, pos), (ang_names, ang)):
+            if frozen is None or not idx:
+                continue
+            ef, en = _controlled_rms(frozen, idx, task), _controlled_rms(o_nn, idx, task)
             if ef is not None and en is not None and en > 0:
                 parts.append(
-                    f"learning: the frozen twin's error on {pos_names} is {fmt(ef / en)}× the NN's"
+                    f"learning: the frozen twin's error on {names_k} is {fmt(ef / en)}× the NN's"
                 )
+        parts.append(_gains_text(o_pd.config, o_nn.config))
         k_nn = _zero_weight_stiffness(o_nn.config, robot.n_task)
         k_pd = _flpd_stiffness(o_pd.config, robot)
         gains = (
@@ -758,9 +782,9 @@ def _spatial(R: Results) -> list:
             "planar, its gravity part zero; the thresholds of claims.json do not judge them). "
             "Each robot repeats the FL-PD vs NN comparison on equal terms: the two shipped "
             "scenarios of a pair differ only in [controller], with the same robot, environment, "
-            "reference, impedance filter and force set-point, evaluation window and disturbance, "
-            "and the paper's gains (FL-PD Kp = 200, Kv = 10; NN Λ = 100, Kv = 10, ρ = 1, "
-            "ZM = 10, η1 = 50, η2 = 10, 10 hidden neurons, zero initial weights)."
+            "reference, impedance filter and force set-point, evaluation window and disturbance. "
+            "Each pair's caption states its gains and the two loops' stiffness at zero weights; "
+            "the NN starts from zero weights."
         )
     ]
     for pd, nn in SPATIAL_PAIRS:

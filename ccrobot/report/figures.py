@@ -506,7 +506,9 @@ def spatial_pair(R: Results, names: list[str]) -> Figure | None:
         if kind == "force":
             fd = R.log(runs[0][0])["Fd"][:, axes_of["force"][0]]
             ax.plot(R.log(runs[0][0])["t"], fd, "k--", lw=1.0, label="$F_d$")
-            ax.set_ylabel(f"F on {names_k} [N]")
+            ax.set_ylabel(
+                f"F on {names_k} [{'N m' if names_k in ('roll', 'pitch', 'yaw') else 'N'}]"
+            )
         else:
             unit = "mm" if kind == "position" else "mrad"
             ax.set_ylabel(f"‖x − x_c‖ on {names_k} [{unit}]")

@@ -42,7 +42,8 @@ Groups (paper section in brackets):
   space (beyond the paper).
 * ``spatial`` – beyond the paper, no claim attached: the same FL-PD vs NN
   comparison on spatial robots, one pair of shipped scenarios per robot in
-  :data:`SPATIAL_PAIRS` (the Delta: ``delta_pd_contact``, ``delta_nn``); the
+  :data:`SPATIAL_PAIRS` (the Delta: ``delta_pd_contact``, ``delta_nn``; the
+  ankle: ``ankle_pd_contact``, ``ankle_nn``); the
   full set adds the NN's frozen twin and its partitioned variant
   (``<nn>_frozen``, ``<nn>_partitioned``).
 
@@ -231,9 +232,12 @@ GROUPS: tuple[str, ...] = (
 
 #: Beyond the paper, on spatial robots: ``(FL-PD scenario, NN scenario)`` per robot, shipped
 #: scenarios that differ only in ``[controller]`` (run names = scenario names). The report's
-#: section "Beyond the paper: spatial robots" shows every pair; add e.g.
-#: ``("ankle_pd", "ankle_nn")`` to compare another robot the same way.
-SPATIAL_PAIRS: tuple[tuple[str, str], ...] = (("delta_pd_contact", "delta_nn"),)
+#: section "Beyond the paper: spatial robots" shows every pair; add another robot's pair
+#: the same way.
+SPATIAL_PAIRS: tuple[tuple[str, str], ...] = (
+    ("delta_pd_contact", "delta_nn"),
+    ("ankle_pd_contact", "ankle_nn"),
+)
 
 #: Full set only: variants of each spatial NN run, name suffix → overrides (learning
 #: separated from gain; the partitioned NN with its gravity network where gravity acts).

@@ -19,7 +19,10 @@ The ``ccrobot`` node is shifted by the robot's home (x, y) so the home sits at
 meshcat's orbit centre (the world origin). Moving nodes are posed by :meth:`RunScene.pose` either on a live
 ``meshcat.Visualizer`` or on one frame of a ``meshcat.animation.Animation``.
 The plane is the world x–y plane, gravity along −z (DESIGN.md); meshcat's
-grid is the same plane.
+grid is the same plane. Paths, the task point, the spring and the force arrow
+are drawn in 3-D (:class:`TaskPoints`): a planar robot's just above its plane, a
+spatial robot's where they are, an angles-only task (the ankle) by the tip of a
+pointer along the task frame's x axis; moments are not drawn.
 """
 
 from __future__ import annotations
@@ -382,6 +385,8 @@ class RobotScene:
         self.moving_links = tuple(
             n for n, f in self.link_frame_ids.items() if model.frames[f].parentJoint != 0
         )
+        #: How task coordinates are drawn (the task point, the paths).
+        self.points = TaskPoints(robot, self.placements(robot.q_home)[1])
 
     @property
     def link_names(self) -> tuple[str, ...]:
@@ -425,8 +430,9 @@ class RobotScene:
             if moving_only and name not in self.moving_links:
                 continue
             set_pose(vis[name], M)
-        lift = _translation([0.0, 0.0, OVERLAY_HEIGHT])
-        set_pose(vis["task_point"], lift @ task)
+        marker = task.copy()
+        marker[:3, 3] = self.points.of_frame(task)
+        set_pose(vis["task_point"], marker)
         return task
 
 
@@ -460,19 +466,95 @@ class SceneOptions:
             raise ConfigError(f"wall_length={self.wall_length}: must be a finite number >= 0 [m]")
 
 
-def _polyline(points_xy: FloatArray, color: int, max_points: int) -> Any:
+def _decimated(n: int, max_points: int) -> NDArray[np.int64]:
+    """At most ``max_points`` row indices spread evenly over ``n`` rows (first and last kept)."""
+    if not n:
+        return np.zeros(0, dtype=np.int64)
+    return np.unique(np.linspace(0, n - 1, min(n, max_points)).round().astype(np.int64))
+
+
+def _polyline(points: FloatArray, color: int) -> Any:
+    """A line through world points ``points`` (N, 3) [m]."""
     mg = meshcat_module().geometry
 
-    n = len(points_xy)
-    idx = (
-        np.unique(np.linspace(0, n - 1, min(n, max_points)).round().astype(int))
-        if n
-        else np.zeros(0, dtype=int)
-    )
-    pts = np.zeros((3, len(idx)), dtype=np.float32)
-    pts[:2] = points_xy[idx, :2].T
-    pts[2] = OVERLAY_HEIGHT
+    pts = np.asarray(points, dtype=np.float32).T.copy()
     return mg.Line(mg.PointsGeometry(pts), mg.LineBasicMaterial(color=color, linewidth=2.0))
+
+
+def _frame_along(d: FloatArray) -> FloatArray:
+    """A rotation (3, 3) whose x axis is the unit vector ``d``; its y axis is horizontal
+    (``ẑ × d``) unless ``d`` is vertical, so an in-plane ``d`` gives the rotation about z."""
+    x = np.asarray(d, dtype=float)
+    y = np.array([-x[1], x[0], 0.0])
+    if np.linalg.norm(y) < 1e-9:
+        y = np.array([0.0, 1.0, 0.0]) - x[1] * x
+    y = y / np.linalg.norm(y)
+    return np.column_stack([x, y, np.cross(x, y)])
+
+
+class TaskPoints:
+    """World points [m] that draw task coordinates, for any task.
+
+    With position axes in the task, the point is the task-frame origin: the
+    coordinates present replace those of the home origin, and an absent ``z``
+    (a planar robot) is lifted by :data:`OVERLAY_HEIGHT` above it. A task of
+    angles only (the ankle: ``roll pitch``) is drawn by the tip of a pointer of the
+    robot's characteristic length ``L`` ahead of and below the task frame (where a
+    foot's toe is): ``p₀ + R(rpy) L (1, 0, −1)/√2``, the angles present replacing
+    those of home. Any rotation moves the tip except one about the pointer itself
+    (a pointer along x would not show roll).
+
+    Args:
+        robot: The robot.
+        home: Task-frame placement at ``q_home`` (4, 4).
+    """
+
+    def __init__(self, robot: RobotModel, home: FloatArray):
+        from ccrobot.model.rpy import rpy_of
+
+        coords = robot.task_coordinates
+        self.p0 = np.asarray(home[:3, 3], dtype=float).copy()
+        self.rpy0 = rpy_of(np.asarray(home[:3, :3], dtype=float))
+        self.pos = [(i, "xyz".index(c)) for i, c in enumerate(coords) if c in "xyz"]
+        self.ang = [
+            (i, ("roll", "pitch", "yaw").index(c))
+            for i, c in enumerate(coords)
+            if c in ("roll", "pitch", "yaw")
+        ]
+        #: Pointer of an angles-only task in the task frame [m] (zero with position axes).
+        self.pointer = (
+            np.zeros(3)
+            if self.pos
+            else float(robot.characteristic_length) * np.array([1.0, 0.0, -1.0]) / math.sqrt(2.0)
+        )
+        self.lift = OVERLAY_HEIGHT if self.pos and "z" not in coords else 0.0
+
+    def of_coordinates(self, X: FloatArray) -> FloatArray:
+        """Points (N, 3) of task coordinates ``X`` (N, n_task)."""
+        X = np.atleast_2d(np.asarray(X, dtype=float))
+        p = np.tile(self.p0, (len(X), 1))
+        for i, a in self.pos:
+            p[:, a] = X[:, i]
+        if not self.pos:
+            rpy = np.tile(self.rpy0, (len(X), 1))
+            for i, a in self.ang:
+                rpy[:, a] = X[:, i]
+            p += np.array([pin.rpy.rpyToMatrix(*r) @ self.pointer for r in rpy])
+        p[:, 2] += self.lift
+        return p
+
+    def of_frame(self, T: FloatArray) -> FloatArray:
+        """The point (3,) of a task-frame placement ``T`` (4, 4)."""
+        p = np.asarray(T[:3, 3], dtype=float) + T[:3, :3] @ self.pointer
+        return p + np.array([0.0, 0.0, self.lift])
+
+    def force(self, F: FloatArray) -> FloatArray:
+        """The force (3,) in world axes from a task wrench ``F`` (its position entries; moments
+        on angle axes are not drawn)."""
+        f = np.zeros(3)
+        for i, a in self.pos:
+            f[a] = F[i]
+        return f
 
 
 class RunScene:
@@ -511,10 +593,10 @@ class RunScene:
             np.asarray(log["F"], dtype=float) if "F" in log else np.zeros((len(self.t), n_task))
         )
         self.env_kind = str(run.config["environment.kind"])
-        coords = self.robot.task_coordinates
-        self._fxy = [coords.index(c) for c in ("x", "y") if c in coords]
+        self.points = self.robot_scene.points
+        forces = np.array([self.points.force(f) for f in self.F]).reshape(len(self.F), 3)
         #: Arrow length per unit force [m/N].
-        self.force_scale = self.options.force_scale or auto_force_scale(self.F[:, self._fxy])
+        self.force_scale = self.options.force_scale or auto_force_scale(forces)
         #: Environment rest pose x_env (mass-spring-damper) [m, rad].
         self.rest_pose = self._rest_pose()
         # a detached mass-spring-damper is inert (sim/environment): no spring to draw
@@ -543,8 +625,9 @@ class RunScene:
     def _extent(self) -> float:
         q0 = self.q[0] if self.n_samples else self.robot.q_home
         links, _ = self.robot_scene.placements(q0)
-        pts = np.array([M[:2, 3] for M in links.values()] + [self.robot.home_pose[:2]])
-        return float(max(np.ptp(pts[:, 0]), np.ptp(pts[:, 1]), 0.2))
+        home = self.points.of_coordinates(self.robot.home_pose)[0]
+        pts = np.array([M[:3, 3] for M in links.values()] + [home])
+        return float(max(*np.ptp(pts, axis=0), 0.2))
 
     def _rest_pose(self) -> FloatArray:
         rest = list(self.run.config["environment.rest_pose"])
@@ -631,7 +714,7 @@ class RunScene:
                 else 0.0
             )
             env["rest"].set_transform(
-                _translation([rest[0], rest[1], OVERLAY_HEIGHT]) @ _rot_z(yaw) @ _Y_TO_Z
+                _translation(self.points.of_coordinates(rest)[0]) @ _rot_z(yaw) @ _Y_TO_Z
             )
         if self._spring:
             unit = np.array([[0.0, 1.0], [0.0, 0.0], [0.0, 0.0]], dtype=np.float32)
@@ -644,12 +727,17 @@ class RunScene:
         traj = root["trajectory"]
         log = self.run.log
         m = self.options.max_polyline_points
+        rows = _decimated(self.n_samples, m)
+
+        def path(key: str) -> FloatArray:
+            return self.points.of_coordinates(np.asarray(log[key])[rows])
+
         if "xd" in log:
-            traj["desired"].set_object(_polyline(np.asarray(log["xd"]), _COLORS["desired"], m))
+            traj["desired"].set_object(_polyline(path("xd"), _COLORS["desired"]))
         if "xc" in log and not ("xd" in log and np.allclose(log["xc"], log["xd"])):
-            traj["commanded"].set_object(_polyline(np.asarray(log["xc"]), _COLORS["commanded"], m))
+            traj["commanded"].set_object(_polyline(path("xc"), _COLORS["commanded"]))
         if self.options.show_actual:
-            traj["actual"].set_object(_polyline(np.asarray(log["x"]), _COLORS["actual"], m))
+            traj["actual"].set_object(_polyline(path("x"), _COLORS["actual"]))
         force = root["force"]
         shaft_r, head_r, head_len = ARROW_SHAFT_RADIUS, ARROW_HEAD_RADIUS, ARROW_HEAD_LENGTH
         mat = mg.MeshLambertMaterial(color=_COLORS["force"])
@@ -659,7 +747,7 @@ class RunScene:
             mg.Cylinder(head_len, radiusTop=0.0, radiusBottom=head_r), mat
         )
         force["head"]["geometry"].set_transform(_translation([0.5 * head_len, 0.0, 0.0]) @ _Y_TO_X)
-        home = self.robot.home_pose
+        home = self.points.of_coordinates(self.robot.home_pose)[0]
         root.set_transform(_translation([-float(home[0]), -float(home[1]), 0.0]))
         set_camera(vis, self._extent())
         if self.n_samples:
@@ -670,27 +758,28 @@ class RunScene:
         """Pose every moving node at log row ``k`` on a visualizer or an animation frame."""
         root = vis[ROOT]
         task = self.robot_scene.pose(root["robot"], self.q[k], moving_only=moving_only)
-        p = np.array([task[0, 3], task[1, 3], OVERLAY_HEIGHT])
+        p = self.points.of_frame(task)
         if self._spring:
-            rest = self.rest_pose
-            d = p[:2] - rest[:2]
-            length = float(np.hypot(*d))
-            T = _translation([rest[0], rest[1], OVERLAY_HEIGHT]) @ _rot_z(
-                math.atan2(d[1], d[0]) if length > 0 else 0.0
-            )
+            rest = self.points.of_coordinates(self.rest_pose)[0]
+            d = p - rest
+            length = float(np.linalg.norm(d))
+            T = _translation(rest)
+            if length > 0:
+                T[:3, :3] = _frame_along(d / length)
             set_pose(root["environment"]["spring"], T, [max(length, _TINY), 1.0, 1.0])
         self._pose_force(root["force"], p, self.F[k])
 
     def _pose_force(self, node: Any, p: FloatArray, F: FloatArray) -> None:
-        f = np.zeros(2)
-        f[: len(self._fxy)] = F[self._fxy]
-        mag = float(np.hypot(*f))
+        f = self.points.force(F)
+        mag = float(np.linalg.norm(f))
         length = self.force_scale * mag if mag > FORCE_THRESHOLD else 0.0
         head_len = ARROW_HEAD_LENGTH
         head = min(1.0, length / head_len) if length > 0 else _TINY
         shaft = max(length - head_len, _TINY)
-        angle = math.atan2(f[1], f[0]) if mag > 0 else 0.0
-        set_pose(node, _translation(p) @ _rot_z(angle))
+        T = _translation(p)
+        if mag > 0:
+            T[:3, :3] = _frame_along(f / mag)
+        set_pose(node, T)
         set_pose(node["shaft"], np.eye(4), [shaft, 1.0, 1.0])
         _set_position(
             node["head"], [max(length - head * head_len, 0.0), 0.0, 0.0], [head, head, head]
@@ -710,15 +799,9 @@ class RunScene:
 
 
 def auto_force_scale(forces: FloatArray) -> float:
-    """Arrow scale for in-plane forces ``forces`` (N, 2) [N]: see :class:`SceneOptions` [m/N]."""
+    """Arrow scale for forces ``forces`` (N, k) [N], k ≤ 3 components: see :class:`SceneOptions` [m/N]."""
     f = np.asarray(forces, dtype=float).reshape(len(forces), -1)
-    mags = (
-        np.hypot(f[:, 0], f[:, 1])
-        if f.shape[1] >= 2
-        else np.abs(f[:, 0])
-        if f.shape[1]
-        else np.zeros(0)
-    )
+    mags = np.linalg.norm(f, axis=1) if f.shape[1] else np.zeros(0)
     mags = mags[np.isfinite(mags)]
     typical = float(np.percentile(mags, 99)) if mags.size else 0.0
     if typical * DEFAULT_FORCE_SCALE <= MAX_TYPICAL_ARROW:

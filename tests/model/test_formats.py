@@ -1,4 +1,5 @@
-"""One mechanism, three loop formats: the ankle as a project URDF, as MJCF and in the Gepetto layout.
+"""One mechanism, several loop formats: the ankle as a project URDF, as MJCF and in the Gepetto
+layout; the ankle and the Delta with URDF+ ``<loop>`` cuts.
 
 The MJCF is our export (``mjcf_string``) read back by ``mjcf_import``; the
 Gepetto form is written here from the URDF: the ``<loop_joint>``s become
@@ -92,3 +93,102 @@ def test_urdf_mjcf_and_sidecar_forms_agree(robots, name, tmp_path):
         via_yaml = load_robot(path, task=task, coordinates=" ".join(ref.task_coordinates))
     assert via_yaml.n_loops == ref.n_loops and via_yaml.n_constraint_rows == ref.n_constraint_rows
     _same_task_space(ref, via_yaml, rng)
+
+
+def _xyz_rpy(T: np.ndarray) -> dict[str, str]:
+    return {
+        "xyz": " ".join(repr(float(v)) for v in T[:3, 3]),
+        "rpy": " ".join(repr(float(v)) for v in pin.rpy.matrixToRpy(T[:3, :3])),
+    }
+
+
+def _urdf_plus_form(robot: RobotModel, path, style: str) -> tuple[str, str | None]:
+    """The project URDF with its ``<loop_joint>``s written as URDF+ ``<loop>``s.
+
+    ``style``: ``"outer"`` — ``<predecessor link/>``, ``<predecessor_origin/>``, ccrobot's
+    ``<task>`` kept; ``"inner"`` (ACDC4Robot's export) — ``<predecessor name><origin/>``,
+    ``<sucessor>``, no ``<task>``: the task frame becomes a fixed link ``tool`` (returned,
+    for ``load_robot(task=)``). The transmissions stay (URDF+ keeps URDF's elements).
+    """
+    root = ET.fromstring(robot.description.xml)
+    for e in root.findall("loop_joint"):
+        root.remove(e)
+    tool = None
+    if style == "inner":
+        root.remove(root.find("task"))
+        tool = "tool"
+        ET.SubElement(root, "link", name=tool)
+        j = ET.SubElement(root, "joint", name="tool_frame", type="fixed")
+        ET.SubElement(j, "origin", **_xyz_rpy(robot.description.task.origin))
+        ET.SubElement(j, "parent", link=robot.description.task.link)
+        ET.SubElement(j, "child", link=tool)
+    for lp in robot.description.loops:
+        e = ET.SubElement(root, "loop", name=lp.name, type=lp.type)
+        for end, link, T in (
+            ("predecessor", lp.link1, lp.origin1),
+            ("successor", lp.link2, lp.origin2),
+        ):
+            if style == "outer":
+                ET.SubElement(e, end, link=link)
+                ET.SubElement(e, f"{end}_origin", **_xyz_rpy(T))
+            else:
+                tag = "sucessor" if end == "successor" else end
+                ET.SubElement(ET.SubElement(e, tag, name=link), "origin", **_xyz_rpy(T))
+        ET.SubElement(e, "axis", xyz=" ".join(repr(float(v)) for v in lp.axis))
+    path.write_text(ET.tostring(root, encoding="unicode"))
+    return str(path), tool
+
+
+@pytest.mark.parametrize("name", ["delta", "ankle"])
+@pytest.mark.parametrize("style", ["outer", "inner"])
+def test_urdf_plus_loops_give_the_project_urdfs_dynamics(robots, name, style, tmp_path):
+    """Revolute (the Delta: 5-row cuts) and spherical (the ankle) cuts as URDF+ ``<loop>``s:
+    the same rows, checks and task-space quantities (1e-9 relative) as the ``<loop_joint>`` file."""
+    ref = robots[name] if name in robots else load_robot(name)
+    path, tool = _urdf_plus_form(ref, tmp_path / f"{name}.urdf", style)
+    if tool is None:
+        plus = load_robot(path)
+    else:
+        with pytest.raises(Exception, match="task"):
+            load_robot(path)  # no task frame in the file: the message says to give one
+        plus = load_robot(path, task=tool, coordinates=" ".join(ref.task_coordinates))
+    assert [lp.type for lp in plus.description.loops] == [lp.type for lp in ref.description.loops]
+    assert plus.n_constraint_rows == ref.n_constraint_rows and plus.n_act == ref.n_act
+    assert plus.actuated_joint_names == ref.actuated_joint_names
+    _same_task_space(ref, plus, np.random.default_rng(5))
+    # ccrobot convert writes it as a project URDF (<loop_joint>s, <task>): the same again
+    from ccrobot.model.convert import project_urdf
+    from ccrobot.model.urdf import parse_robot_description
+
+    text = project_urdf(plus)
+    assert "<loop " not in text and text.count("<loop_joint ") == ref.n_loops
+    _same_task_space(
+        ref, RobotModel(parse_robot_description(text, "converted.urdf")), np.random.default_rng(6)
+    )
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (lambda e: e.remove(e.find("successor")), "needs exactly one <successor"),
+        (lambda e: e.find("predecessor").set("link", "nowhere"), "names link 'nowhere'"),
+        (
+            lambda e: ET.SubElement(e.find("predecessor"), "origin", xyz="0 0 0"),
+            "gives the predecessor placement twice",
+        ),
+        (lambda e: e.set("type", "prismatic"), "has type 'prismatic'; use one of"),
+    ],
+)
+def test_urdf_plus_loop_errors_name_the_loop(robots, edit, message, tmp_path):
+    from ccrobot.errors import UrdfError
+    from ccrobot.model.urdf import read_robot_description
+
+    path = tmp_path / "ankle.urdf"
+    _urdf_plus_form(robots["ankle"] if "ankle" in robots else load_robot("ankle"), path, "outer")
+    root = ET.fromstring(path.read_text())
+    loop = root.find("loop")
+    edit(loop)
+    path.write_text(ET.tostring(root, encoding="unicode"))
+    with pytest.raises(UrdfError, match=message) as err:
+        read_robot_description(path)
+    assert f"loop {loop.get('name')!r}" in str(err.value)

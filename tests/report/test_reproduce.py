@@ -29,6 +29,7 @@ FIGURES = (
     "free_to_contact",
     "workspace",
     "spatial_delta_nn",
+    "spatial_ankle_nn",
 )
 REMOTE = re.compile(
     r"""(?:\b(?:src|href)\s*=\s*["']?\s*|url\(\s*["']?\s*)(?:https?:|//)""", re.IGNORECASE
@@ -177,21 +178,29 @@ def test_claims_validate_and_verdicts_follow_from_numbers(quick):
 
 
 def test_spatial_section_reports_the_runs_numbers_and_no_claim(quick):
-    """The Delta pair is in the quick set; its section quotes metrics.json, attached to no claim."""
+    """The Delta and ankle pairs are in the quick set; the section quotes metrics.json, attached
+    to no claim (the Delta: x y tracked [mm], z force-controlled [N]; the ankle: roll tracked
+    [mrad], pitch moment-controlled [N m])."""
     out = quick[0]
     md = (out / "report.md").read_text()
     section = md.split("## Beyond the paper: spatial robots", 1)[1].split("\n## ", 1)[0]
     assert "no claim of the paper is attached" in section
-    m = {
-        n: json.loads((out / "runs" / n / "metrics.json").read_text())
-        for n in ("delta_pd_contact", "delta_nn")
+    tracked = {
+        "delta": lambda mm: 1e3 * math.hypot(mm["rms_error_x_m"], mm["rms_error_y_m"]),
+        "ankle": lambda mm: 1e3 * mm["rms_error_roll_rad"],
     }
-    for n, mm in m.items():
-        exy = math.hypot(mm["rms_error_x_m"], mm["rms_error_y_m"])
-        assert f"| {n} |" in section and f"| {1e3 * exy:.3g} |" in section, n
-        assert f"| {mm['rms_force_error_N']:.3g} |" in section, n
+    for robot, names in (
+        ("delta", ("delta_pd_contact", "delta_nn")),
+        ("ankle", ("ankle_pd_contact", "ankle_nn")),
+    ):
+        for n in names:
+            mm = json.loads((out / "runs" / n / "metrics.json").read_text())
+            assert f"| {n} |" in section and f"| {tracked[robot](mm):.3g} |" in section, n
+            assert f"| {mm['rms_force_error_N']:.3g} |" in section, n
+    assert "RMS force error on pitch [N m]" in section and "RMS error on roll [mrad]" in section
+    assert "NN Λ = [25, 25]" in section or "NN Λ = 25" in section
     claims = json.loads((out / "claims.json").read_text())
-    assert "delta_nn" not in json.dumps(claims)  # no claim judges the spatial runs
+    assert "delta_nn" not in json.dumps(claims) and "ankle_nn" not in json.dumps(claims)
 
 
 def test_claims_table_script_on_the_quick_claims(quick, tmp_path, capsys):

@@ -394,3 +394,108 @@ def test_floor_plate_face_on_the_tilted_floor():
     face = T[:3, 3] + 0.5 * thickness * n
     assert float(n @ face) == pytest.approx(float(run.config["environment.wall_offset"]), abs=1e-12)
     assert length == width > 0
+
+
+# ----------------------------------------------------------------------------- spatial robots
+@pytest.fixture(scope="module")
+def spatial_pages(tmp_path_factory) -> dict[str, tuple[object, list[dict]]]:
+    """0.3 s of delta_nn (x y z, a tilted floor) and ankle_nn (roll pitch, a toe pad): the run
+    and the decoded commands of its page."""
+    base = tmp_path_factory.mktemp("viz_spatial")
+    out = {}
+    for name in ("delta_nn", "ankle_nn"):
+        d = write_run(run(load_scenario(name, {"duration": 0.3})), base / name)
+        html = base / f"{name}.html"
+        assert cli_main(["animate", str(d), "--html", str(html)]) == 0
+        out[name] = (load_run(d), decode(html.read_text(encoding="utf-8")))
+    return out
+
+
+def _line(cmds: list[dict], name: str) -> np.ndarray:
+    obj = by_path(cmds, "set_object")[f"/meshcat/ccrobot/trajectory/{name}"]["object"]
+    arr = obj["geometries"][0]["data"]["attributes"]["position"]["array"]
+    return np.frombuffer(arr.data, dtype=np.float32).reshape(-1, 3).astype(float)
+
+
+def _rotation(quat: list[float]) -> np.ndarray:
+    x, y, z, w = quat
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+def test_delta_paths_task_point_and_force_arrow_are_in_3d(spatial_pages):
+    """The Delta's task is the tool point (x y z): the paths are its logged coordinates, z
+    included (float32, 1e-6 m); the arrow's x axis is the 3-D contact force F/|F| (1e-5)."""
+    res, cmds = spatial_pages["delta_nn"]
+    log = res.log
+    for name, key in (("desired", "xd"), ("commanded", "xc"), ("actual", "x")):
+        pts = _line(cmds, name)
+        np.testing.assert_allclose(pts[0], log[key][0], atol=1e-6)
+        np.testing.assert_allclose(pts[-1], log[key][-1], atol=1e-6)
+    assert np.ptp(_line(cmds, "actual")[:, 2]) > 1e-4  # z moves: the floor is tilted
+    tr = tracks(cmds)
+    rows = frame_rows(log["t"], FPS)
+    np.testing.assert_allclose(
+        tr["/meshcat/ccrobot/robot/task_point"][".position"], log["x"][rows], atol=1e-6
+    )
+    F = log["F"][rows]
+    k = int(np.argmax(np.linalg.norm(F, axis=1)))
+    assert abs(F[k, 0]) > 0.1 and abs(F[k, 2]) > 1.0  # along the tilted normal
+    R = _rotation(tr["/meshcat/ccrobot/force"][".quaternion"][k])
+    np.testing.assert_allclose(R[:, 0], F[k] / np.linalg.norm(F[k]), atol=1e-5)
+    np.testing.assert_allclose(
+        tr["/meshcat/ccrobot/force"][".position"][k], log["x"][rows[k]], atol=1e-6
+    )
+    home = ccrobot.load_robot("delta").home_pose
+    M = matrix(by_path(cmds, "set_transform")["/meshcat/ccrobot"])
+    np.testing.assert_allclose(M[:3, 3], [-home[0], -home[1], 0.0], atol=1e-7)
+
+
+def test_ankle_paths_are_the_toe_pointer_of_its_roll_and_pitch(spatial_pages):
+    """An angles-only task is drawn by a pointer L (1, 0, −1)/√2 in the foot frame. The foot's
+    rpy is exactly (roll, pitch, 0), its frame origin the fixed U-joint centre, so the tip is
+    p₀ + R_y(pitch) R_x(roll) L (1, 0, −1)/√2, built here by hand (1e-6 m, float32); the
+    task point follows the foot frame's own placement and the pad's spring runs from the
+    rest pose's tip to it."""
+    res, cmds = spatial_pages["ankle_nn"]
+    robot = ccrobot.load_robot("ankle")
+    L = robot.characteristic_length
+
+    def tip(roll, pitch):
+        cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
+        Ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
+        Rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
+        return Ry @ Rx @ (L * np.array([1.0, 0.0, -1.0]) / math.sqrt(2.0))
+
+    log = res.log
+    scene = vs.RunScene(res)
+    origin = scene.robot_scene.placements(robot.q_home)[1][:3, 3]
+    for name, key in (("desired", "xd"), ("commanded", "xc"), ("actual", "x")):
+        pts = _line(cmds, name)
+        for j, row in ((0, 0), (-1, len(log["t"]) - 1)):
+            np.testing.assert_allclose(pts[j], origin + tip(*log[key][row]), atol=1e-6)
+    tr = tracks(cmds)
+    rows = frame_rows(log["t"], FPS)
+    want = np.array([origin + tip(*log["x"][r]) for r in rows])
+    np.testing.assert_allclose(
+        tr["/meshcat/ccrobot/robot/task_point"][".position"], want, atol=1e-6
+    )
+    assert np.ptp(want[:, 1]) > 1e-3  # roll moves the tip sideways
+    rest = origin + tip(*res.config["environment.rest_pose"])
+    np.testing.assert_allclose(
+        tr["/meshcat/ccrobot/environment/spring"][".position"],
+        np.tile(rest, (len(rows), 1)),
+        atol=1e-6,
+    )
+    np.testing.assert_allclose(
+        [s[0] for s in tr["/meshcat/ccrobot/environment/spring"][".scale"]],
+        np.linalg.norm(want - rest, axis=1),
+        atol=1e-6,
+    )
+    # moments are not drawn: the arrow has zero length
+    assert max(v[0] for v in tr["/meshcat/ccrobot/force/shaft"][".scale"]) <= 1e-6
