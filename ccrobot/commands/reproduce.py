@@ -79,8 +79,10 @@ def run(args: argparse.Namespace) -> int:
     for c in s.claims:
         parts = c["part_verdicts"]
         n_pass = sum(1 for v in parts.values() if v == "PASS")
+        missing = len(c.get("not_run") or [])
+        note = f"  (not judged: {missing} runs not in this set)" if missing else ""
         print(
-            f"  {c['id']:<{w}}  {c['verdict']:<7}  {n_pass}/{len(parts)} parts  {c['claim'][:70]}…"
+            f"  {c['id']:<{w}}  {c['verdict']:<7}  {n_pass}/{len(parts)} parts  {c['claim'][:70]}…{note}"
         )
     print(
         f"  report: {s.out / 'report.html'}  {s.out / 'report.md'}  claims: {s.out / 'claims.json'}"

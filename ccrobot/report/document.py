@@ -22,6 +22,7 @@ from matplotlib.figure import Figure
 
 from ccrobot.report import figures as F
 from ccrobot.report.claims import impedance_achievable
+from ccrobot.report.claims.verdicts import verdict_text
 from ccrobot.report.html import Code, Document, Fig, Link, Para, Section, Table
 from ccrobot.report.results import Results
 from ccrobot.report.runset import GROUPS, RunSpec
@@ -108,7 +109,7 @@ def claims_table(claims: list[dict[str, Any]]) -> Table:
         meas, thr = _claim_cells(c)
         w = c.get("eval_window_s")
         win = f"[{fmt(w[0])}, {fmt(w[1])}]" if w else "—"
-        rows.append([c["id"], c["claim"], c["paper_says"], meas, thr, win, c["verdict"]])
+        rows.append([c["id"], c["claim"], c["paper_says"], meas, thr, win, verdict_text(c)])
     return Table(
         ["id", "claim (rule)", "paper says", "measured", "threshold", "window [s]", "verdict"],
         rows,
@@ -821,6 +822,7 @@ def build_document(
     for o in R.outcomes.values():
         n_status[o.status] = n_status.get(o.status, 0) + 1
     verdicts = {v: sum(1 for c in claims if c["verdict"] == v) for v in ("PASS", "PARTIAL", "FAIL")}
+    unjudged = [c["id"] for c in claims if c.get("not_run")]
     doc.sections.append(
         Section(
             "Summary",
@@ -835,6 +837,11 @@ def build_document(
                 *_history(info),
                 Para(
                     f"Claims: {verdicts['PASS']} PASS, {verdicts['PARTIAL']} PARTIAL, {verdicts['FAIL']} FAIL. Thresholds are fixed in ccrobot/report/claims/thresholds.py and stated in every claim; verdicts follow mechanically."
+                    + (
+                        f" Not judged (runs they need are not in this set): {', '.join(unjudged)}."
+                        if unjudged
+                        else ""
+                    )
                 ),
                 Para(
                     "Durations: the paper does not state simulation lengths. Headline runs and sweeps are budgeted for about 5 minutes on 2 cores with the numpy engine (≈ 1× real time):"

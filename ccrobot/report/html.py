@@ -169,11 +169,10 @@ def to_html(doc: Document) -> str:
                 for r in b.rows:
                     cells = []
                     for i, c in enumerate(r):
+                        word = c.split(" ", 1)[0] if isinstance(c, str) else None
                         cls = (
-                            f' class="{_esc(c)}"'
-                            if i == b.verdict_column
-                            and isinstance(c, str)
-                            and c in ("PASS", "FAIL", "PARTIAL")
+                            f' class="{_esc(word)}"'
+                            if i == b.verdict_column and word in ("PASS", "FAIL", "PARTIAL")
                             else ""
                         )
                         cells.append(f"<td{cls}>{_html_cell(c)}</td>")

@@ -211,6 +211,17 @@ def test_claims_of_no_runs_are_valid_and_fail():
     assert {c["verdict"] for c in claims} == {"FAIL"}
     c8 = next(c for c in claims if c["id"] == "C8")
     assert c8["threshold"]["ablation_fixed_robust_gain_over_nn"] is None
+    # every claim says which of its runs the set lacks, and the reports say "not judged"
+    from ccrobot.report.claims.markdown import claims_markdown
+    from ccrobot.report.claims.verdicts import verdict_text
+
+    for c in claims:
+        assert c["not_run"] and set(c["not_run"]) <= set(c["evidence"]["runs"]), c["id"]
+        n = len(c["not_run"])
+        assert (
+            verdict_text(c) == f"FAIL (not judged: {n} run{'s' if n > 1 else ''} not in this set)"
+        )
+    assert claims_markdown(claims).count("(not judged: ") == len(claims)
 
 
 def test_spatial_section_says_what_was_not_run():

@@ -5,7 +5,9 @@ but has no threshold, op or part verdict and does not enter the verdict.
 Every entry states ``eval_window_s: [start, end]``: the measure's own
 ``evidence["eval_window_s"]`` when it sets one, else the window of the runs it
 names in ``evidence["runs"]`` (the most common one; ``evidence["eval_window_s_by_run"]``
-lists every run's when they differ).
+lists every run's when they differ). ``not_run`` lists the runs the claim names that the
+run set does not contain (``reproduce --only``): their parts are unmeasured and fail, and
+the report says so next to the verdict (:func:`~ccrobot.report.claims.verdicts.verdict_text`).
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from ccrobot.report.claims.measures import NOT_IN_SET
 from ccrobot.report.claims.table import CLAIMS, ClaimSpec
 from ccrobot.report.claims.verdicts import ClaimsError, compare, verdict
 from ccrobot.report.results import Results
@@ -77,6 +80,7 @@ def evaluate_claim(spec: ClaimSpec, R: Results) -> dict[str, Any]:
         k: ("PASS" if compare(measured[k], thresholds[k], ops[k]) else "FAIL") for k in ops
     }
     window = _window(evidence, R)
+    not_run = [n for n, st in (evidence.get("runs") or {}).items() if st == NOT_IN_SET]
     return {
         "id": spec.id,
         "claim": spec.claim,
@@ -89,6 +93,7 @@ def evaluate_claim(spec: ClaimSpec, R: Results) -> dict[str, Any]:
         "part_verdicts": part_verdicts,
         "reported": [k for k in measured if k not in ops],
         "eval_window_s": window,
+        "not_run": not_run,
         "evidence": _clean_number(evidence),
     }
 

@@ -30,14 +30,25 @@ def _ratio(a: Number, b: Number) -> Number:
     return a / b
 
 
+#: The status ``evidence["runs"]`` gives a run the set does not contain (``reproduce --only``).
+NOT_IN_SET = "not in the run set"
+
+
 def _status(o: RunOutcome | None) -> str:
     if o is None:
-        return "not in the run set"
+        return NOT_IN_SET
     return o.status + (f" ({o.error})" if o.error else "")
 
 
 def _runs(R: Results, names: list[str]) -> dict[str, str]:
     return {n: _status(R[n]) for n in names}
+
+
+def _group_runs(R: Results, group: str, runs: list[RunOutcome] | None = None) -> dict[str, str]:
+    """:func:`_runs` of a run group's ``runs`` (default: the group's, in set order); a group
+    absent from the set is one entry ``group <name>``."""
+    names = [o.spec.name for o in (R.group(group) if runs is None else runs)]
+    return _runs(R, names) if names else {f"group {group}": NOT_IN_SET}
 
 
 def _window_mask(log: dict[str, np.ndarray], o: RunOutcome) -> np.ndarray:
@@ -162,7 +173,7 @@ def measure_c1(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
         },
         "smallest_kp_below_1mm": kp_min,
         "eval_window_s": runs[0].metrics.get("eval_window_s") if runs and runs[0].metrics else None,
-        "runs": _runs(R, [o.spec.name for o in runs]),
+        "runs": _group_runs(R, "kp_sweep", runs),
         "rule": "Kp where the RMS error crosses 1 mm, log-log interpolated between the bracketing sweep "
         "points (from there on every larger Kp stays below 1 mm)",
     }
@@ -335,7 +346,7 @@ def measure_c5(R: Results) -> tuple[dict[str, Number], dict[str, Any]]:
         "judged at the scaled amplitude": scaled,
         "achievability": "peak min-norm actuator torque for nominal inverse dynamics + environment wrench along x_d <= effort limit",
         "scaled_rule": "amplitude x limit / (1.1 x predicted peak torque); thresholds x the same factor; no saturation event",
-        "runs": _runs(R, [o.spec.name for o in R.group("environment")]),
+        "runs": _group_runs(R, "environment"),
     }
     return measured, ev
 

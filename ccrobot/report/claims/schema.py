@@ -45,6 +45,7 @@ CLAIM_SCHEMA: dict[str, Any] = {
             "additionalProperties": {"type": "string", "enum": ["PASS", "FAIL"]},
         },
         "reported": {"type": "array", "items": {"type": "string"}},
+        "not_run": {"type": "array", "items": {"type": "string"}},
         "eval_window_s": {
             "type": ["array", "null"],
             "items": {"type": "number"},

@@ -70,3 +70,12 @@ def verdict(
     if ok and all(ok):
         return "PASS"
     return "PARTIAL" if any(ok) else "FAIL"
+
+
+def verdict_text(c: Mapping[str, Any]) -> str:
+    """The verdict as reports print it: ``FAIL`` plus, when runs were left out of the set,
+    ``(not judged: k runs not in this set)``."""
+    n = len(c.get("not_run") or [])
+    return c["verdict"] + (
+        f" (not judged: {n} run{'s' if n != 1 else ''} not in this set)" if n else ""
+    )
