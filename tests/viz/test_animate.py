@@ -404,7 +404,8 @@ def spatial_pages(tmp_path_factory) -> dict[str, tuple[object, list[dict]]]:
     base = tmp_path_factory.mktemp("viz_spatial")
     out = {}
     for name in ("delta_nn", "ankle_nn"):
-        d = write_run(run(load_scenario(name, {"duration": 0.3})), base / name)
+        # numpy engine: 0.3 s costs ~4 s, and no compilation of two more structures
+        d = write_run(run(load_scenario(name, {"duration": 0.3}), engine="numpy"), base / name)
         html = base / f"{name}.html"
         assert cli_main(["animate", str(d), "--html", str(html)]) == 0
         out[name] = (load_run(d), decode(html.read_text(encoding="utf-8")))
