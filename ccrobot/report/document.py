@@ -750,7 +750,9 @@ def _spatial_pair(R: Results, pd: str, nn: str) -> list:
             + ", ".join(f"{c} {v:.4g}" for c, v in zip(task, k_pd, strict=True))
             + " [N/m, N m/rad]"
         )
-        if fd_axis is not None and k_pd[fd_axis] < k_nn[fd_axis]:
+        if np.allclose(k_pd, k_nn, rtol=1e-3):
+            gains += " (the same loop at home: the pair differs in the model and the learning)"
+        if fd_axis is not None and k_pd[fd_axis] < 0.9 * k_nn[fd_axis]:  # clearly softer
             gains += (
                 f" (on {task[fd_axis]} the contact force deflects the softer FL-PD loop from "
                 "x_c, and the filter's proportional force correction leaves part of that in "
