@@ -357,3 +357,24 @@ def test_unnamed_os_error_is_one_line_exit_2(monkeypatch):
     assert (
         rc == 2 and "/some/where/file.toml: permission denied" in line and "choose another" in line
     )
+
+
+def test_a_closed_pipe_stops_quietly():
+    """`ccrobot list | head -1`: the reader leaves early; no error line, no traceback, exit 141
+    (128 + SIGPIPE, what a shell reports for a command killed by the signal)."""
+    import subprocess
+    import sys
+
+    code = (  # one line, then (after the reader has gone) the command's output
+        "import sys, time; from ccrobot.cli import main\n"
+        "print('ready', flush=True); time.sleep(1.0)\n"
+        "sys.exit(main(['show', 'pd']))\n"
+    )
+    proc = subprocess.Popen(
+        [sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE
+    )
+    proc.stdout.readline()
+    proc.stdout.close()  # the reader goes away
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=60) == 141, err
+    assert "error" not in err and "Traceback" not in err and "Exception ignored" not in err
