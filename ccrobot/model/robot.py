@@ -463,7 +463,9 @@ class RobotModel:
         A = self._newton_matrix(q) if A is None else A
         return float(np.sign(np.linalg.det(A))) == self._home_det_sign
 
-    def inverse_kinematics(self, x: ArrayLike, q_guess: ArrayLike | None = None) -> FloatArray:
+    def inverse_kinematics(
+        self, x: ArrayLike, q_guess: ArrayLike | None = None, *, continuation: bool = True
+    ) -> FloatArray:
         """Configuration with all loops closed that places the task frame at ``x``.
 
         Newton's method on ``[c(q); x(q) − x] = 0`` from ``q_guess`` (default
@@ -474,6 +476,10 @@ class RobotModel:
         Args:
             x: Task pose, shape (n_task,) [m, rad].
             q_guess: Warm start, shape (n_tree,); the nearest solution is returned.
+            continuation: Fall back on the continuation from home (default);
+                ``False``: only the direct solve from ``q_guess`` (a caller
+                stepping in small increments, e.g. a workspace flood, whose
+                failures would otherwise each cost a path from home).
 
         Returns:
             q, shape (n_tree,), residual ≤ ``IK_TOLERANCE``.
@@ -486,6 +492,15 @@ class RobotModel:
         q, res = self._newton(x, q0)
         if res <= IK_TOLERANCE and self._in_working_mode(q, self._last_A):
             return q
+        if not continuation:
+            reason = (
+                "lands in another working mode"
+                if res <= IK_TOLERANCE
+                else f"does not converge (residual {res:.2e})"
+            )
+            raise UnreachablePose(
+                f"pose {np.round(x, 6).tolist()}: Newton from the guess {reason} (no continuation)"
+            )
         # Continuation from home through the task-space segment.
         x_home = self._raw_task(self.q_home)
         dist = float(np.max(np.abs(x - x_home))) if self.n_task else 0.0
