@@ -84,8 +84,13 @@ def run(args: argparse.Namespace) -> int:
         print(
             f"  {c['id']:<{w}}  {c['verdict']:<7}  {n_pass}/{len(parts)} parts  {c['claim'][:70]}…{note}"
         )
+    kept = (
+        " (up to date: nothing computed, the runs and the code unchanged; kept)"
+        if s.report_kept
+        else ""
+    )
     print(
-        f"  report: {s.out / 'report.html'}  {s.out / 'report.md'}  claims: {s.out / 'claims.json'}"
+        f"  report: {s.out / 'report.html'}  {s.out / 'report.md'}  claims: {s.out / 'claims.json'}{kept}"
     )
     if s.diverged:
         print(f"  diverged runs (judged by the claims): {', '.join(s.diverged)}")

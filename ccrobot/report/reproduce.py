@@ -19,7 +19,13 @@ from typing import Any
 from ccrobot.report.claims import evaluate_claims, validate_claims
 from ccrobot.report.document import SessionInfo, build_document
 from ccrobot.report.html import to_html, to_markdown
-from ccrobot.report.manifest import Manifest, RunSink, atomic_write_bytes, atomic_write_text
+from ccrobot.report.manifest import (
+    Manifest,
+    RunSink,
+    atomic_write_bytes,
+    atomic_write_text,
+    sha256_file,
+)
 from ccrobot.report.results import Results
 from ccrobot.report.runset import (
     RunSpec,
@@ -60,7 +66,9 @@ class ReproduceSummary:
         engine_note: e.g. "numpy engine, no compilation".
         executor: Description of the executor.
         claims: The claims.json entries.
-        files: Report files written.
+        files: Report files written (or kept).
+        report_kept: Nothing was computed and the runs, the code and so the claims are
+            those the written report was made of (:func:`report_key`): it was kept as is.
     """
 
     out: Path
@@ -77,6 +85,7 @@ class ReproduceSummary:
     executor: str
     claims: list[dict[str, Any]] = field(default_factory=list)
     files: list[Path] = field(default_factory=list)
+    report_kept: bool = False
 
 
 def _engine_note(out: Path, engine: str, computed: list[str]) -> str:
@@ -220,11 +229,100 @@ class _Plan:
     t_start: float
 
 
-def _write_session(plan: _Plan) -> ReproduceSummary:
-    """The part of :func:`reproduce` that writes (executor open, directory locked)."""
+def _write_report(
+    plan: _Plan,
+    R: Results,
+    claims: list[dict[str, Any]],
+    engine_note: str,
+    runs_wall: float,
+    executed: int,
+    d: Any,
+) -> list[Path]:
+    """Animations, figures, claims.json, report.md and report.html; returns the files written."""
     from ccrobot._version import __version__
     from ccrobot.experiments.runner import _git_hash
 
+    out, manifest, specs, quick = plan.out, plan.manifest, plan.specs, plan.quick
+    links, anim_note = _animations(out, R)
+    info = SessionInfo(
+        quick=quick,
+        executor=plan.ex.description,
+        engine=plan.engine,
+        engine_note=engine_note,
+        runs_wall_s=runs_wall,
+        executed=executed,
+        resumed=plan.resumed,
+        ccrobot_version=__version__,
+        git=_git_hash(),
+        animations=links,
+        animation_note=anim_note,
+        earlier_sessions=list(manifest.data["sessions"][:-1]),
+    )
+    doc = build_document(specs, R, claims, info, d.section2_instances, d.workspace_grid)
+
+    files: list[Path] = []
+    for fig in doc.figures():
+        p = out / "figures" / f"{fig.name}.png"
+        atomic_write_bytes(p, fig.png)
+        files.append(p)
+    for name, text in (
+        ("claims.json", json.dumps(claims, indent=2) + "\n"),
+        ("report.md", to_markdown(doc)),
+        ("report.html", to_html(doc)),
+    ):
+        p = out / name
+        atomic_write_text(p, text)
+        files.append(p)
+    for rel in links.values():
+        files.append(out / rel)
+
+    return files
+
+
+def _outputs_intact(manifest: Manifest) -> bool:
+    """Every recorded report file is present with its recorded SHA-256."""
+    outputs = manifest.data.get("outputs") or {}
+    try:
+        return bool(outputs) and all(
+            sha256_file(manifest.out / rel) == h for rel, h in outputs.items()
+        )
+    except OSError:
+        return False
+
+
+def report_key(
+    specs: list[RunSpec],
+    runs: dict[str, dict[str, Any]],
+    quick: bool,
+    engine: str,
+    source: Path | None = None,
+) -> str:
+    """What the report is made of: the set's runs (name, config hash, status, recorded files),
+    the set kind, the engine and the code (every ``.py`` file under ``source``, default the
+    ccrobot package), as one SHA-256. A resume that computes nothing and finds the key
+    unchanged keeps the report."""
+    import hashlib
+
+    import ccrobot
+
+    root = Path(ccrobot.__file__).parent if source is None else Path(source)
+    h = hashlib.sha256()
+    h.update(json.dumps([quick, engine], sort_keys=True).encode())
+    for s in specs:
+        e = runs.get(s.name) or {}
+        h.update(
+            json.dumps(
+                [s.name, e.get("config_hash"), e.get("status"), e.get("files")], sort_keys=True
+            ).encode()
+        )
+    for f in sorted(root.rglob("*.py")):
+        h.update(str(f.relative_to(root)).encode())
+        h.update(f.read_bytes())
+    return h.hexdigest()
+
+
+def _write_session(plan: _Plan) -> ReproduceSummary:
+    """The part of :func:`reproduce` that writes (executor open, directory locked)."""
     out, manifest, specs, configs, todo, ex, engine = (
         plan.out,
         plan.manifest,
@@ -292,39 +390,17 @@ def _write_session(plan: _Plan) -> ReproduceSummary:
     engine_note = _engine_note(out, engine, [s.name for s in todo])
     claims = evaluate_claims(R)
     validate_claims(claims)
-    links, anim_note = _animations(out, R)
-    info = SessionInfo(
-        quick=quick,
-        executor=ex.description,
-        engine=engine,
-        engine_note=engine_note,
-        runs_wall_s=runs_wall,
-        executed=sink.received,
-        resumed=resumed,
-        ccrobot_version=__version__,
-        git=_git_hash(),
-        animations=links,
-        animation_note=anim_note,
-        earlier_sessions=list(manifest.data["sessions"][:-1]),
-    )
-    doc = build_document(specs, R, claims, info, d.section2_instances, d.workspace_grid)
+    key = report_key(specs, manifest.runs, quick, engine)
+    if sink.received == 0 and manifest.data.get("report_key") == key and _outputs_intact(manifest):
+        # nothing computed, the same runs, code and claims: the written report stands
+        files = [out / rel for rel in manifest.data["outputs"]]
+        report_kept = True
+    else:
+        files = _write_report(plan, R, claims, engine_note, runs_wall, sink.received, d)
+        manifest.data["report_key"] = key
+        report_kept = False
 
-    files: list[Path] = []
-    for fig in doc.figures():
-        p = out / "figures" / f"{fig.name}.png"
-        atomic_write_bytes(p, fig.png)
-        files.append(p)
-    for name, text in (
-        ("claims.json", json.dumps(claims, indent=2) + "\n"),
-        ("report.md", to_markdown(doc)),
-        ("report.html", to_html(doc)),
-    ):
-        p = out / name
-        atomic_write_text(p, text)
-        files.append(p)
-    for rel in links.values():
-        files.append(out / rel)
-
+    wall = time.perf_counter() - t_start
     wall = time.perf_counter() - t_start
     failed = sorted(o.spec.name for o in R.outcomes.values() if o.status in ("failed", "missing"))
     diverged = sorted(o.spec.name for o in R.outcomes.values() if o.status == "diverged")
@@ -352,8 +428,9 @@ def _write_session(plan: _Plan) -> ReproduceSummary:
         diverged=diverged,
         wall_time_s=wall,
         runs_wall_s=runs_wall,
-        engine_note=info.engine_note,
+        engine_note=engine_note,
         executor=ex.description,
         claims=claims,
         files=files,
+        report_kept=report_kept,
     )

@@ -117,13 +117,19 @@ def test_every_shipped_scenario_agrees_over_3s(name):
 
 
 @needs_cc
-def test_actuator_failure_5s_agrees_as_well_as_numpy_with_itself(monkeypatch):
+def test_actuator_failure_agrees_as_well_as_numpy_with_itself(monkeypatch):
     """A loop that amplifies rounding after the fault: the engines may differ only as much as
-    the numpy engine differs from itself when q(0) moves by 1e-15 (the initial pose by 1e-15 m)."""
+    the numpy engine differs from itself when q(0) moves by 1e-15 (the initial pose by 1e-15 m).
+
+    2 s with the fault at 1 s (the shipped 5 s / 2.5 s amplifies both differences to ~6.5 mm and
+    costs 2.5x as much): measured d_engine 4.6e-14 m against d_self 3.9e-14 m."""
     from ccrobot.sim.plant import Plant
 
     # the min-norm split: its torques chatter tick to tick after the fault
-    cfg = load_scenario("actuator_failure", {"duration": 5.0, "redundancy.method": "min_norm"})
+    cfg = load_scenario(
+        "actuator_failure",
+        {"duration": 2.0, "faults.time": 1.0, "redundancy.method": "min_norm"},
+    )
     a = run_scenario(cfg)
     b = run_scenario_compiled(cfg)
     orig = Plant.reset

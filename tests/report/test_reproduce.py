@@ -15,7 +15,7 @@ import pytest
 from ccrobot.cli import main
 from ccrobot.report import paper_run_set, reproduce
 from ccrobot.report.claims import CLAIMS, ClaimsError, compare, validate_claims, verdict
-from ccrobot.report.manifest import MANIFEST_NAME, RUN_FILES, Manifest, RunSink
+from ccrobot.report.manifest import LOCK_NAME, MANIFEST_NAME, RUN_FILES, Manifest, RunSink
 from ccrobot.report.tasks import execute_task, make_task
 
 QUICK_SPECS = paper_run_set(quick=True)
@@ -49,8 +49,9 @@ def quick(quick_reproduction):
     return quick_reproduction
 
 
-def _tree(d: Path) -> dict[str, float]:
-    return {str(p.relative_to(d)): p.stat().st_mtime_ns for p in d.rglob("*")}
+def _tree(d: Path, skip: tuple[str, ...] = ()) -> dict[str, float]:
+    """Every path under ``d`` with its modification time (``skip``: names left out)."""
+    return {str(p.relative_to(d)): p.stat().st_mtime_ns for p in d.rglob("*") if p.name not in skip}
 
 
 # ----------------------------------------------------------------------------- end to end
@@ -263,14 +264,52 @@ def test_resume_does_no_work(quick):
     out = quick[0]
     before = json.loads((out / MANIFEST_NAME).read_text())["runs"]
     runs_before = _tree(out / "runs")
+    report_before = _tree(out, skip=(MANIFEST_NAME, LOCK_NAME))
     s = reproduce(out, quick=True, workers=2, progress=False)
     assert (s.executed, s.written, s.resumed) == (0, 0, len(QUICK_SPECS))
     assert _tree(out / "runs") == runs_before
+    # nothing computed, the same runs and code: the report stands, byte for byte
+    assert s.report_kept and _tree(out, skip=(MANIFEST_NAME, LOCK_NAME)) == report_before
     after = json.loads((out / MANIFEST_NAME).read_text())["runs"]
     assert {k: v["completed_unix"] for k, v in after.items()} == {
         k: v["completed_unix"] for k, v in before.items()
     }
     validate_claims(json.loads((out / "claims.json").read_text()))
+
+
+def test_a_kept_report_needs_every_recorded_output_intact(quick, tmp_path):
+    """Resume keeps the report only if its recorded files still have their SHA-256 (an edited
+    or deleted report file is rebuilt; the rebuild itself: test_tampered_run_is_recomputed)."""
+    from ccrobot.report.reproduce import _outputs_intact
+
+    out = tmp_path / "copy"
+    shutil.copytree(quick[0], out, ignore=shutil.ignore_patterns("runs"))
+    m = Manifest.open(out, quick=True)
+    assert "report.md" in m.data["outputs"] and _outputs_intact(m)
+    (out / "report.md").write_text("edited by hand\n")
+    assert not _outputs_intact(m)
+    shutil.copy(quick[0] / "report.md", out / "report.md")
+    assert _outputs_intact(m)
+    (out / "claims.json").unlink()
+    assert not _outputs_intact(m)
+
+
+def test_report_key_follows_runs_engine_set_and_source(tmp_path):
+    from ccrobot.report.reproduce import report_key
+
+    runs = {s.name: {"config_hash": "h", "status": "complete", "files": {}} for s in QUICK_SPECS}
+    src = tmp_path / "src"
+    src.mkdir()
+    (src / "a.py").write_text("x = 1\n")
+    k = report_key(QUICK_SPECS, runs, True, "compiled", src)
+    assert k == report_key(QUICK_SPECS, runs, True, "compiled", src)
+    runs2 = {**runs, QUICK_SPECS[0].name: {**runs[QUICK_SPECS[0].name], "config_hash": "g"}}
+    assert report_key(QUICK_SPECS, runs2, True, "compiled", src) != k
+    assert report_key(QUICK_SPECS, runs, True, "numpy", src) != k
+    assert report_key(QUICK_SPECS[1:], runs, True, "compiled", src) != k
+    (src / "a.py").write_text("x = 2\n")  # the code changed
+    assert report_key(QUICK_SPECS, runs, True, "compiled", src) != k
+    assert report_key(QUICK_SPECS, runs, True, "compiled") != k  # default: the installed package
 
 
 def test_tampered_run_is_recomputed(quick, tmp_path):
@@ -280,6 +319,7 @@ def test_tampered_run_is_recomputed(quick, tmp_path):
     (out / "runs" / victim / "metrics.json").write_text("{}\n")
     s = reproduce(out, quick=True, workers=1, progress=False)
     assert (s.executed, s.written, s.resumed) == (1, 1, len(QUICK_SPECS) - 1)
+    assert not s.report_kept
     m = Manifest.open(out, quick=True)
     assert m.is_complete(victim, m.runs[victim]["config_hash"], m.runs[victim]["engine"])
 
