@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import json
 
+from ccrobot.commands._common import add_robot_options
+
 NAME = "check"
 HELP = "Check that a robot (shipped name or URDF path) gives a usable closed-chain model."
 
@@ -15,14 +17,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
         help="shipped robot name (ccrobot list robots) or a robot file: .urdf (a sidecar .yaml beside "
         "it is read), .xml/.mjcf",
     )
-    parser.add_argument(
-        "--task",
-        help="task frame (link, URDF joint frame, MJCF site or body) if the file names none",
-    )
-    parser.add_argument(
-        "--coordinates", help='task coordinates, a subset of "x y z roll pitch yaw" (e.g. "x y z")'
-    )
-    parser.add_argument("--actuated", help='actuated joints in actuator order (e.g. "mot1 mot2")')
+    add_robot_options(parser)
     parser.add_argument("--json", action="store_true", help="print exactly one JSON object")
 
 

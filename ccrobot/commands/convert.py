@@ -24,7 +24,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ccrobot.commands.export_mjcf import _check_output_file
+    from ccrobot.commands._common import check_output_file
     from ccrobot.errors import ConfigError
     from ccrobot.model.convert import project_urdf, rebased, write_text_atomically
     from ccrobot.model.loader import MJCF_SUFFIXES, load_robot
@@ -39,7 +39,7 @@ def run(args: argparse.Namespace) -> int:
     robot = load_robot(
         args.input, task=args.task, coordinates=args.coordinates, actuated=args.actuated
     )
-    _check_output_file(out)
+    check_output_file(out)
     if suffix == ".urdf":
         write_text_atomically(project_urdf(robot), out, "URDF file")
         what = "project URDF"

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from ccrobot.commands._common import check_output_file
+
 NAME = "export-mjcf"
 HELP = "Write the MJCF (MuJoCo) model of a robot: the tree, <connect>/<weld> loop constraints, inertias, friction, motors."
 
@@ -45,7 +47,7 @@ def run(args: argparse.Namespace) -> int:
 
     robot = rebased(load_robot(args.robot))  # MuJoCo's qpos0 = 0 must be closed
     if args.out:
-        _check_output_file(Path(args.out))
+        check_output_file(Path(args.out))
     text = export_mjcf(
         robot,
         args.out,
@@ -63,17 +65,3 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(text, end="")
     return 0
-
-
-def _check_output_file(out: Path) -> None:
-    """Refuse a directory or device as ``--out`` and an unwritable directory, before writing."""
-    from ccrobot.errors import OutputError
-    from ccrobot.experiments.runner import probe_writable
-
-    try:
-        special = out.is_dir() or (out.exists() and not out.is_file())
-    except OSError as exc:
-        raise OutputError.from_os_error(out, exc, "use it", "--out FILE") from None
-    if special:  # never replace a directory or a device (/dev/full) by the model
-        raise OutputError(f"{out}: exists and is not a regular file; choose another --out FILE")
-    probe_writable(out.parent, "--out FILE", target=out)

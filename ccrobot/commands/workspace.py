@@ -13,6 +13,8 @@ import json
 import math
 from pathlib import Path
 
+from ccrobot.commands._common import add_robot_options, check_output_file
+
 NAME = "workspace"
 HELP = (
     "Map a 2-D slice of a robot's workspace (reachable cells, actuation condition number) to a PNG."
@@ -49,14 +51,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--out", metavar="FILE", help="the PNG (default workspace_<robot>_<a>_<b>.png here)"
     )
-    parser.add_argument(
-        "--task",
-        help="task frame (link, URDF joint frame, MJCF site or body) if the file names none",
-    )
-    parser.add_argument(
-        "--coordinates", help='task coordinates, a subset of "x y z roll pitch yaw" (e.g. "x y z")'
-    )
-    parser.add_argument("--actuated", help='actuated joints in actuator order (e.g. "mot1 mot2")')
+    add_robot_options(parser)
     parser.add_argument("--json", action="store_true", help="print exactly one JSON object")
 
 
@@ -113,12 +108,12 @@ def run(args: argparse.Namespace) -> int:
         args.robot, task=args.task, coordinates=args.coordinates, actuated=args.actuated
     )
     if args.out:  # before the map's inverse kinematics (seconds to minutes)
-        _check_output_file(Path(args.out))
+        check_output_file(Path(args.out))
     grid = workspace_grid(robot, axes=args.axes, at=at, resolution=resolution, bounds=bounds)
     a, b = grid.axes
     out = Path(args.out) if args.out else Path(f"workspace_{robot.name}_{a}_{b}.png")
     if not args.out:
-        _check_output_file(out)
+        check_output_file(out)
     fig = workspace_figure(robot, grid=grid)
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
@@ -156,17 +151,3 @@ def run(args: argparse.Namespace) -> int:
             f"max {_fmt(s['cond_max'])} at {where['cond_max']}"
         )
     return 0
-
-
-def _check_output_file(out: Path) -> None:
-    """Refuse a directory or device as the PNG and an unwritable directory, before writing."""
-    from ccrobot.errors import OutputError
-    from ccrobot.experiments.runner import probe_writable
-
-    try:
-        special = out.is_dir() or (out.exists() and not out.is_file())
-    except OSError as exc:
-        raise OutputError.from_os_error(out, exc, "use it", "--out FILE") from None
-    if special:  # never replace a directory or a device (/dev/full) by the map
-        raise OutputError(f"{out}: exists and is not a regular file; choose another --out FILE")
-    probe_writable(out.parent, "--out FILE", target=out)
