@@ -41,6 +41,16 @@ def _bar_visual(length: float, color: str) -> str:
     )
 
 
+def _header(name: str) -> str:
+    """The XML declaration, the ``<robot>`` opening and the three materials every robot uses."""
+    return (
+        f'<?xml version="1.0"?>\n<robot name="{name}">\n'
+        '  <material name="grey"><color rgba="0.5 0.5 0.55 1"/></material>\n'
+        '  <material name="blue"><color rgba="0.2 0.4 0.8 1"/></material>\n'
+        '  <material name="orange"><color rgba="0.9 0.5 0.1 1"/></material>\n'
+    )
+
+
 def _link(name: str, body: str = "") -> str:
     return f'  <link name="{name}">\n{body}  </link>\n'
 
@@ -116,10 +126,7 @@ def parallel_rrr(
     center = np.array([xh, yh])
     n = len(pivots)
     out = [
-        f'<?xml version="1.0"?>\n<robot name="{name}">\n',
-        '  <material name="grey"><color rgba="0.5 0.5 0.55 1"/></material>\n'
-        '  <material name="blue"><color rgba="0.2 0.4 0.8 1"/></material>\n'
-        '  <material name="orange"><color rgba="0.9 0.5 0.1 1"/></material>\n',
+        _header(name),
     ]
     base_vis = "".join(
         f'    <visual><origin xyz="{_f(p[0], p[1], 0)}" rpy="0 0 0"/><geometry><cylinder radius="0.02" length="0.02"/></geometry><material name="grey"/></visual>\n'
@@ -225,10 +232,7 @@ def five_bar() -> str:
     izz = m * l**2 / 12.0
     home = np.array([0.0, 0.3])
     out = [
-        '<?xml version="1.0"?>\n<robot name="five_bar">\n',
-        '  <material name="grey"><color rgba="0.5 0.5 0.55 1"/></material>\n'
-        '  <material name="blue"><color rgba="0.2 0.4 0.8 1"/></material>\n'
-        '  <material name="orange"><color rgba="0.9 0.5 0.1 1"/></material>\n',
+        _header("five_bar"),
     ]
     out.append(
         _link(
@@ -368,10 +372,7 @@ def delta(
     h = arm * s + math.sqrt(forearm**2 - radial**2)  # platform centre depth below the base
     center = np.array([0.0, 0.0, -h])
     out = [
-        f'<?xml version="1.0"?>\n<robot name="{name}">\n',
-        '  <material name="grey"><color rgba="0.5 0.5 0.55 1"/></material>\n'
-        '  <material name="blue"><color rgba="0.2 0.4 0.8 1"/></material>\n'
-        '  <material name="orange"><color rgba="0.9 0.5 0.1 1"/></material>\n',
+        _header(name),
         _link(
             "base",
             f'    <visual><origin xyz="0 0 0.01" rpy="0 0 0"/><geometry><cylinder radius="{_f(base_radius + 0.03)}" length="0.02"/></geometry><material name="grey"/></visual>\n',
@@ -552,10 +553,7 @@ def ankle(
     fx, fy, fz = foot_box
     ic = m_foot / 12.0
     out = [
-        f'<?xml version="1.0"?>\n<robot name="{name}">\n',
-        '  <material name="grey"><color rgba="0.5 0.5 0.55 1"/></material>\n'
-        '  <material name="blue"><color rgba="0.2 0.4 0.8 1"/></material>\n'
-        '  <material name="orange"><color rgba="0.9 0.5 0.1 1"/></material>\n',
+        _header(name),
         _link(
             "shank",
             f'    <visual><origin xyz="0 0 {_f(rod / 2 + 0.02)}" rpy="0 0 0"/><geometry><cylinder radius="0.025" length="{_f(rod + 0.04)}"/></geometry><material name="grey"/></visual>\n',
