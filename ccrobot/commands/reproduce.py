@@ -53,6 +53,7 @@ def run(args: argparse.Namespace) -> int:
 
     from ccrobot.experiments import default_engine
     from ccrobot.report import paper_run_set
+    from ccrobot.report.claims.verdicts import not_judged_note
     from ccrobot.report.reproduce import reproduce
     from ccrobot.report.runset import select_runs
     from ccrobot.report.tasks import check_engine
@@ -79,10 +80,9 @@ def run(args: argparse.Namespace) -> int:
     for c in s.claims:
         parts = c["part_verdicts"]
         n_pass = sum(1 for v in parts.values() if v == "PASS")
-        missing = len(c.get("not_run") or [])
-        note = f"  (not judged: {missing} runs not in this set)" if missing else ""
         print(
-            f"  {c['id']:<{w}}  {c['verdict']:<7}  {n_pass}/{len(parts)} parts  {c['claim'][:70]}…{note}"
+            f"  {c['id']:<{w}}  {c['verdict']:<7}  {n_pass}/{len(parts)} parts  {c['claim'][:70]}…"
+            + not_judged_note(c)
         )
     kept = (
         " (up to date: nothing computed, the runs and the code unchanged; kept)"

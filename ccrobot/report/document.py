@@ -638,7 +638,7 @@ def _flpd_stiffness(cfg: Any, robot: Any) -> np.ndarray:
 
 def _force_unit(task: tuple[str, ...], axis: int | None) -> str:
     """The unit of the wrench on task axis ``axis``: N on ``x y z``, N m on an angle."""
-    return "N m" if axis is not None and task[axis] not in ("x", "y", "z") else "N"
+    return "N" if axis is None else F.wrench_unit(task[axis])
 
 
 def _gains_text(pd_cfg: Any, nn_cfg: Any) -> str:

@@ -439,6 +439,11 @@ def sampling_rate(R: Results) -> Figure | None:
     return fig
 
 
+def wrench_unit(coordinate: str) -> str:
+    """The unit of the wrench on a task coordinate: N on ``x y z``, N m on an angle."""
+    return "N" if coordinate in ("x", "y", "z") else "N m"
+
+
 def controlled_axes(config) -> dict[str, list[int]]:
     """A run's task axes by role: ``position`` / ``angle`` (position-controlled, by unit), ``force``.
 
@@ -506,9 +511,8 @@ def spatial_pair(R: Results, names: list[str]) -> Figure | None:
         if kind == "force":
             fd = R.log(runs[0][0])["Fd"][:, axes_of["force"][0]]
             ax.plot(R.log(runs[0][0])["t"], fd, "k--", lw=1.0, label="$F_d$")
-            ax.set_ylabel(
-                f"F on {names_k} [{'N m' if names_k in ('roll', 'pitch', 'yaw') else 'N'}]"
-            )
+            c = task[axes_of["force"][0]]  # the axis drawn
+            ax.set_ylabel(f"F on {c} [{wrench_unit(c)}]")
         else:
             unit = "mm" if kind == "position" else "mrad"
             ax.set_ylabel(f"‖x − x_c‖ on {names_k} [{unit}]")

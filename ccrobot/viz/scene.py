@@ -510,17 +510,15 @@ class TaskPoints:
     """
 
     def __init__(self, robot: RobotModel, home: FloatArray):
-        from ccrobot.model.rpy import rpy_of
+        from ccrobot.model.rpy import TASK_COORDINATES, rpy_of
 
         coords = robot.task_coordinates
         self.p0 = np.asarray(home[:3, 3], dtype=float).copy()
         self.rpy0 = rpy_of(np.asarray(home[:3, :3], dtype=float))
-        self.pos = [(i, "xyz".index(c)) for i, c in enumerate(coords) if c in "xyz"]
-        self.ang = [
-            (i, ("roll", "pitch", "yaw").index(c))
-            for i, c in enumerate(coords)
-            if c in ("roll", "pitch", "yaw")
-        ]
+        # (task index, world axis) of x y z; (task index, rpy index) of roll pitch yaw
+        where = [(i, TASK_COORDINATES.index(c)) for i, c in enumerate(coords)]
+        self.pos = [(i, k) for i, k in where if k < 3]
+        self.ang = [(i, k - 3) for i, k in where if k >= 3]
         #: Pointer of an angles-only task in the task frame [m] (zero with position axes).
         self.pointer = (
             np.zeros(3)

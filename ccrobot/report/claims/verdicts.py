@@ -72,10 +72,12 @@ def verdict(
     return "PARTIAL" if any(ok) else "FAIL"
 
 
-def verdict_text(c: Mapping[str, Any]) -> str:
-    """The verdict as reports print it: ``FAIL`` plus, when runs were left out of the set,
-    ``(not judged: k runs not in this set)``."""
+def not_judged_note(c: Mapping[str, Any]) -> str:
+    """``" (not judged: k runs not in this set)"`` when the set lacks runs the claim needs, else ``""``."""
     n = len(c.get("not_run") or [])
-    return c["verdict"] + (
-        f" (not judged: {n} run{'s' if n != 1 else ''} not in this set)" if n else ""
-    )
+    return f" (not judged: {n} run{'s' if n != 1 else ''} not in this set)" if n else ""
+
+
+def verdict_text(c: Mapping[str, Any]) -> str:
+    """The verdict as reports print it: e.g. ``FAIL (not judged: 2 runs not in this set)``."""
+    return c["verdict"] + not_judged_note(c)
