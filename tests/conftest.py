@@ -17,6 +17,30 @@ import ccrobot
 os.environ.setdefault("CCROBOT_COMPILE_OPT", "-O0")
 
 
+def _passive_swing(plant, n_steps: int = 100, dt: float = 1e-3) -> tuple[float, float, float]:
+    """Step ``plant`` unactuated from its current state: ``(peak kinetic energy [J], peak
+    |E(t) − E(0)| [J], peak closure residual [m])`` over ``n_steps`` ticks of ``dt``."""
+    import numpy as np
+
+    robot = plant.robot
+    e0 = plant.energy()
+    zero = np.zeros(robot.n_act)
+    kin, drift, res = 0.0, 0.0, 0.0
+    for _ in range(n_steps):
+        plant.step(zero, dt)
+        v = plant.v
+        kin = max(kin, 0.5 * float(v @ robot.mass_matrix(plant.q) @ v))
+        drift = max(drift, abs(plant.energy() - e0))
+        res = max(res, plant.constraint_residual())
+    return kin, drift, res
+
+
+@pytest.fixture(scope="session")
+def passive_swing():
+    """:func:`_passive_swing`: the energy and closure check of an unactuated plant."""
+    return _passive_swing
+
+
 @pytest.fixture(scope="session")
 def robot4():
     return ccrobot.load_robot("planar_4rrr")

@@ -203,21 +203,13 @@ def test_pinocchio_and_casadi_task_dynamics_agree(ankle):
     assert -9.81 * robot.total_mass * 0.04 < hb[1] < 0.0
 
 
-def test_plant_energy_and_residual_under_gravity(ankle):
+def test_plant_energy_and_residual_under_gravity(ankle, passive_swing):
     """Unactuated, frictionless: the foot swings; T + V is conserved and the loops stay closed
     (the delta's tolerances: drift ≤ 1e-7 of the kinetic energy reached, residual ≤ 1e-9 m)."""
     _, robot = ankle
     p = Plant(robot, friction=False)
     p.reset(np.array([0.05, -0.1]), np.array([1.0, -0.5]))
-    e0 = p.energy()
-    zero = np.zeros(robot.n_act)
-    kin, drift, res = 0.0, 0.0, 0.0
-    for _ in range(100):
-        p.step(zero, 1e-3)
-        v = p.v
-        kin = max(kin, 0.5 * float(v @ robot.mass_matrix(p.q) @ v))
-        drift = max(drift, abs(p.energy() - e0))
-        res = max(res, p.constraint_residual())
+    kin, drift, res = passive_swing(p)
     assert kin > 1e-3  # [J]
     assert drift <= 1e-7 * kin
     assert res <= 1e-9

@@ -203,20 +203,12 @@ def test_pinocchio_and_casadi_task_dynamics_agree(any_delta):
     assert 0.3 * 9.81 < hb[2] < 9.81 * robot.total_mass
 
 
-def test_plant_energy_and_residual_under_gravity(any_delta):
+def test_plant_energy_and_residual_under_gravity(any_delta, passive_swing):
     """Unactuated, frictionless: the Delta falls; T + V is conserved, loops stay closed."""
     robot, _ = any_delta
     p = Plant(robot, friction=False)
     p.reset(robot.home_pose, np.zeros(3))
-    e0 = p.energy()
-    zero = np.zeros(robot.n_act)
-    kin, drift, res = 0.0, 0.0, 0.0
-    for _ in range(100):
-        p.step(zero, 1e-3)
-        v = p.v
-        kin = max(kin, 0.5 * float(v @ robot.mass_matrix(p.q) @ v))
-        drift = max(drift, abs(p.energy() - e0))
-        res = max(res, p.constraint_residual())
+    kin, drift, res = passive_swing(p)
     assert kin > 1e-3  # gravity did work [J]
     assert drift <= 1e-7 * kin
     assert res <= 1e-9
