@@ -463,7 +463,7 @@ _URDFPLUS_ENDS = (("predecessor", ("predecessor",)), ("successor", ("successor",
 
 
 def _loop_ends(
-    lj: ET.Element, tag: str, lname: str, links: Sequence[str] | dict, path: str
+    lj: ET.Element, tag: str, lname: str, links: Sequence[str], path: str
 ) -> list[tuple[str, np.ndarray]]:
     """The two ``(link, placement)`` ends of a cut.
 
@@ -509,9 +509,7 @@ def _loop_ends(
     return ends
 
 
-def _loop_cut(
-    lj: ET.Element, tag: str, lname: str, links: Sequence[str] | dict, path: str
-) -> LoopJoint:
+def _loop_cut(lj: ET.Element, tag: str, lname: str, links: Sequence[str], path: str) -> LoopJoint:
     """One cut joint from a ``<loop_joint>`` or a URDF+ ``<loop>`` element."""
     where = f"{tag} {lname!r}"
     ltype = lj.get("type", "")

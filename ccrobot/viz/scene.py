@@ -547,11 +547,12 @@ class TaskPoints:
         return p + np.array([0.0, 0.0, self.lift])
 
     def force(self, F: FloatArray) -> FloatArray:
-        """The force (3,) in world axes from a task wrench ``F`` (its position entries; moments
-        on angle axes are not drawn)."""
-        f = np.zeros(3)
+        """The force (..., 3) in world axes from task wrenches ``F`` (..., n_task): their
+        position entries (moments on angle axes are not drawn)."""
+        F = np.asarray(F, dtype=float)
+        f = np.zeros(F.shape[:-1] + (3,))
         for i, a in self.pos:
-            f[a] = F[i]
+            f[..., a] = F[..., i]
         return f
 
 
@@ -592,9 +593,8 @@ class RunScene:
         )
         self.env_kind = str(run.config["environment.kind"])
         self.points = self.robot_scene.points
-        forces = np.array([self.points.force(f) for f in self.F]).reshape(len(self.F), 3)
         #: Arrow length per unit force [m/N].
-        self.force_scale = self.options.force_scale or auto_force_scale(forces)
+        self.force_scale = self.options.force_scale or auto_force_scale(self.points.force(self.F))
         #: Environment rest pose x_env (mass-spring-damper) [m, rad].
         self.rest_pose = self._rest_pose()
         # a detached mass-spring-damper is inert (sim/environment): no spring to draw
